@@ -1,0 +1,1 @@
+//! Runners for `frame2d` and `bounce_pitch` cases.

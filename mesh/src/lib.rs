@@ -1,0 +1,156 @@
+//! Meshes for brakefe: the data structure shared by every crate, the structured strip
+//! mesher, the vented-sector mesher and quality metrics.
+//!
+//! Glossary
+//! - `dim`: spatial dimension (2 for the r–x strip, 3 for the sector).
+//! - node: a point `[f64; 3]` (z = 0 in 2D). In the strip, coordinate 0 is the radius r
+//!   and coordinate 1 the axial position x (0 = friction face).
+//! - cell: a quadratic element, `Quad8` (8-node serendipity) or `Hex20` (20-node
+//!   serendipity). Node order is the VTK order (see [`CellKind`]).
+//! - face: a boundary entity of a cell, `Line3` in 2D and `Quad8` in 3D, stored as its
+//!   node ids in the order of the face kind (corners first, then mid-side nodes).
+//! - set: a named list of nodes (`node_sets`) or faces (`face_sets`); boundary conditions
+//!   are data on these names.
+
+pub mod quality;
+pub mod sector;
+pub mod shape;
+pub mod strip;
+
+use std::collections::BTreeMap;
+
+/// The quadratic cell kinds brakefe meshes with.
+///
+/// Node order (the VTK order, which is also the solver's canonical order):
+/// - `Quad8`: corners 0–3 counter-clockwise, then mid-side nodes 4 (0–1), 5 (1–2),
+///   6 (2–3), 7 (3–0).
+/// - `Hex20`: bottom corners 0–3, top corners 4–7, bottom mid-sides 8 (0–1), 9 (1–2),
+///   10 (2–3), 11 (3–0), top mid-sides 12 (4–5), 13 (5–6), 14 (6–7), 15 (7–4), vertical
+///   mid-sides 16 (0–4), 17 (1–5), 18 (2–6), 19 (3–7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum CellKind {
+    Quad8,
+    Hex20,
+}
+
+impl CellKind {
+    pub const fn nodes(self) -> usize {
+        match self {
+            CellKind::Quad8 => 8,
+            CellKind::Hex20 => 20,
+        }
+    }
+    pub const fn dim(self) -> usize {
+        match self {
+            CellKind::Quad8 => 2,
+            CellKind::Hex20 => 3,
+        }
+    }
+    pub const fn face_kind(self) -> FaceKind {
+        match self {
+            CellKind::Quad8 => FaceKind::Line3,
+            CellKind::Hex20 => FaceKind::Quad8,
+        }
+    }
+}
+
+/// Boundary face kinds. `Line3` order: end 0, end 1, middle. `Quad8` order as the cell.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum FaceKind {
+    Line3,
+    Quad8,
+}
+
+impl FaceKind {
+    pub const fn nodes(self) -> usize {
+        match self {
+            FaceKind::Line3 => 3,
+            FaceKind::Quad8 => 8,
+        }
+    }
+}
+
+/// A named set of boundary faces, all of one kind, flat node ids.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FaceSet {
+    /// `nodes.len() == count * kind.nodes()`.
+    pub nodes: Vec<usize>,
+}
+
+impl FaceSet {
+    pub fn iter(&self, kind: FaceKind) -> impl Iterator<Item = &[usize]> {
+        self.nodes.chunks_exact(kind.nodes())
+    }
+    pub fn len(&self, kind: FaceKind) -> usize {
+        self.nodes.len() / kind.nodes()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+}
+
+/// An unstructured mesh of one quadratic cell kind.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mesh {
+    pub kind: CellKind,
+    pub coords: Vec<[f64; 3]>,
+    /// Flat connectivity, `kind.nodes()` ids per cell.
+    pub cells: Vec<usize>,
+    pub node_sets: BTreeMap<String, Vec<usize>>,
+    pub face_sets: BTreeMap<String, FaceSet>,
+}
+
+impl Mesh {
+    pub fn dim(&self) -> usize {
+        self.kind.dim()
+    }
+    pub fn num_nodes(&self) -> usize {
+        self.coords.len()
+    }
+    pub fn num_cells(&self) -> usize {
+        self.cells.len() / self.kind.nodes()
+    }
+    pub fn cell(&self, e: usize) -> &[usize] {
+        let n = self.kind.nodes();
+        &self.cells[e * n..(e + 1) * n]
+    }
+    pub fn cell_iter(&self) -> impl Iterator<Item = &[usize]> {
+        self.cells.chunks_exact(self.kind.nodes())
+    }
+    pub fn face_kind(&self) -> FaceKind {
+        self.kind.face_kind()
+    }
+    /// Faces of a named set, or `None` if the set does not exist.
+    pub fn faces(&self, name: &str) -> Option<impl Iterator<Item = &[usize]>> {
+        let kind = self.face_kind();
+        self.face_sets.get(name).map(|s| s.iter(kind))
+    }
+    /// Distinct node ids used by a face set, sorted.
+    pub fn face_set_nodes(&self, name: &str) -> Option<Vec<usize>> {
+        let set = self.face_sets.get(name)?;
+        let mut v = set.nodes.clone();
+        v.sort_unstable();
+        v.dedup();
+        Some(v)
+    }
+}
+
+/// Errors of the meshers, naming the offending input.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum MeshError {
+    #[error("invalid mesh input `{key}`: {reason}")]
+    Input { key: String, reason: String },
+    #[error("element {element} is inverted or degenerate (min det J = {min_det:.3e})")]
+    Inverted { element: usize, min_det: f64 },
+    #[error("meshing failed: {0}")]
+    Failed(String),
+}
+
+impl MeshError {
+    pub fn input(key: impl Into<String>, reason: impl Into<String>) -> Self {
+        MeshError::Input {
+            key: key.into(),
+            reason: reason.into(),
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! Mesh quality metrics (to be written).

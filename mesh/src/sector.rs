@@ -1,0 +1,1 @@
+//! Vented sector mesher (to be written).

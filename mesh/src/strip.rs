@@ -1,0 +1,1 @@
+//! Structured strip mesher (to be written).

@@ -1,0 +1,1 @@
+//! Structural dynamics: frame elements, Newmark, Guyan reduction, modal analysis.
