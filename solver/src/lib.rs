@@ -1,1 +1,35 @@
+//! brakefe solver: finite-element machinery that knows nothing about brakes.
+//!
+//! - [`quadrature`]: Gauss–Legendre rules; [`mapping`]: isoparametric mapping and the
+//!   geometric measure (planar, axisymmetric, solid);
+//! - [`sparse`]: shared sparsity pattern, symmetric matrices, deterministic parallel
+//!   assembly; [`linsolve`]: the linear-solver trait and the faer Cholesky behind it;
+//! - [`heat`]: heat-conduction kernels and assembly of the semi-discrete system
+//!   C·dT/dt + K·T = f(t); [`transient`]: θ-method, BDF2 and steady solves with an
+//!   energy ledger and an observer;
+//! - [`dynamics`]: frames, Newmark, Guyan reduction and modal analysis.
+
 pub mod dynamics;
+pub mod heat;
+pub mod linsolve;
+pub mod mapping;
+pub mod quadrature;
+pub mod sparse;
+pub mod transient;
+
+/// Errors of the solver, naming the element, set or dof concerned.
+#[derive(Debug, thiserror::Error)]
+pub enum SolverError {
+    #[error("element {element} is inverted or degenerate (min det J = {det:.3e})")]
+    InvertedElement { element: usize, det: f64 },
+    #[error("face {face} of set `{set}` is degenerate (jacobian {jac:.3e})")]
+    DegenerateFace { set: String, face: usize, jac: f64 },
+    #[error("unknown node or face set `{0}`")]
+    UnknownSet(String),
+    #[error("the system matrix is singular or not positive definite ({0}); check the constraints: rigid-body or unconstrained modes left free?")]
+    NotPositiveDefinite(String),
+    #[error("invalid input: {0}")]
+    Input(String),
+    #[error("non-finite value in the solution at step {step} (t = {time} s)")]
+    NonFinite { step: usize, time: f64 },
+}

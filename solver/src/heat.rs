@@ -1,0 +1,335 @@
+//! Heat conduction: element kernels and the semi-discrete system
+//!
+//!     C · dT/dt + K · T = f(t),   K = K_cond + H,   f(t) = Σ_l g_l(t) f_l
+//!
+//! from the weak form of ρc ∂T/∂t = ∇·(k∇T) with boundary conditions given as data on
+//! named face sets: convection −k∂T/∂n = h (T − T∞) (boundary mass H plus load h T∞) and
+//! prescribed inward flux q(x, t) = q̂(x)·g(t) (load). Adiabatic is the natural default.
+//!
+//! Glossary: N_i shape functions, ∇N_i their physical gradients, dΩ and dΓ the weighted
+//! measures of [`crate::mapping`] (which carry the planar thickness or the axisymmetric
+//! 2πr, so the kernels below never know the geometry).
+
+use crate::mapping::{map_cell, map_face, Geometry, Mapped, ShapeTable};
+use crate::quadrature::Rule;
+use crate::sparse::{add_matrix, assemble_matrix, assemble_vector, ElementDofs, SparsePattern, SymMatrix};
+use crate::SolverError;
+use mesh::shape::{cell_shape, face_shape};
+use mesh::Mesh;
+use std::sync::Arc;
+
+/// A time function g(t).
+pub type TimeFn = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
+/// A spatial function q̂(x).
+pub type SpaceFn = Arc<dyn Fn(&[f64; 3]) -> f64 + Send + Sync>;
+
+/// Isotropic thermal properties (SI units).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThermalMaterial {
+    /// k, W/(m K)
+    pub conductivity: f64,
+    /// ρ, kg/m³
+    pub density: f64,
+    /// c, J/(kg K)
+    pub specific_heat: f64,
+}
+
+/// Convection h (T − T∞) on a face set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConvectionBc {
+    pub set: String,
+    /// h, W/(m² K); 0 is adiabatic.
+    pub film_coefficient: f64,
+    /// T∞, K
+    pub ambient: f64,
+}
+
+/// Inward heat flux q(x, t) = q̂(x) g(t) on a face set, booked in an energy account.
+#[derive(Clone)]
+pub struct FluxBc {
+    pub set: String,
+    pub account: String,
+    pub spatial: SpaceFn,
+    pub time: TimeFn,
+}
+
+/// What to assemble.
+#[derive(Clone)]
+pub struct HeatModel<'a> {
+    pub mesh: &'a Mesh,
+    pub geometry: Geometry,
+    pub material: ThermalMaterial,
+    pub convection: Vec<ConvectionBc>,
+    pub fluxes: Vec<FluxBc>,
+    /// Gauss points per direction in cells (3 = full, 2 = reduced).
+    pub cell_points: usize,
+    /// Gauss points per direction on faces.
+    pub face_points: usize,
+}
+
+/// One time-dependent load vector f_l with its time function g_l and energy account.
+#[derive(Clone)]
+pub struct TimeLoad {
+    pub account: String,
+    pub vector: Vec<f64>,
+    pub time: TimeFn,
+}
+
+/// The assembled semi-discrete system.
+#[derive(Clone)]
+pub struct HeatSystem {
+    pub capacity: SymMatrix,
+    pub stiffness: SymMatrix,
+    pub loads: Vec<TimeLoad>,
+}
+
+impl HeatSystem {
+    pub fn n(&self) -> usize {
+        self.capacity.n()
+    }
+    /// f(t) into `out`.
+    pub fn load_at(&self, t: f64, out: &mut [f64]) {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for l in &self.loads {
+            let g = (l.time)(t);
+            if g != 0.0 {
+                out.iter_mut().zip(&l.vector).for_each(|(o, f)| *o += g * f);
+            }
+        }
+    }
+}
+
+/// Capacity `Cᵉ_ij = ∫ ρc N_i N_j dΩ`, added into the row-major `ae`.
+pub fn capacity_kernel(table: &ShapeTable, m: &Mapped, rho_c: f64, ae: &mut [f64]) {
+    let nn = table.nnode();
+    for q in 0..table.npoints() {
+        let n = table.values(q);
+        let w = rho_c * m.dmeasure[q];
+        for i in 0..nn {
+            let wi = w * n[i];
+            for j in 0..nn {
+                ae[i * nn + j] += wi * n[j];
+            }
+        }
+    }
+}
+
+/// Conduction `Kᵉ_ij = ∫ k ∇N_i · ∇N_j dΩ`, added into `ae`.
+pub fn conduction_kernel(table: &ShapeTable, m: &Mapped, k: f64, ae: &mut [f64]) {
+    let nn = table.nnode();
+    for q in 0..table.npoints() {
+        let g = &m.grad[q * nn..(q + 1) * nn];
+        let w = k * m.dmeasure[q];
+        for i in 0..nn {
+            for j in 0..nn {
+                ae[i * nn + j] += w * (g[i][0] * g[j][0] + g[i][1] * g[j][1] + g[i][2] * g[j][2]);
+            }
+        }
+    }
+}
+
+/// Boundary mass `Hᵉ_ij = ∫_Γ h N_i N_j dΓ` (the same integral as the capacity, on a face).
+pub fn boundary_mass_kernel(table: &ShapeTable, m: &Mapped, h: f64, ae: &mut [f64]) {
+    capacity_kernel(table, m, h, ae)
+}
+
+/// Boundary load `fᵉ_i = ∫_Γ q(x) N_i dΓ`, added into `fe`.
+pub fn boundary_load_kernel(table: &ShapeTable, m: &Mapped, q: &dyn Fn(&[f64; 3]) -> f64, fe: &mut [f64]) {
+    for p in 0..table.npoints() {
+        let n = table.values(p);
+        let w = q(&m.x[p]) * m.dmeasure[p];
+        for (f, ni) in fe.iter_mut().zip(n) {
+            *f += w * ni;
+        }
+    }
+}
+
+/// Per-thread scratch of the kernels.
+#[derive(Default)]
+struct Scratch {
+    nodes: Vec<[f64; 3]>,
+    mapped: Mapped,
+}
+
+impl Scratch {
+    fn gather(&mut self, mesh: &Mesh, ids: &[usize]) {
+        self.nodes.clear();
+        self.nodes.extend(ids.iter().map(|&i| mesh.coords[i]));
+    }
+}
+
+/// The dof lists of the cells (one temperature dof per node).
+pub fn cell_dofs(mesh: &Mesh) -> ElementDofs {
+    ElementDofs::new(mesh.kind.nodes(), mesh.cells.clone())
+}
+
+fn face_dofs(mesh: &Mesh, set: &str) -> Result<ElementDofs, SolverError> {
+    let fs = mesh.face_sets.get(set).ok_or_else(|| SolverError::UnknownSet(set.to_string()))?;
+    Ok(ElementDofs::new(mesh.face_kind().nodes(), fs.nodes.clone()))
+}
+
+/// Assemble C, K and the loads of a heat model.
+pub fn assemble_heat(model: &HeatModel) -> Result<HeatSystem, SolverError> {
+    let mesh = model.mesh;
+    let mat = model.material;
+    let cshape = cell_shape(mesh.kind);
+    let ctable = ShapeTable::new(cshape, Rule::gauss(cshape, model.cell_points));
+    let fshape = face_shape(mesh.face_kind());
+    let ftable = ShapeTable::new(fshape, Rule::gauss(fshape, model.face_points));
+    let cells = cell_dofs(mesh);
+    let pattern = Arc::new(SparsePattern::from_elements(mesh.num_nodes(), &cells));
+    let geometry = model.geometry;
+
+    let map = |s: &mut Scratch, e: usize| -> Result<(), SolverError> {
+        s.gather(mesh, cells.element(e));
+        map_cell(&ctable, &s.nodes, geometry, &mut s.mapped).map_err(|det| SolverError::InvertedElement { element: e, det })
+    };
+    let capacity = assemble_matrix(&pattern, &cells, |s: &mut Scratch, e, ae| {
+        map(s, e)?;
+        capacity_kernel(&ctable, &s.mapped, mat.density * mat.specific_heat, ae);
+        Ok(())
+    })?;
+    let mut stiffness = assemble_matrix(&pattern, &cells, |s: &mut Scratch, e, ae| {
+        map(s, e)?;
+        conduction_kernel(&ctable, &s.mapped, mat.conductivity, ae);
+        Ok(())
+    })?;
+
+    let map_f = |s: &mut Scratch, faces: &ElementDofs, set: &str, f: usize| -> Result<(), SolverError> {
+        s.gather(mesh, faces.element(f));
+        map_face(&ftable, &s.nodes, geometry, &mut s.mapped).map_err(|jac| SolverError::DegenerateFace {
+            set: set.to_string(),
+            face: f,
+            jac,
+        })
+    };
+    let mut loads = Vec::new();
+    for bc in &model.convection {
+        let faces = face_dofs(mesh, &bc.set)?;
+        if bc.film_coefficient == 0.0 || faces.count() == 0 {
+            continue;
+        }
+        add_matrix(&mut stiffness, &faces, |s: &mut Scratch, f, ae| {
+            map_f(s, &faces, &bc.set, f)?;
+            boundary_mass_kernel(&ftable, &s.mapped, bc.film_coefficient, ae);
+            Ok(())
+        })?;
+        let hta = bc.film_coefficient * bc.ambient;
+        let vector = assemble_vector(mesh.num_nodes(), &faces, |s: &mut Scratch, f, fe| {
+            map_f(s, &faces, &bc.set, f)?;
+            boundary_load_kernel(&ftable, &s.mapped, &|_| hta, fe);
+            Ok(())
+        })?;
+        loads.push(TimeLoad { account: "convection".into(), vector, time: Arc::new(|_| 1.0) });
+    }
+    for bc in &model.fluxes {
+        let faces = face_dofs(mesh, &bc.set)?;
+        let q = bc.spatial.clone();
+        let vector = assemble_vector(mesh.num_nodes(), &faces, |s: &mut Scratch, f, fe| {
+            map_f(s, &faces, &bc.set, f)?;
+            boundary_load_kernel(&ftable, &s.mapped, &|x| q(x), fe);
+            Ok(())
+        })?;
+        loads.push(TimeLoad { account: bc.account.clone(), vector, time: bc.time.clone() });
+    }
+    Ok(HeatSystem { capacity, stiffness, loads })
+}
+
+/// Measure (area, length, volume) of a face set or of the whole mesh under a geometry:
+/// `∫ dΓ` / `∫ dΩ`. Used to check loads and to report swept areas.
+pub fn face_set_measure(mesh: &Mesh, set: &str, geometry: Geometry) -> Result<f64, SolverError> {
+    let fshape = face_shape(mesh.face_kind());
+    let table = ShapeTable::new(fshape, Rule::gauss(fshape, 3));
+    let faces = face_dofs(mesh, set)?;
+    let mut s = Scratch::default();
+    let mut total = 0.0;
+    for f in 0..faces.count() {
+        s.gather(mesh, faces.element(f));
+        map_face(&table, &s.nodes, geometry, &mut s.mapped).map_err(|jac| SolverError::DegenerateFace {
+            set: set.to_string(),
+            face: f,
+            jac,
+        })?;
+        total += s.mapped.dmeasure.iter().sum::<f64>();
+    }
+    Ok(total)
+}
+
+/// Interpolate a nodal field at a physical point: finds the containing cell by Newton
+/// inversion of the isoparametric map (so the value is the FE field itself, not the
+/// nearest node). Returns (cell, ξ) or None if the point is outside the mesh.
+pub fn locate(mesh: &Mesh, x: [f64; 3]) -> Option<(usize, [f64; 3])> {
+    let shape = cell_shape(mesh.kind);
+    let dim = shape.dim();
+    let nn = shape.nnode();
+    let mut n = vec![0.0; nn];
+    let mut dn = vec![[0.0; 3]; nn];
+    let mut best: Option<(f64, usize, [f64; 3])> = None;
+    for (e, cell) in mesh.cell_iter().enumerate() {
+        // bounding-box prefilter
+        let mut inside = true;
+        for a in 0..dim {
+            let lo = cell.iter().map(|&i| mesh.coords[i][a]).fold(f64::INFINITY, f64::min);
+            let hi = cell.iter().map(|&i| mesh.coords[i][a]).fold(f64::NEG_INFINITY, f64::max);
+            let pad = 1e-9 * (hi - lo).max(1e-12);
+            if x[a] < lo - pad || x[a] > hi + pad {
+                inside = false;
+            }
+        }
+        if !inside {
+            continue;
+        }
+        let mut xi = [0.0; 3];
+        for _ in 0..30 {
+            shape.values(xi, &mut n);
+            shape.gradients(xi, &mut dn);
+            let mut r = [0.0; 3];
+            let mut j = [[0.0; 3]; 3];
+            for i in 0..nn {
+                let p = mesh.coords[cell[i]];
+                for a in 0..dim {
+                    r[a] += n[i] * p[a];
+                    for b in 0..dim {
+                        j[a][b] += p[a] * dn[i][b];
+                    }
+                }
+            }
+            for a in 0..dim {
+                r[a] = x[a] - r[a];
+            }
+            let d = if dim == 2 {
+                let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+                [(j[1][1] * r[0] - j[0][1] * r[1]) / det, (-j[1][0] * r[0] + j[0][0] * r[1]) / det, 0.0]
+            } else {
+                let (_, inv) = crate::mapping::invert3(&j);
+                let mut d = [0.0; 3];
+                for a in 0..3 {
+                    d[a] = inv[a][0] * r[0] + inv[a][1] * r[1] + inv[a][2] * r[2];
+                }
+                d
+            };
+            for a in 0..dim {
+                xi[a] += d[a];
+            }
+            if d.iter().map(|v| v.abs()).fold(0.0, f64::max) < 1e-13 {
+                break;
+            }
+        }
+        let out = xi[..dim].iter().map(|v| (v.abs() - 1.0).max(0.0)).fold(0.0, f64::max);
+        if out < 1e-9 {
+            return Some((e, xi));
+        }
+        if best.as_ref().is_none_or(|b| out < b.0) {
+            best = Some((out, e, xi));
+        }
+    }
+    best.filter(|b| b.0 < 1e-6).map(|b| (b.1, b.2))
+}
+
+/// Evaluate the interpolation weights N_i(ξ) of a located point.
+pub fn interpolation_weights(mesh: &Mesh, cell: usize, xi: [f64; 3]) -> Vec<(usize, f64)> {
+    let shape = cell_shape(mesh.kind);
+    let mut n = vec![0.0; shape.nnode()];
+    shape.values(xi, &mut n);
+    mesh.cell(cell).iter().copied().zip(n).collect()
+}

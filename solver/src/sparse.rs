@@ -1,0 +1,262 @@
+//! Symmetric sparse matrices on a fixed pattern, and deterministic parallel assembly.
+//!
+//! The pattern (compressed sparse columns, both triangles stored, rows sorted) is built
+//! once from the element → dof lists; every matrix of an analysis (capacity,
+//! conduction, stiffness, their combinations) shares it, so combining matrices is a
+//! loop over value arrays and the Cholesky symbolic analysis is done once.
+//!
+//! Assembly computes element matrices in parallel (rayon) in fixed-size batches and
+//! scatters them **sequentially in element order**, so the floating-point sums are the
+//! same for any thread count (bit-identical results).
+
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// Dof lists of a family of elements (cells or faces): `dofs.len() = count · per_element`.
+#[derive(Clone, Debug, Default)]
+pub struct ElementDofs {
+    pub per_element: usize,
+    pub dofs: Vec<usize>,
+}
+
+impl ElementDofs {
+    pub fn new(per_element: usize, dofs: Vec<usize>) -> Self {
+        debug_assert!(per_element > 0 && dofs.len() % per_element == 0);
+        ElementDofs { per_element, dofs }
+    }
+    pub fn count(&self) -> usize {
+        self.dofs.len().checked_div(self.per_element).unwrap_or(0)
+    }
+    pub fn element(&self, e: usize) -> &[usize] {
+        &self.dofs[e * self.per_element..(e + 1) * self.per_element]
+    }
+}
+
+/// A symmetric sparsity pattern (both triangles).
+#[derive(Debug)]
+pub struct SparsePattern {
+    symbolic: SymbolicSparseColMat<usize>,
+}
+
+impl SparsePattern {
+    /// The pattern coupling every pair of dofs that share an element.
+    pub fn from_elements(n: usize, elements: &ElementDofs) -> Self {
+        let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for e in 0..elements.count() {
+            let d = elements.element(e);
+            for &i in d {
+                adj[i].extend_from_slice(d);
+            }
+        }
+        for (i, a) in adj.iter_mut().enumerate() {
+            a.push(i);
+            a.sort_unstable();
+            a.dedup();
+        }
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        col_ptr.push(0);
+        let mut row_idx = Vec::with_capacity(adj.iter().map(Vec::len).sum());
+        for a in &adj {
+            row_idx.extend_from_slice(a);
+            col_ptr.push(row_idx.len());
+        }
+        SparsePattern {
+            symbolic: SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx),
+        }
+    }
+    pub fn n(&self) -> usize {
+        self.symbolic.nrows()
+    }
+    pub fn nnz(&self) -> usize {
+        self.symbolic.row_idx().len()
+    }
+    pub fn col_ptr(&self) -> &[usize] {
+        self.symbolic.col_ptr()
+    }
+    pub fn row_idx(&self) -> &[usize] {
+        self.symbolic.row_idx()
+    }
+    pub fn symbolic(&self) -> &SymbolicSparseColMat<usize> {
+        &self.symbolic
+    }
+    /// Position of entry (row, col) in the value array, if it is in the pattern.
+    #[inline]
+    pub fn find(&self, row: usize, col: usize) -> Option<usize> {
+        let cp = self.col_ptr();
+        let rows = &self.row_idx()[cp[col]..cp[col + 1]];
+        rows.binary_search(&row).ok().map(|k| cp[col] + k)
+    }
+}
+
+/// A symmetric matrix on a shared pattern.
+#[derive(Clone, Debug)]
+pub struct SymMatrix {
+    pub pattern: Arc<SparsePattern>,
+    pub values: Vec<f64>,
+}
+
+impl SymMatrix {
+    pub fn zeros(pattern: Arc<SparsePattern>) -> Self {
+        let values = vec![0.0; pattern.nnz()];
+        SymMatrix { pattern, values }
+    }
+    pub fn n(&self) -> usize {
+        self.pattern.n()
+    }
+    /// `y = A x`.
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        let cp = self.pattern.col_ptr();
+        let ri = self.pattern.row_idx();
+        y.iter_mut().for_each(|v| *v = 0.0);
+        // Symmetric: row j of A equals column j, so y_j = Σ_k A_{r_k j} x_{r_k}.
+        for (j, yj) in y.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for k in cp[j]..cp[j + 1] {
+                s += self.values[k] * x[ri[k]];
+            }
+            *yj = s;
+        }
+    }
+    /// `A 1`, the row sums.
+    pub fn row_sums(&self) -> Vec<f64> {
+        let ones = vec![1.0; self.n()];
+        let mut y = vec![0.0; self.n()];
+        self.mul_vec(&ones, &mut y);
+        y
+    }
+    /// `a·A + b·B` on the same pattern.
+    pub fn combine(a: f64, am: &SymMatrix, b: f64, bm: &SymMatrix) -> SymMatrix {
+        assert!(Arc::ptr_eq(&am.pattern, &bm.pattern), "matrices must share a pattern");
+        let values = am.values.iter().zip(&bm.values).map(|(x, y)| a * x + b * y).collect();
+        SymMatrix { pattern: am.pattern.clone(), values }
+    }
+    /// `self += s·other`.
+    pub fn add_scaled(&mut self, s: f64, other: &SymMatrix) {
+        assert!(Arc::ptr_eq(&self.pattern, &other.pattern), "matrices must share a pattern");
+        self.values.iter_mut().zip(&other.values).for_each(|(x, y)| *x += s * y);
+    }
+    pub fn diagonal(&self) -> Vec<f64> {
+        (0..self.n()).map(|i| self.values[self.pattern.find(i, i).expect("diagonal in pattern")]).collect()
+    }
+    /// A faer view for the linear solvers.
+    pub fn as_faer(&self) -> SparseColMatRef<'_, usize, f64> {
+        SparseColMatRef::new(self.pattern.symbolic().as_ref(), &self.values)
+    }
+}
+
+/// Elements per parallel batch: large enough to amortise rayon, small enough to bound
+/// the memory of the batch's element matrices.
+const BATCH: usize = 2048;
+
+/// Assemble `Σ_e Aᵉ` into a matrix on `pattern`. `kernel(scratch, e, ae)` fills the
+/// row-major `per_element²` element matrix `ae` (zeroed before the call).
+pub fn assemble_matrix<S, E, F>(
+    pattern: &Arc<SparsePattern>,
+    elements: &ElementDofs,
+    kernel: F,
+) -> Result<SymMatrix, E>
+where
+    S: Default + Send,
+    E: Send,
+    F: Fn(&mut S, usize, &mut [f64]) -> Result<(), E> + Sync,
+{
+    let mut m = SymMatrix::zeros(pattern.clone());
+    add_matrix(&mut m, elements, kernel)?;
+    Ok(m)
+}
+
+/// Add `Σ_e Aᵉ` into an existing matrix (e.g. boundary terms onto a volume matrix).
+pub fn add_matrix<S, E, F>(m: &mut SymMatrix, elements: &ElementDofs, kernel: F) -> Result<(), E>
+where
+    S: Default + Send,
+    E: Send,
+    F: Fn(&mut S, usize, &mut [f64]) -> Result<(), E> + Sync,
+{
+    let nd = elements.per_element;
+    let size = nd * nd;
+    let mut buf = vec![0.0; BATCH.min(elements.count()) * size];
+    let mut start = 0;
+    while start < elements.count() {
+        let count = BATCH.min(elements.count() - start);
+        buf[..count * size]
+            .par_chunks_mut(size)
+            .enumerate()
+            .try_for_each_init(S::default, |s, (k, ae)| {
+                ae.iter_mut().for_each(|v| *v = 0.0);
+                kernel(s, start + k, ae)
+            })?;
+        for k in 0..count {
+            let dofs = elements.element(start + k);
+            let ae = &buf[k * size..(k + 1) * size];
+            for (a, &ca) in dofs.iter().enumerate() {
+                for (b, &rb) in dofs.iter().enumerate() {
+                    let pos = m.pattern.find(rb, ca).expect("element entry outside the pattern");
+                    m.values[pos] += ae[b * nd + a];
+                }
+            }
+        }
+        start += count;
+    }
+    Ok(())
+}
+
+/// Assemble `Σ_e fᵉ` into a vector of length n. `kernel(scratch, e, fe)` fills `fe`.
+pub fn assemble_vector<S, E, F>(n: usize, elements: &ElementDofs, kernel: F) -> Result<Vec<f64>, E>
+where
+    S: Default + Send,
+    E: Send,
+    F: Fn(&mut S, usize, &mut [f64]) -> Result<(), E> + Sync,
+{
+    let nd = elements.per_element;
+    let mut f = vec![0.0; n];
+    let mut buf = vec![0.0; BATCH.min(elements.count()) * nd];
+    let mut start = 0;
+    while start < elements.count() {
+        let count = BATCH.min(elements.count() - start);
+        buf[..count * nd]
+            .par_chunks_mut(nd)
+            .enumerate()
+            .try_for_each_init(S::default, |s, (k, fe)| {
+                fe.iter_mut().for_each(|v| *v = 0.0);
+                kernel(s, start + k, fe)
+            })?;
+        for k in 0..count {
+            for (a, &d) in elements.element(start + k).iter().enumerate() {
+                f[d] += buf[k * nd + a];
+            }
+        }
+        start += count;
+    }
+    Ok(f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two 1D linear elements (bar stiffness [1 −1; −1 1]) assemble to the tridiagonal
+    /// matrix [1 −1 0; −1 2 −1; 0 −1 1].
+    #[test]
+    fn assembles_and_multiplies() {
+        let el = ElementDofs::new(2, vec![0, 1, 1, 2]);
+        let p = Arc::new(SparsePattern::from_elements(3, &el));
+        assert_eq!(p.nnz(), 7);
+        let m = assemble_matrix::<(), (), _>(&p, &el, |_, _, ae| {
+            ae.copy_from_slice(&[1.0, -1.0, -1.0, 1.0]);
+            Ok(())
+        })
+        .unwrap();
+        let mut y = vec![0.0; 3];
+        m.mul_vec(&[1.0, 2.0, 4.0], &mut y);
+        assert_eq!(y, vec![-1.0, -1.0, 2.0]);
+        assert_eq!(m.diagonal(), vec![1.0, 2.0, 1.0]);
+        let f = assemble_vector::<(), (), _>(3, &el, |_, e, fe| {
+            fe[0] = e as f64 + 1.0;
+            fe[1] = 10.0;
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(f, vec![1.0, 12.0, 10.0]);
+    }
+}
