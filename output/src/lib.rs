@@ -1,1 +1,30 @@
-//! output
+//! File output for brakefe: VTK grids, ParaView time series, CSV tables and JSON.
+//!
+//! | writer              | file                         | for                            |
+//! |---------------------|------------------------------|--------------------------------|
+//! | [`write_vtu`]       | XML `UnstructuredGrid` `.vtu` | fields on the mesh, one step  |
+//! | [`write_pvd`]       | ParaView collection `.pvd`   | the time series of `.vtu`s     |
+//! | [`write_csv`]       | numeric CSV                  | histories (t, T_max, σ_max, …) |
+//! | [`write_csv_table`] | string CSV                   | batch summaries                |
+//! | [`write_json`]      | pretty JSON                  | run metadata and summaries     |
+//!
+//! Every writer builds the whole file in memory and publishes it with [`atomic_write`]
+//! (temp file, `fsync`, rename), so a crash never leaves a truncated file. A whole run's
+//! output set is published at once with [`StagedDir`]. Nothing here writes NaN or ±∞:
+//! non-finite numbers are an [`OutputError::NonFinite`] naming the column or field.
+//!
+//! vtkio stays behind this API: no vtkio type appears in a public signature.
+
+mod atomic;
+mod csv;
+mod error;
+mod json;
+mod pvd;
+mod vtu;
+
+pub use atomic::{atomic_write, StagedDir};
+pub use csv::{read_csv, read_csv_table, write_csv, write_csv_table};
+pub use error::OutputError;
+pub use json::write_json;
+pub use pvd::write_pvd;
+pub use vtu::{write_vtu, CellType, Cells, Field};

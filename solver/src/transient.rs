@@ -5,16 +5,18 @@
 //!   θ = 1 backward Euler (first order, L-stable), θ = ½ Crank–Nicolson (second order,
 //!   A-stable but it rings after a sudden load).
 //! - BDF2: (3C/(2Δt) + K) Tⁿ⁺¹ = C (4Tⁿ − Tⁿ⁻¹)/(2Δt) + fⁿ⁺¹; second order and
-//!   L-stable. It starts with the history T⁻¹ = T⁰ (the body at rest before t = 0), so
-//!   the first step is a backward-Euler step of 2Δt/3 and a single factorisation serves
-//!   the whole run; the start-up error is O(Δt²) locally, keeping second order globally.
+//!   L-stable. The first step is one backward-Euler step (its own factorisation). The
+//!   cheaper start T⁻¹ = T⁰ was rejected: with a flux switched on at t = 0 it absorbs
+//!   only 2/3 of the first step's heat, an O(Δt) energy error that never decays in an
+//!   insulated body (measured: 0.5 % of the heat at 200 steps).
 //!
 //! Energy ledger. With 1ᵀK_cond = 0, summing the discrete equations over all dofs gives
 //! the discrete balance of every scheme: the change of the scheme's stored-energy
 //! functional equals Δt times (heat of the loads − boundary exchange (K·1)ᵀT + heat
 //! supplied at prescribed dofs), with the load and temperature sampled as the scheme
 //! samples them. The functional is `c1ᵀ(Tⁿ − T⁰)` for the θ-method and
-//! `c1ᵀ(1.5Tⁿ − 0.5Tⁿ⁻¹ − T⁰)` for BDF2, with `c1 = C·1` (so c1ᵀT = ∫ρcT dΩ). The
+//! `c1ᵀ(1.5Tⁿ − 0.5Tⁿ⁻¹ − T⁰) − 0.5 c1ᵀ(T¹ − T⁰)` for BDF2 after its backward-Euler
+//! start, with `c1 = C·1` (so c1ᵀT = ∫ρcT dΩ). The
 //! physical stored energy `∫ρc(T − T⁰)dΩ` is reported beside it; the balance residual
 //! measures how well the linear systems were solved and the bookkeeping closes.
 //!
@@ -62,11 +64,36 @@ pub struct EnergyLedger {
     pub stored: f64,
     /// The scheme's stored-energy functional (equal to `stored` for the θ-method).
     pub stored_scheme: f64,
+    /// The same accounts integrated by the trapezoidal rule in time (the physical heat
+    /// to O(Δt²) whatever the scheme; exact for loads linear in time).
+    pub accounts_trapezoid: Vec<(String, f64)>,
+    /// Boundary exchange by the trapezoidal rule.
+    pub boundary_exchange_trapezoid: f64,
 }
 
 impl EnergyLedger {
     pub fn account(&self, name: &str) -> f64 {
         self.accounts.iter().filter(|(n, _)| n == name).map(|(_, v)| v).sum()
+    }
+    /// An account integrated by the trapezoidal rule.
+    pub fn account_trapezoid(&self, name: &str) -> f64 {
+        self.accounts_trapezoid.iter().filter(|(n, _)| n == name).map(|(_, v)| v).sum()
+    }
+    /// |stored − (trapezoidal net heat)| relative to the largest term: the
+    /// time-discretisation error of the energy, O(Δt²) for second-order schemes.
+    pub fn physical_residual(&self) -> f64 {
+        let net = self.accounts_trapezoid.iter().map(|(_, v)| v).sum::<f64>() - self.boundary_exchange_trapezoid + self.prescribed;
+        let scale = self
+            .accounts_trapezoid
+            .iter()
+            .map(|(_, v)| v.abs())
+            .chain([self.boundary_exchange_trapezoid.abs(), self.stored.abs()])
+            .fold(0.0, f64::max);
+        if scale == 0.0 {
+            0.0
+        } else {
+            (self.stored - net).abs() / scale
+        }
     }
     /// Net heat into the body according to the loads and exchanges.
     pub fn net_in(&self) -> f64 {
@@ -108,6 +135,10 @@ pub struct TransientReport {
     pub energy: EnergyLedger,
     pub max_residual: f64,
     pub factorizations: usize,
+    /// Wall time of the factorisation, s.
+    pub factor_seconds: f64,
+    /// Wall time of all steps (right-hand sides, solves, bookkeeping, observer), s.
+    pub step_seconds: f64,
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -132,16 +163,20 @@ pub fn solve_transient(
         return Err(SolverError::Input(format!("time grid needs dt > 0 and steps ≥ 1 (dt = {}, steps = {})", grid.dt, grid.steps)));
     }
     let dt = grid.dt;
-    let (a_c, a_k) = match scheme {
-        Scheme::Theta { theta } => {
-            if !(0.5..=1.0).contains(&theta) {
-                return Err(SolverError::Input(format!("theta = {theta} outside [0.5, 1]")));
-            }
-            (1.0 / dt, theta)
+    if let Scheme::Theta { theta } = scheme {
+        if !(0.5..=1.0).contains(&theta) {
+            return Err(SolverError::Input(format!("theta = {theta} outside [0.5, 1]")));
         }
+    }
+    // Step matrix coefficients (of C and K) and the scheme used at each step.
+    let step_scheme = |step: usize| match scheme {
+        Scheme::Bdf2 if step == 1 => Scheme::Theta { theta: 1.0 },
+        s => s,
+    };
+    let coefficients = |s: Scheme| match s {
+        Scheme::Theta { theta } => (1.0 / dt, theta),
         Scheme::Bdf2 => (1.5 / dt, 1.0),
     };
-    let mut a = SymMatrix::combine(a_c, &sys.capacity, a_k, &sys.stiffness);
     let mut bc = Dirichlet::new(n, prescribed.map(|p| p.dofs.clone()).unwrap_or_default());
     let bc_values: Vec<f64> = match prescribed {
         Some(p) => {
@@ -152,8 +187,23 @@ pub fn solve_transient(
         }
         None => Vec::new(),
     };
-    bc.apply_to_matrix(&mut a);
-    solver.factorize(&a)?;
+    let mut factored: Option<(f64, f64)> = None;
+    let mut factorizations = 0;
+    let mut factor_seconds = 0.0;
+    let mut factorize = |coef: (f64, f64), bc: &mut Dirichlet, solver: &mut dyn LinearSolver| -> Result<(), SolverError> {
+        if factored == Some(coef) {
+            return Ok(());
+        }
+        let clock = std::time::Instant::now();
+        let mut a = SymMatrix::combine(coef.0, &sys.capacity, coef.1, &sys.stiffness);
+        bc.apply_to_matrix(&mut a);
+        solver.factorize(&a)?;
+        factored = Some(coef);
+        factorizations += 1;
+        factor_seconds += clock.elapsed().as_secs_f64();
+        Ok(())
+    };
+    let clock = std::time::Instant::now();
 
     let c1 = sys.capacity.row_sums();
     let k1 = sys.stiffness.row_sums();
@@ -165,6 +215,7 @@ pub fn solve_transient(
     for l in &sys.loads {
         if !ledger.accounts.iter().any(|(n, _)| *n == l.account) {
             ledger.accounts.push((l.account.clone(), 0.0));
+            ledger.accounts_trapezoid.push((l.account.clone(), 0.0));
         }
     }
     let account_of: Vec<usize> = sys
@@ -185,12 +236,15 @@ pub fn solve_transient(
     sys.load_at(grid.time(0), &mut f_cur);
     observer(&StepState { step: 0, time: grid.time(0), temperature: &t_cur, energy: &ledger })?;
     let mut max_residual: f64 = 0.0;
+    let mut bdf2_offset = 0.0;
 
     for step in 1..=grid.steps {
         let (t_old, t_new) = (grid.time(step - 1), grid.time(step));
         sys.load_at(t_new, &mut f_next);
+        let this = step_scheme(step);
+        factorize(coefficients(this), &mut bc, solver)?;
         // right-hand side
-        match scheme {
+        match this {
             Scheme::Theta { theta } => {
                 sys.capacity.mul_vec(&t_cur, &mut tmp);
                 sys.stiffness.mul_vec(&t_cur, &mut tmp2);
@@ -214,19 +268,23 @@ pub fn solve_transient(
             return Err(SolverError::NonFinite { step, time: t_new });
         }
         // energy bookkeeping, sampled as the scheme samples
-        let (wn, wo) = match scheme {
+        let (wn, wo) = match this {
             Scheme::Theta { theta } => (theta, 1.0 - theta),
             Scheme::Bdf2 => (1.0, 0.0),
         };
         for (l, load) in sys.loads.iter().enumerate() {
             let g = wn * (load.time)(t_new) + wo * (load.time)(t_old);
             ledger.accounts[account_of[l]].1 += dt * g * load_sums[l];
+            let gt = 0.5 * ((load.time)(t_new) + (load.time)(t_old));
+            ledger.accounts_trapezoid[account_of[l]].1 += dt * gt * load_sums[l];
         }
-        ledger.boundary_exchange += dt * (wn * dot(&k1, &b) + wo * dot(&k1, &t_cur));
+        let (k1b, k1t) = (dot(&k1, &b), dot(&k1, &t_cur));
+        ledger.boundary_exchange += dt * (wn * k1b + wo * k1t);
+        ledger.boundary_exchange_trapezoid += dt * 0.5 * (k1b + k1t);
         if !bc.is_empty() {
             // reaction heat: the unconstrained residual at the prescribed dofs
             for i in 0..n {
-                tmp2[i] = match scheme {
+                tmp2[i] = match this {
                     Scheme::Bdf2 => 1.5 * b[i] - 2.0 * t_cur[i] + 0.5 * t_prev[i],
                     Scheme::Theta { .. } => b[i] - t_cur[i],
                 };
@@ -242,6 +300,9 @@ pub fn solve_transient(
                 ledger.prescribed += dt * r;
             }
         }
+        if step == 1 {
+            bdf2_offset = 0.5 * (dot(&c1, &b) - c1t0);
+        }
         t_prev.copy_from_slice(&t_cur);
         t_cur.copy_from_slice(&b);
         std::mem::swap(&mut f_cur, &mut f_next);
@@ -249,12 +310,18 @@ pub fn solve_transient(
         ledger.stored = c1t - c1t0;
         ledger.stored_scheme = match scheme {
             Scheme::Theta { .. } => ledger.stored,
-            Scheme::Bdf2 => 1.5 * c1t - 0.5 * dot(&c1, &t_prev) - c1t0,
+            Scheme::Bdf2 => 1.5 * c1t - 0.5 * dot(&c1, &t_prev) - c1t0 - bdf2_offset,
         };
         max_residual = max_residual.max(ledger.residual());
         observer(&StepState { step, time: t_new, temperature: &t_cur, energy: &ledger })?;
     }
-    Ok(TransientReport { energy: ledger, max_residual, factorizations: 1 })
+    Ok(TransientReport {
+        energy: ledger,
+        max_residual,
+        factorizations,
+        factor_seconds,
+        step_seconds: clock.elapsed().as_secs_f64() - factor_seconds,
+    })
 }
 
 /// Steady state K·T = f(t_eval), with optional prescribed temperatures.

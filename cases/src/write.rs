@@ -1,0 +1,111 @@
+//! Writing a thermal (and stress) run: `result.pvd` over `result_NNNN.vtu`, `history.csv`
+//! and `summary.json`, all into a staging directory that is committed only when every
+//! file is written (a failed case leaves no half-written result directory).
+
+use crate::thermal::{ThermalResult, ThermalSetup};
+use crate::{CaseContext, CaseError};
+use mesh::{CellKind, Mesh};
+use output::{CellType, Cells, Field, StagedDir};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+fn out_err(ctx: &CaseContext, e: output::OutputError) -> CaseError {
+    CaseError::Output { file: ctx.file.clone(), dir: ctx.out_dir.clone(), reason: e.to_string() }
+}
+
+/// The VTK cell type of a mesh.
+pub fn cell_type(mesh: &Mesh) -> CellType {
+    match mesh.kind {
+        CellKind::Quad8 => CellType::Quad8,
+        CellKind::Hex20 => CellType::Hex20,
+    }
+}
+
+/// Extra point data for one output time (stress fields), owned.
+#[derive(Clone, Debug, Default)]
+pub struct ExtraFields {
+    pub scalars: Vec<(String, Vec<f64>)>,
+    pub vectors: Vec<(String, Vec<[f64; 3]>)>,
+    pub tensors: Vec<(String, Vec<[f64; 6]>)>,
+}
+
+/// Write a mesh alone (for `brakefe mesh`), with node-set membership as point data.
+pub fn write_mesh_only(ctx: &CaseContext, mesh: &Mesh, name: &str) -> Result<PathBuf, CaseError> {
+    let staged = StagedDir::new(&ctx.out_dir).map_err(|e| out_err(ctx, e))?;
+    let sets: Vec<(String, Vec<f64>)> = mesh
+        .node_sets
+        .iter()
+        .map(|(k, nodes)| {
+            let mut v = vec![0.0; mesh.num_nodes()];
+            for &n in nodes {
+                v[n] = 1.0;
+            }
+            (format!("set_{k}"), v)
+        })
+        .collect();
+    let fields: Vec<Field> = sets.iter().map(|(n, v)| Field::Scalar { name: n, values: v }).collect();
+    let path = staged.path().join(format!("{name}_mesh.vtu"));
+    output::write_vtu(&path, &mesh.coords, &Cells { cell_type: cell_type(mesh), connectivity: &mesh.cells }, &fields, &[])
+        .map_err(|e| out_err(ctx, e))?;
+    let dir = staged.commit().map_err(|e| out_err(ctx, e))?;
+    Ok(dir.join(format!("{name}_mesh.vtu")))
+}
+
+/// Write all outputs of a thermal run; `extra[k]` are added to output field k,
+/// `extra_history` columns are appended to history.csv (same rows).
+pub fn write_thermal(
+    ctx: &CaseContext,
+    setup: &ThermalSetup,
+    result: &ThermalResult,
+    extra: &[(usize, ExtraFields)],
+    extra_history: &[(String, Vec<f64>)],
+    summary: &Value,
+) -> Result<PathBuf, CaseError> {
+    let staged = StagedDir::new(&ctx.out_dir).map_err(|e| out_err(ctx, e))?;
+    let dir = staged.path().to_path_buf();
+    write_series(ctx, &dir, setup, result, extra)?;
+    let mut header = vec!["time".to_string()];
+    header.extend(setup.probes.iter().map(|p| p.name.clone()));
+    header.extend(extra_history.iter().map(|c| c.0.clone()));
+    let rows: Vec<Vec<f64>> = result
+        .history
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let mut r = r.clone();
+            r.extend(extra_history.iter().map(|c| c.1[i]));
+            r
+        })
+        .collect();
+    output::write_csv(&dir.join("history.csv"), &header, &rows).map_err(|e| out_err(ctx, e))?;
+    output::write_json(&dir.join("summary.json"), summary).map_err(|e| out_err(ctx, e))?;
+    staged.commit().map_err(|e| out_err(ctx, e))
+}
+
+fn write_series(
+    ctx: &CaseContext,
+    dir: &Path,
+    setup: &ThermalSetup,
+    result: &ThermalResult,
+    extra: &[(usize, ExtraFields)],
+) -> Result<(), CaseError> {
+    let mesh = &setup.mesh;
+    let cells = Cells { cell_type: cell_type(mesh), connectivity: &mesh.cells };
+    let mut entries = Vec::new();
+    for (k, (_step, time, temp)) in result.fields.iter().enumerate() {
+        let rise: Vec<f64> = temp.iter().map(|t| t - setup.initial_temperature).collect();
+        let mut fields = vec![
+            Field::Scalar { name: "temperature", values: temp },
+            Field::Scalar { name: "temperature_rise", values: &rise },
+        ];
+        if let Some((_, x)) = extra.iter().find(|(i, _)| *i == k) {
+            fields.extend(x.vectors.iter().map(|(n, v)| Field::Vector { name: n, values: v }));
+            fields.extend(x.tensors.iter().map(|(n, v)| Field::Tensor { name: n, values: v }));
+            fields.extend(x.scalars.iter().map(|(n, v)| Field::Scalar { name: n, values: v }));
+        }
+        let file = format!("result_{k:04}.vtu");
+        output::write_vtu(&dir.join(&file), &mesh.coords, &cells, &fields, &[]).map_err(|e| out_err(ctx, e))?;
+        entries.push((*time, file));
+    }
+    output::write_pvd(&dir.join("result.pvd"), &entries).map_err(|e| out_err(ctx, e))
+}

@@ -1,0 +1,202 @@
+//! Independent read-back of written `.vtu`/`.pvd` files with meshio through
+//! `validation/py/read_vtk.py`.
+//!
+//! Runs only when `BRAKEFE_PY_CHECK=1` or `CI=true`; then a missing `python3` or meshio
+//! is a failure. Otherwise the test prints a note and passes.
+//!
+//! Besides counts and ranges it checks node order: for every cell, the coordinates meshio
+//! returns for its connectivity entries equal the coordinates of brakefe's nodes, which
+//! catches a reader or writer permuting Quad8 (VTK 23 → meshio `quad8`) or Hex20
+//! (VTK 25 → `hexahedron20`) nodes.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use output::{write_pvd, write_vtu, CellType, Cells, Field};
+use serde_json::Value;
+
+fn enabled() -> bool {
+    std::env::var("BRAKEFE_PY_CHECK").is_ok_and(|v| v == "1")
+        || std::env::var("CI").is_ok_and(|v| v == "true")
+}
+
+fn script() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../validation/py/read_vtk.py")
+}
+
+/// Run the checker; `Ok(json)` on exit 0, `Err((code, stderr))` otherwise.
+fn run_checker(file: &Path) -> Result<Value, (Option<i32>, String)> {
+    let out = Command::new("python3")
+        .arg(script())
+        .arg(file)
+        .arg("--full")
+        .output()
+        .expect("python3 must be installed when BRAKEFE_PY_CHECK=1 or CI=true");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    if !out.status.success() {
+        return Err((out.status.code(), stderr));
+    }
+    Ok(serde_json::from_slice(&out.stdout).expect("checker prints JSON"))
+}
+
+/// Write `points`/`conn` with T, u, sigma on points and a cell scalar; return the path.
+fn write_mesh(
+    dir: &Path,
+    name: &str,
+    ct: CellType,
+    points: &[[f64; 3]],
+    conn: &[usize],
+) -> PathBuf {
+    let path = dir.join(name);
+    let t = common::temperature(points);
+    let u = common::displacement(points);
+    let s = common::stress(points);
+    let ncell = conn.len() / ct.nodes_per_cell();
+    let id: Vec<f64> = (0..ncell).map(|e| e as f64).collect();
+    write_vtu(
+        &path,
+        points,
+        &Cells {
+            cell_type: ct,
+            connectivity: conn,
+        },
+        &[
+            Field::Scalar {
+                name: "T",
+                values: &t,
+            },
+            Field::Vector {
+                name: "u",
+                values: &u,
+            },
+            Field::Tensor {
+                name: "sigma",
+                values: &s,
+            },
+        ],
+        &[Field::Scalar {
+            name: "cell_id",
+            values: &id,
+        }],
+    )
+    .unwrap();
+    path
+}
+
+fn as_f64(v: &Value) -> f64 {
+    v.as_f64()
+        .unwrap_or_else(|| panic!("expected a number, got {v}"))
+}
+
+/// Compare meshio's summary of a written file with what was written.
+fn check_summary(
+    info: &Value,
+    meshio_type: &str,
+    vtk_id: u64,
+    points: &[[f64; 3]],
+    conn: &[usize],
+) {
+    let nnode = conn.len()
+        / info["cells"][meshio_type]
+            .as_u64()
+            .expect("cell block present") as usize;
+    assert_eq!(info["points"].as_u64(), Some(points.len() as u64));
+    assert_eq!(
+        info["cells"].as_object().unwrap().len(),
+        1,
+        "{}",
+        info["cells"]
+    );
+    assert_eq!(info["cell_vtk_ids"][meshio_type].as_u64(), Some(vtk_id));
+    let t = common::temperature(points);
+    let tmin = t.iter().copied().fold(f64::INFINITY, f64::min);
+    let tmax = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(info["point_data"]["T"]["components"].as_u64(), Some(1));
+    assert_eq!(as_f64(&info["point_data"]["T"]["min"]), tmin);
+    assert_eq!(as_f64(&info["point_data"]["T"]["max"]), tmax);
+    assert_eq!(info["point_data"]["u"]["components"].as_u64(), Some(3));
+    assert_eq!(info["point_data"]["sigma"]["components"].as_u64(), Some(9));
+    assert_eq!(info["cell_data"]["cell_id"]["components"].as_u64(), Some(1));
+
+    // Node order: coordinates of each connectivity entry, as meshio sees them.
+    let coords = info["coordinates"].as_array().unwrap();
+    let cells = info["connectivity"][meshio_type].as_array().unwrap();
+    assert_eq!(cells.len() * nnode, conn.len());
+    assert_eq!(
+        info["connectivity_dtypes"][meshio_type], "int64",
+        "meshio sees integer indices"
+    );
+    for (e, cell) in cells.iter().enumerate() {
+        let cell = cell.as_array().unwrap();
+        assert_eq!(cell.len(), nnode);
+        for (k, idx) in cell.iter().enumerate() {
+            let xyz = &coords[idx.as_u64().unwrap() as usize];
+            let got: Vec<f64> = xyz.as_array().unwrap().iter().map(as_f64).collect();
+            let want = points[conn[e * nnode + k]];
+            assert_eq!(got, want.to_vec(), "cell {e} node {k}");
+        }
+    }
+}
+
+#[test]
+fn meshio_reads_quad8_and_hex20_in_brakefe_node_order() {
+    if !enabled() {
+        eprintln!("note: python meshio check skipped; set BRAKEFE_PY_CHECK=1 to run it");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let (qp, qc) = common::quad8_mesh();
+    let quad = write_mesh(dir.path(), "quad8.vtu", CellType::Quad8, &qp, &qc);
+    let (hp, hc) = common::hex20_mesh();
+    let hex = write_mesh(dir.path(), "fields/hex20.vtu", CellType::Hex20, &hp, &hc);
+
+    let info = run_checker(&quad).unwrap_or_else(|e| panic!("checker failed: {e:?}"));
+    check_summary(&info, "quad8", 23, &qp, &qc);
+    let info = run_checker(&hex).unwrap_or_else(|e| panic!("checker failed: {e:?}"));
+    check_summary(&info, "hexahedron20", 25, &hp, &hc);
+    assert_eq!(info["bounds"]["max"], serde_json::json!([2.0, 3.0, 0.5]));
+
+    // 4096 points: every Float64 scalar array is exactly one 32 KiB zlib block.
+    let n = 4096;
+    let lp: Vec<[f64; 3]> = (0..n).map(|i| [i as f64, 0.0, 0.0]).collect();
+    let lc: Vec<usize> = (0..n - 1).flat_map(|i| [i, i + 1]).collect();
+    let lines = write_mesh(dir.path(), "lines.vtu", CellType::Line2, &lp, &lc);
+    let info = run_checker(&lines).unwrap_or_else(|e| panic!("checker failed: {e:?}"));
+    check_summary(&info, "line", 3, &lp, &lc);
+
+    // The collection resolves files relative to the .pvd's directory.
+    let pvd = dir.path().join("run.pvd");
+    write_pvd(
+        &pvd,
+        &[(0.0, "quad8.vtu".into()), (0.25, "fields/hex20.vtu".into())],
+    )
+    .unwrap();
+    let info = run_checker(&pvd).unwrap_or_else(|e| panic!("checker failed: {e:?}"));
+    let entries = info["entries"].as_array().unwrap();
+    assert_eq!(entries.len(), 2);
+    assert_eq!(as_f64(&entries[1]["timestep"]), 0.25);
+    assert_eq!(entries[1]["file"], "fields/hex20.vtu");
+    check_summary(&entries[1]["vtu"], "hexahedron20", 25, &hp, &hc);
+}
+
+#[test]
+fn checker_fails_loudly_on_unreadable_files() {
+    if !enabled() {
+        eprintln!("note: python meshio check skipped; set BRAKEFE_PY_CHECK=1 to run it");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let garbage = dir.path().join("broken.vtu");
+    std::fs::write(&garbage, b"<VTKFile type=\"UnstructuredGrid\"><oops").unwrap();
+    let (code, msg) = run_checker(&garbage).expect_err("garbage must not pass");
+    assert_eq!(code, Some(2), "{msg}");
+    assert!(msg.contains("broken.vtu"), "{msg}");
+
+    let pvd = dir.path().join("run.pvd");
+    write_pvd(&pvd, &[(0.0, "missing.vtu".into())]).unwrap();
+    let (code, msg) = run_checker(&pvd).expect_err("missing vtu must not pass");
+    assert_eq!(code, Some(2), "{msg}");
+    assert!(msg.contains("missing.vtu"), "{msg}");
+}

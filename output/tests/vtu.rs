@@ -1,0 +1,322 @@
+//! `write_vtu` read back with vtkio's own XML parser: cell types, counts, connectivity,
+//! offsets (cell ends), and every array value, for Quad8 and Hex20.
+
+mod common;
+
+use std::path::Path;
+
+use output::{write_vtu, CellType, Cells, Field, OutputError};
+use vtkio::model::{self, Attribute, DataSet, ElementType, IOBuffer, Piece, VertexNumbers};
+
+/// Parse `path` with vtkio and return its single inline piece.
+fn read_piece(path: &Path) -> model::UnstructuredGridPiece {
+    let vtk = vtkio::Vtk::import(path).expect("vtkio parses the file");
+    match vtk.data {
+        DataSet::UnstructuredGrid { mut pieces, .. } => {
+            assert_eq!(pieces.len(), 1);
+            match pieces.remove(0) {
+                Piece::Inline(p) => *p,
+                _ => panic!("expected an inline piece"),
+            }
+        }
+        _ => panic!("expected an UnstructuredGrid"),
+    }
+}
+
+fn f64s(buf: &IOBuffer) -> Vec<f64> {
+    match buf {
+        IOBuffer::F64(v) => v.clone(),
+        other => panic!("expected Float64 data, got {:?}", other.scalar_type()),
+    }
+}
+
+/// The array called `name` among `attrs`: (element type, values).
+fn array<'a>(attrs: &'a [Attribute], name: &str) -> (&'a ElementType, Vec<f64>) {
+    for a in attrs {
+        if let Attribute::DataArray(d) = a {
+            if d.name == name {
+                return (&d.elem, f64s(&d.data));
+            }
+        }
+    }
+    panic!("no array {name:?}")
+}
+
+fn flat<const N: usize>(v: &[[f64; N]]) -> Vec<f64> {
+    v.iter().flatten().copied().collect()
+}
+
+/// Full row-major 3×3 of a symmetric [xx, yy, zz, xy, yz, xz].
+fn full_tensor(s: &[f64; 6]) -> [f64; 9] {
+    [s[0], s[3], s[5], s[3], s[1], s[4], s[5], s[4], s[2]]
+}
+
+/// Write a mesh with all three field kinds on points and on cells, read it back, check.
+fn round_trip(cell_type: CellType, points: &[[f64; 3]], conn: &[usize], vtk_id: u8) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("mesh.vtu");
+    let nnode = cell_type.nodes_per_cell();
+    let ncell = conn.len() / nnode;
+    let t = common::temperature(points);
+    let u = common::displacement(points);
+    let s = common::stress(points);
+    let cell_id: Vec<f64> = (0..ncell).map(|e| e as f64 + 0.25).collect();
+    let cell_flux: Vec<[f64; 3]> = (0..ncell).map(|e| [e as f64, -1.0, 1e-300]).collect();
+    let cell_s: Vec<[f64; 6]> = (0..ncell)
+        .map(|e| [1e8, -2e8, 3.5, 0.1, e as f64, -7.0])
+        .collect();
+    write_vtu(
+        &path,
+        points,
+        &Cells {
+            cell_type,
+            connectivity: conn,
+        },
+        &[
+            Field::Scalar {
+                name: "T",
+                values: &t,
+            },
+            Field::Vector {
+                name: "u",
+                values: &u,
+            },
+            Field::Tensor {
+                name: "sigma",
+                values: &s,
+            },
+        ],
+        &[
+            Field::Scalar {
+                name: "cell_id",
+                values: &cell_id,
+            },
+            Field::Vector {
+                name: "q",
+                values: &cell_flux,
+            },
+            Field::Tensor {
+                name: "sigma_cell",
+                values: &cell_s,
+            },
+        ],
+    )
+    .unwrap();
+
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("type=\"UnstructuredGrid\""));
+    assert!(
+        text.contains("compressor=\"vtkZLibDataCompressor\""),
+        "small arrays are zlib'd"
+    );
+    assert!(text.contains("NumberOfComponents=\"9\""));
+    assert!(!text.contains("Float32"));
+    assert!(text.contains("<DataArray type=\"Int64\" Name=\"connectivity\""));
+    assert!(text.contains("<DataArray type=\"Int64\" Name=\"offsets\""));
+
+    let piece = read_piece(&path);
+    assert_eq!(f64s(&piece.points), flat(points));
+    assert_eq!(piece.cells.types, vec![cell_type_model(vtk_id); ncell]);
+    assert!(piece.cells.types.iter().all(|&c| c as u8 == vtk_id));
+    match &piece.cells.cell_verts {
+        VertexNumbers::XML {
+            connectivity,
+            offsets,
+        } => {
+            let expected: Vec<u64> = conn.iter().map(|&i| i as u64).collect();
+            assert_eq!(connectivity, &expected);
+            let ends: Vec<u64> = (1..=ncell).map(|e| (e * nnode) as u64).collect();
+            assert_eq!(offsets, &ends, "offsets are cell ends without a leading 0");
+        }
+        other => panic!("expected XML vertex numbers, got {other:?}"),
+    }
+
+    let (elem, vals) = array(&piece.data.point, "T");
+    assert!(matches!(elem, ElementType::Scalars { num_comp: 1, .. }));
+    assert_eq!(vals, t);
+    let (elem, vals) = array(&piece.data.point, "u");
+    assert_eq!(elem.num_comp(), 3);
+    assert_eq!(vals, flat(&u));
+    let (elem, vals) = array(&piece.data.point, "sigma");
+    assert_eq!(*elem, ElementType::Tensors);
+    let full: Vec<f64> = s.iter().flat_map(full_tensor).collect();
+    assert_eq!(vals, full);
+
+    assert_eq!(array(&piece.data.cell, "cell_id").1, cell_id);
+    assert_eq!(array(&piece.data.cell, "q").1, flat(&cell_flux));
+    let full: Vec<f64> = cell_s.iter().flat_map(full_tensor).collect();
+    assert_eq!(array(&piece.data.cell, "sigma_cell").1, full);
+}
+
+fn cell_type_model(id: u8) -> model::CellType {
+    match id {
+        23 => model::CellType::QuadraticQuad,
+        25 => model::CellType::QuadraticHexahedron,
+        _ => unreachable!(),
+    }
+}
+
+#[test]
+fn quad8_two_cells_round_trip() {
+    let (points, conn) = common::quad8_mesh();
+    assert_eq!(CellType::Quad8.vtk_id(), 23);
+    round_trip(CellType::Quad8, &points, &conn, 23);
+}
+
+#[test]
+fn hex20_one_cell_round_trip() {
+    let (points, conn) = common::hex20_mesh();
+    assert_eq!(CellType::Hex20.vtk_id(), 25);
+    round_trip(CellType::Hex20, &points, &conn, 25);
+}
+
+#[test]
+fn vtk_ids_and_node_counts() {
+    let table = [
+        (CellType::Line2, 3, 2),
+        (CellType::Line3, 21, 3),
+        (CellType::Quad8, 23, 8),
+        (CellType::Hex20, 25, 20),
+    ];
+    for (ct, id, n) in table {
+        assert_eq!((ct.vtk_id(), ct.nodes_per_cell()), (id, n), "{ct:?}");
+    }
+}
+
+/// 4096 Float64 values are exactly one 32 KiB vtkio compression block, the edge case of
+/// its block header (an extra empty block is written); values must still round-trip.
+#[test]
+fn exact_compression_block_multiple_round_trips() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("lines.vtu");
+    let n = 4096;
+    let points: Vec<[f64; 3]> = (0..n).map(|i| [i as f64, 0.0, 0.0]).collect();
+    let conn: Vec<usize> = (0..n - 1).flat_map(|i| [i, i + 1]).collect();
+    let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.5).collect();
+    let cells = Cells {
+        cell_type: CellType::Line2,
+        connectivity: &conn,
+    };
+    write_vtu(
+        &path,
+        &points,
+        &cells,
+        &[Field::Scalar {
+            name: "T",
+            values: &t,
+        }],
+        &[],
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("compressor=\"vtkZLibDataCompressor\""));
+    let piece = read_piece(&path);
+    assert_eq!(array(&piece.data.point, "T").1, t);
+    assert!(piece.cells.types.iter().all(|&c| c as u8 == 3));
+}
+
+fn expect_invalid(result: Result<(), OutputError>, needle: &str) {
+    match result {
+        Err(OutputError::Invalid { reason, .. }) => assert!(reason.contains(needle), "{reason}"),
+        other => panic!("expected Invalid containing {needle:?}, got {other:?}"),
+    }
+}
+
+#[test]
+fn inconsistent_input_is_rejected_and_nothing_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.vtu");
+    let (points, conn) = common::quad8_mesh();
+    let cells = Cells {
+        cell_type: CellType::Quad8,
+        connectivity: &conn,
+    };
+    let short = vec![1.0; 3];
+    expect_invalid(
+        write_vtu(
+            &path,
+            &points,
+            &cells,
+            &[Field::Scalar {
+                name: "T",
+                values: &short,
+            }],
+            &[],
+        ),
+        "has 3 values, expected 13",
+    );
+    let t = common::temperature(&points);
+    let f = Field::Scalar {
+        name: "T",
+        values: &t,
+    };
+    expect_invalid(
+        write_vtu(&path, &points, &cells, &[f, f], &[]),
+        "duplicate point field",
+    );
+    let ragged = Cells {
+        cell_type: CellType::Quad8,
+        connectivity: &conn[..15],
+    };
+    expect_invalid(
+        write_vtu(&path, &points, &ragged, &[], &[]),
+        "not a multiple of 8",
+    );
+    let mut bad = conn.clone();
+    bad[9] = 13;
+    let bad_cells = Cells {
+        cell_type: CellType::Quad8,
+        connectivity: &bad,
+    };
+    expect_invalid(
+        write_vtu(&path, &points, &bad_cells, &[], &[]),
+        "cell 1 refers to point 13",
+    );
+
+    let mut t_nan = t.clone();
+    t_nan[5] = f64::NAN;
+    match write_vtu(
+        &path,
+        &points,
+        &cells,
+        &[Field::Scalar {
+            name: "T",
+            values: &t_nan,
+        }],
+        &[],
+    ) {
+        Err(OutputError::NonFinite { what, index, .. }) => {
+            assert_eq!((what.as_str(), index), ("point field \"T\"", 5));
+        }
+        other => panic!("expected NonFinite, got {other:?}"),
+    }
+    assert!(!path.exists());
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "no temp files left"
+    );
+}
+
+#[test]
+fn field_names_with_xml_metacharacters_survive() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("names.vtu");
+    let (points, conn) = common::quad8_mesh();
+    let t = common::temperature(&points);
+    let name = "T <K> & \"σ\" 'x'";
+    let cells = Cells {
+        cell_type: CellType::Quad8,
+        connectivity: &conn,
+    };
+    write_vtu(
+        &path,
+        &points,
+        &cells,
+        &[Field::Scalar { name, values: &t }],
+        &[],
+    )
+    .unwrap();
+    let piece = read_piece(&path);
+    assert_eq!(array(&piece.data.point, name).1, t);
+}

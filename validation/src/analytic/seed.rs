@@ -1,0 +1,50 @@
+//! The seed thesis' own validation (SPEC §2, Tables 6.7, 6.8): average disc temperature
+//! rise from the kinetic energy of the stop.
+//!
+//! The vehicle's kinetic energy including the rotating wheel is ½ K₁ m V₁²
+//! (K₁ = 1 + I_w/(mR²)); the rear brake takes half of it, KE_avg = ½·(½ K₁ m V₁²), and
+//! stores it in the swept ring of disc under the pad, m_d = ρ_d A_p t (t = 0.006 m, the
+//! full disc thickness), with no losses during the stop:
+//!
+//! ```text
+//! ΔT_avg = KE_avg / (m_d c_d) = K₁ m V₁² / (4 ρ_d A_p t c_d).
+//! ```
+
+/// Full disc thickness used by the seed's check (m).
+pub const SEED_DISC_THICKNESS: f64 = 0.006;
+
+/// ΔT_avg = ½(½ K₁ m V₁²)/(ρ_d A_p t c_d) (K); SI inputs, `speed_mps` = V₁ in m/s,
+/// `pad_area` = A_p = 2π r_e w, `thickness_total` = t (normally [`SEED_DISC_THICKNESS`]).
+pub fn seed_average_rise(
+    k1: f64,
+    mass: f64,
+    speed_mps: f64,
+    rho_d: f64,
+    c_d: f64,
+    pad_area: f64,
+    thickness_total: f64,
+) -> f64 {
+    let ke_avg = 0.5 * (0.5 * k1 * mass * speed_mps * speed_mps);
+    ke_avg / (rho_d * pad_area * thickness_total * c_d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The one surviving table value: cast iron, 191 kg, r = 110 mm, 40 km/h → 20.65 K.
+    #[test]
+    fn cast_iron_191_kg_40_kmh_gives_20_65_k() {
+        let pad_area = 2.0 * std::f64::consts::PI * 0.110 * 0.025;
+        let rise = seed_average_rise(
+            1.1,
+            191.0,
+            40.0 / 3.6,
+            7228.0,
+            419.0,
+            pad_area,
+            SEED_DISC_THICKNESS,
+        );
+        assert!((rise - 20.65).abs() < 0.01, "ΔT_avg = {rise}");
+    }
+}
