@@ -42,7 +42,13 @@ impl MaterialSpec {
     /// Resolve against the library; `key` is the dotted key for errors.
     pub fn resolve(&self, ctx: &CaseContext, key: &str) -> Result<Material, CaseError> {
         let unknown = |n: &str| {
-            ctx.input_error(key, format!("unknown material `{n}`; the library has {}", materials::LIBRARY.join(", ")))
+            ctx.input_error(
+                key,
+                format!(
+                    "unknown material `{n}`; the library has {}",
+                    materials::LIBRARY.join(", ")
+                ),
+            )
         };
         let m = match self {
             MaterialSpec::Name(n) => materials::library(n).ok_or_else(|| unknown(n))?,
@@ -52,20 +58,48 @@ impl MaterialSpec {
                     None => None,
                 };
                 let need = |v: Option<f64>, b: Option<f64>, k: &str| {
-                    v.or(b).ok_or_else(|| ctx.input_error(format!("{key}.{k}"), "missing (give it, or a `base` library material)"))
+                    v.or(b).ok_or_else(|| {
+                        ctx.input_error(
+                            format!("{key}.{k}"),
+                            "missing (give it, or a `base` library material)",
+                        )
+                    })
                 };
                 Material {
-                    name: t.name.clone().or(t.base.clone()).unwrap_or_else(|| "custom".into()),
+                    name: t
+                        .name
+                        .clone()
+                        .or(t.base.clone())
+                        .unwrap_or_else(|| "custom".into()),
                     density: need(t.density, base.as_ref().map(|b| b.density), "density")?,
-                    specific_heat: need(t.specific_heat, base.as_ref().map(|b| b.specific_heat), "specific_heat")?,
-                    conductivity: need(t.conductivity, base.as_ref().map(|b| b.conductivity), "conductivity")?,
-                    young_modulus: t.young_modulus.or(base.as_ref().and_then(|b| b.young_modulus)),
-                    poisson_ratio: t.poisson_ratio.or(base.as_ref().and_then(|b| b.poisson_ratio)),
-                    thermal_expansion: t.thermal_expansion.or(base.as_ref().and_then(|b| b.thermal_expansion)),
+                    specific_heat: need(
+                        t.specific_heat,
+                        base.as_ref().map(|b| b.specific_heat),
+                        "specific_heat",
+                    )?,
+                    conductivity: need(
+                        t.conductivity,
+                        base.as_ref().map(|b| b.conductivity),
+                        "conductivity",
+                    )?,
+                    young_modulus: t
+                        .young_modulus
+                        .or(base.as_ref().and_then(|b| b.young_modulus)),
+                    poisson_ratio: t
+                        .poisson_ratio
+                        .or(base.as_ref().and_then(|b| b.poisson_ratio)),
+                    thermal_expansion: t
+                        .thermal_expansion
+                        .or(base.as_ref().and_then(|b| b.thermal_expansion)),
                 }
             }
         };
-        m.validate().map_err(|e| ctx.input_error(format!("{key}.{}", e.key), format!("{} {}", e.value, e.reason)))?;
+        m.validate().map_err(|e| {
+            ctx.input_error(
+                format!("{key}.{}", e.key),
+                format!("{} {}", e.value, e.reason),
+            )
+        })?;
         Ok(m)
     }
 }
@@ -174,7 +208,11 @@ fn d_ambient() -> f64 {
 }
 impl Default for ConvectionSpec {
     fn default() -> Self {
-        ConvectionSpec { film_coefficient: d_h(), ambient: d_ambient(), sets: None }
+        ConvectionSpec {
+            film_coefficient: d_h(),
+            ambient: d_ambient(),
+            sets: None,
+        }
     }
 }
 
@@ -211,7 +249,13 @@ fn d_every() -> usize {
 }
 impl Default for TimeSpec {
     fn default() -> Self {
-        TimeSpec { end: d_end(), steps: d_steps(), scheme: d_scheme(), theta: None, output_every: d_every() }
+        TimeSpec {
+            end: d_end(),
+            steps: d_steps(),
+            scheme: d_scheme(),
+            theta: None,
+            output_every: d_every(),
+        }
     }
 }
 
@@ -247,7 +291,10 @@ fn d_seed_th() -> f64 {
 }
 impl Default for SeedCheck {
     fn default() -> Self {
-        SeedCheck { k1: d_seed_k1(), thickness: d_seed_th() }
+        SeedCheck {
+            k1: d_seed_k1(),
+            thickness: d_seed_th(),
+        }
     }
 }
 
@@ -260,7 +307,12 @@ pub struct Band {
     pub width: f64,
 }
 
-fn num(ctx: &CaseContext, key: &str, v: Option<f64>, default: Option<f64>) -> Result<f64, CaseError> {
+fn num(
+    ctx: &CaseContext,
+    key: &str,
+    v: Option<f64>,
+    default: Option<f64>,
+) -> Result<f64, CaseError> {
     v.or(default).ok_or_else(|| ctx.input_error(key, "missing"))
 }
 
@@ -269,10 +321,23 @@ pub fn check_disc(ctx: &CaseContext, d: &Disc) -> Result<(), CaseError> {
     check_range(ctx, "disc.inner_radius", d.inner_radius, 0.0, 2.0, "m")?;
     check_range(ctx, "disc.outer_radius", d.outer_radius, 0.0, 2.0, "m")?;
     if d.outer_radius <= d.inner_radius {
-        return Err(ctx.input_error("disc.outer_radius", format!("{} m must exceed disc.inner_radius = {} m", d.outer_radius, d.inner_radius)));
+        return Err(ctx.input_error(
+            "disc.outer_radius",
+            format!(
+                "{} m must exceed disc.inner_radius = {} m",
+                d.outer_radius, d.inner_radius
+            ),
+        ));
     }
     check_positive(ctx, "disc.half_thickness", d.half_thickness, "m")?;
-    check_range(ctx, "disc.half_thickness", d.half_thickness, 0.0, 0.5, "m (metres: did you give mm?)")?;
+    check_range(
+        ctx,
+        "disc.half_thickness",
+        d.half_thickness,
+        0.0,
+        0.5,
+        "m (metres: did you give mm?)",
+    )?;
     Ok(())
 }
 
@@ -304,11 +369,22 @@ pub fn resolve_band(ctx: &CaseContext, pad: &Pad, disc: &Disc) -> Result<Band, C
             ),
         ));
     }
-    Ok(Band { r1, r2, effective_radius: 0.5 * (r1 + r2), width: r2 - r1 })
+    Ok(Band {
+        r1,
+        r2,
+        effective_radius: 0.5 * (r1 + r2),
+        width: r2 - r1,
+    })
 }
 
 /// Resolve the `[load]` table to a flux load on the pad band.
-pub fn resolve_load(ctx: &CaseContext, l: &LoadSpec, band: &Band, disc: &Material, pad: &Material) -> Result<FluxLoad, CaseError> {
+pub fn resolve_load(
+    ctx: &CaseContext,
+    l: &LoadSpec,
+    band: &Band,
+    disc: &Material,
+    pad: &Material,
+) -> Result<FluxLoad, CaseError> {
     let partition = match &l.partition {
         None => materials::partition_factor(disc, pad),
         Some(NumOr::Word(w)) if w == "auto" => materials::partition_factor(disc, pad),
@@ -316,7 +392,12 @@ pub fn resolve_load(ctx: &CaseContext, l: &LoadSpec, band: &Band, disc: &Materia
             check_range(ctx, "load.partition", *s, 0.0, 1.0, "")?;
             *s
         }
-        Some(NumOr::Word(w)) => return Err(ctx.input_error("load.partition", format!("`{w}`: expected \"auto\" or a number in [0, 1]"))),
+        Some(NumOr::Word(w)) => {
+            return Err(ctx.input_error(
+                "load.partition",
+                format!("`{w}`: expected \"auto\" or a number in [0, 1]"),
+            ))
+        }
     };
     let swept_area = match l.swept_area {
         Some(a) => {
@@ -328,7 +409,10 @@ pub fn resolve_load(ctx: &CaseContext, l: &LoadSpec, band: &Band, disc: &Materia
     let forbid = |keys: &[(&str, bool)]| -> Result<(), CaseError> {
         for (k, present) in keys {
             if *present {
-                return Err(ctx.input_error(format!("load.{k}"), format!("not used by load model `{}`", l.model)));
+                return Err(ctx.input_error(
+                    format!("load.{k}"),
+                    format!("not used by load model `{}`", l.model),
+                ));
             }
         }
         Ok(())
@@ -354,7 +438,10 @@ pub fn resolve_load(ctx: &CaseContext, l: &LoadSpec, band: &Band, disc: &Materia
                 None => rear_wheel(ctx, l)?,
                 Some(NumOr::Word(w)) if w == "rear_wheel" => rear_wheel(ctx, l)?,
                 Some(NumOr::Word(w)) => {
-                    return Err(ctx.input_error("load.deceleration", format!("`{w}`: expected a number (m/s²) or \"rear_wheel\"")))
+                    return Err(ctx.input_error(
+                        "load.deceleration",
+                        format!("`{w}`: expected a number (m/s²) or \"rear_wheel\""),
+                    ))
                 }
             };
             let k1 = match &l.k1 {
@@ -364,34 +451,68 @@ pub fn resolve_load(ctx: &CaseContext, l: &LoadSpec, band: &Band, disc: &Materia
                 }
                 None => wheel_k1(ctx, l, mass)?,
                 Some(NumOr::Word(w)) if w == "wheel" => wheel_k1(ctx, l, mass)?,
-                Some(NumOr::Word(w)) => return Err(ctx.input_error("load.k1", format!("`{w}`: expected a number in [1, 3] or \"wheel\""))),
+                Some(NumOr::Word(w)) => {
+                    return Err(ctx.input_error(
+                        "load.k1",
+                        format!("`{w}`: expected a number in [1, 3] or \"wheel\""),
+                    ))
+                }
             };
             let faces = l.faces.unwrap_or(2.0);
             check_range(ctx, "load.faces", faces, 1.0, 2.0, "")?;
-            Ok(Vehicle { mass, speed: kmph / 3.6, deceleration, k1, partition, swept_area, faces }.flux())
+            Ok(Vehicle {
+                mass,
+                speed: kmph / 3.6,
+                deceleration,
+                k1,
+                partition,
+                swept_area,
+                faces,
+            }
+            .flux())
         }
         "flux" => {
             let (space, time) = match (l.peak_flux, l.duration, &l.table) {
                 (Some(q0), Some(td), None) => {
                     check_range(ctx, "load.peak_flux", q0, 0.0, 1e9, "W/m²")?;
                     check_positive(ctx, "load.duration", td, "s")?;
-                    (SpaceShape::Uniform { q0 }, TimeShape::LinearDecay { stop: td })
+                    (
+                        SpaceShape::Uniform { q0 },
+                        TimeShape::LinearDecay { stop: td },
+                    )
                 }
                 (None, None, Some(t)) => {
                     if t.len() < 2 {
-                        return Err(ctx.input_error("load.table", "needs at least two [time, flux] rows"));
+                        return Err(
+                            ctx.input_error("load.table", "needs at least two [time, flux] rows")
+                        );
                     }
                     for (i, w) in t.windows(2).enumerate() {
                         if !(w[1][0] > w[0][0]) {
-                            return Err(ctx.input_error(format!("load.table[{}]", i + 1), "times must increase strictly"));
+                            return Err(ctx.input_error(
+                                format!("load.table[{}]", i + 1),
+                                "times must increase strictly",
+                            ));
                         }
                     }
-                    if t.iter().any(|r| !r[0].is_finite() || !r[1].is_finite() || r[0] < 0.0) {
-                        return Err(ctx.input_error("load.table", "rows must be finite with time ≥ 0"));
+                    if t.iter()
+                        .any(|r| !r[0].is_finite() || !r[1].is_finite() || r[0] < 0.0)
+                    {
+                        return Err(
+                            ctx.input_error("load.table", "rows must be finite with time ≥ 0")
+                        );
                     }
-                    (SpaceShape::Uniform { q0: 1.0 }, TimeShape::Table(t.iter().map(|r| (r[0], r[1])).collect()))
+                    (
+                        SpaceShape::Uniform { q0: 1.0 },
+                        TimeShape::Table(t.iter().map(|r| (r[0], r[1])).collect()),
+                    )
                 }
-                _ => return Err(ctx.input_error("load", "model \"flux\" needs `peak_flux` + `duration`, or `table`")),
+                _ => {
+                    return Err(ctx.input_error(
+                        "load",
+                        "model \"flux\" needs `peak_flux` + `duration`, or `table`",
+                    ))
+                }
             };
             let q0 = match &time {
                 TimeShape::Table(p) => p[0].1,
@@ -413,7 +534,12 @@ pub fn resolve_load(ctx: &CaseContext, l: &LoadSpec, band: &Band, disc: &Materia
             })
         }
         "pressure" => {
-            let f = num(ctx, "load.friction_coefficient", l.friction_coefficient, None)?;
+            let f = num(
+                ctx,
+                "load.friction_coefficient",
+                l.friction_coefficient,
+                None,
+            )?;
             check_range(ctx, "load.friction_coefficient", f, 0.0, 2.0, "")?;
             let p = num(ctx, "load.pressure", l.pressure, None)?;
             check_range(ctx, "load.pressure", p, 0.0, 1e9, "Pa")?;
@@ -440,7 +566,10 @@ pub fn resolve_load(ctx: &CaseContext, l: &LoadSpec, band: &Band, disc: &Materia
                 },
             })
         }
-        other => Err(ctx.input_error("load.model", format!("`{other}`: expected \"vehicle\", \"flux\" or \"pressure\""))),
+        other => Err(ctx.input_error(
+            "load.model",
+            format!("`{other}`: expected \"vehicle\", \"flux\" or \"pressure\""),
+        )),
     }
 }
 
@@ -464,30 +593,47 @@ fn wheel_k1(ctx: &CaseContext, l: &LoadSpec, mass: f64) -> Result<f64, CaseError
     let inertia = match (l.wheel_inertia, l.wheel_mass) {
         (Some(i), None) => i,
         (None, m) => m.unwrap_or(12.0) * radius * radius,
-        (Some(_), Some(_)) => return Err(ctx.input_error("load.wheel_inertia", "give wheel_inertia or wheel_mass, not both")),
+        (Some(_), Some(_)) => {
+            return Err(ctx.input_error(
+                "load.wheel_inertia",
+                "give wheel_inertia or wheel_mass, not both",
+            ))
+        }
     };
     check_range(ctx, "load.wheel_inertia", inertia, 0.0, 1e4, "kg m²")?;
     Ok(crate::load::rotating_mass_factor(inertia, mass, radius))
 }
 
 /// Resolve the end time and the scheme.
-pub fn resolve_time(ctx: &CaseContext, t: &TimeSpec, stop: f64) -> Result<(f64, solver::transient::Scheme), CaseError> {
+pub fn resolve_time(
+    ctx: &CaseContext,
+    t: &TimeSpec,
+    stop: f64,
+) -> Result<(f64, solver::transient::Scheme), CaseError> {
     let end = match &t.end {
         NumOr::Num(s) => {
             check_range(ctx, "time.end", *s, 1e-9, 1e7, "s")?;
             *s
         }
         NumOr::Word(w) if w == "stop" => stop,
-        NumOr::Word(w) => return Err(ctx.input_error("time.end", format!("`{w}`: expected \"stop\" or seconds"))),
+        NumOr::Word(w) => {
+            return Err(ctx.input_error("time.end", format!("`{w}`: expected \"stop\" or seconds")))
+        }
     };
     if !(end > 0.0 && end.is_finite()) {
         return Err(ctx.input_error("time.end", format!("end time {end} s must be > 0")));
     }
     if t.steps == 0 || t.steps > 10_000_000 {
-        return Err(ctx.input_error("time.steps", format!("{} is outside the allowed range [1, 10000000]", t.steps)));
+        return Err(ctx.input_error(
+            "time.steps",
+            format!("{} is outside the allowed range [1, 10000000]", t.steps),
+        ));
     }
     if t.output_every == 0 {
-        return Err(ctx.input_error("time.output_every", "0 is outside the allowed range [1, steps]"));
+        return Err(ctx.input_error(
+            "time.output_every",
+            "0 is outside the allowed range [1, steps]",
+        ));
     }
     let scheme = match t.scheme.as_str() {
         "bdf2" => {
@@ -501,7 +647,98 @@ pub fn resolve_time(ctx: &CaseContext, t: &TimeSpec, stop: f64) -> Result<(f64, 
             check_range(ctx, "time.theta", theta, 0.5, 1.0, "")?;
             solver::transient::Scheme::Theta { theta }
         }
-        other => return Err(ctx.input_error("time.scheme", format!("`{other}`: expected \"bdf2\" or \"theta\""))),
+        other => {
+            return Err(ctx.input_error(
+                "time.scheme",
+                format!("`{other}`: expected \"bdf2\" or \"theta\""),
+            ))
+        }
     };
     Ok((end, scheme))
+}
+
+/// The model-independent inputs of a thermal case, resolved and checked.
+#[derive(Clone, Debug)]
+pub struct Resolved {
+    pub disc: Material,
+    pub pad: Material,
+    pub band: Band,
+    pub load: FluxLoad,
+    pub end_time: f64,
+    pub scheme: solver::transient::Scheme,
+}
+
+/// Resolve the `[disc]`, `[pad]`, `[load]`, `[time]`, `[convection]` tables and
+/// `initial_temperature` common to strip and sector cases.
+pub fn resolve_common(
+    ctx: &CaseContext,
+    disc: &Disc,
+    pad: &Pad,
+    load: &LoadSpec,
+    time: &TimeSpec,
+    convection: &ConvectionSpec,
+    initial_temperature: f64,
+) -> Result<Resolved, CaseError> {
+    check_range(
+        ctx,
+        "initial_temperature",
+        initial_temperature,
+        1.0,
+        5000.0,
+        "K",
+    )?;
+    check_disc(ctx, disc)?;
+    let disc_m = disc.material.resolve(ctx, "disc.material")?;
+    let pad_m = pad.material.resolve(ctx, "pad.material")?;
+    let band = resolve_band(ctx, pad, disc)?;
+    let load = resolve_load(ctx, load, &band, &disc_m, &pad_m)?;
+    let (end_time, scheme) = resolve_time(ctx, time, load.summary.stop_time)?;
+    check_range(
+        ctx,
+        "convection.film_coefficient",
+        convection.film_coefficient,
+        0.0,
+        1e6,
+        "W/(m² K)",
+    )?;
+    check_range(
+        ctx,
+        "convection.ambient",
+        convection.ambient,
+        1.0,
+        5000.0,
+        "K",
+    )?;
+    Ok(Resolved {
+        disc: disc_m,
+        pad: pad_m,
+        band,
+        load,
+        end_time,
+        scheme,
+    })
+}
+
+/// The convection face sets: the case's list (checked against the mesh) or `default`.
+pub fn convection_sets(
+    ctx: &CaseContext,
+    spec: &ConvectionSpec,
+    mesh: &mesh::Mesh,
+    default: &[&str],
+) -> Result<Vec<String>, CaseError> {
+    match &spec.sets {
+        Some(s) => {
+            for (i, name) in s.iter().enumerate() {
+                if !mesh.face_sets.contains_key(name) {
+                    let known: Vec<&str> = mesh.face_sets.keys().map(String::as_str).collect();
+                    return Err(ctx.input_error(
+                        format!("convection.sets[{i}]"),
+                        format!("unknown set `{name}`; known: {}", known.join(", ")),
+                    ));
+                }
+            }
+            Ok(s.clone())
+        }
+        None => Ok(default.iter().map(|s| s.to_string()).collect()),
+    }
 }

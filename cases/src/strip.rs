@@ -2,6 +2,7 @@
 //! seed's ANSYS study (unit depth) or axisymmetric (2πr), 8-node quads.
 
 use crate::parse::{check_range, parse_case};
+
 use crate::schema::{self, ConvectionSpec, Disc, LoadSpec, Pad, ProbeSpec, SeedCheck, TimeSpec};
 use crate::thermal::{Probe, ThermalSetup};
 use crate::{CaseContext, CaseError};
@@ -85,12 +86,24 @@ impl Default for StripMesh {
     }
 }
 
-fn divisions(ctx: &CaseContext, key: &str, count: Option<usize>, size: Option<f64>, default: usize) -> Result<Divisions, CaseError> {
+fn divisions(
+    ctx: &CaseContext,
+    key: &str,
+    count: Option<usize>,
+    size: Option<f64>,
+    default: usize,
+) -> Result<Divisions, CaseError> {
     match (count, size) {
-        (Some(_), Some(_)) => Err(ctx.input_error(format!("mesh.{key}_elements"), format!("give `{key}_elements` or `{key}_size`, not both"))),
+        (Some(_), Some(_)) => Err(ctx.input_error(
+            format!("mesh.{key}_elements"),
+            format!("give `{key}_elements` or `{key}_size`, not both"),
+        )),
         (Some(n), None) => {
             if n == 0 || n > 100_000 {
-                return Err(ctx.input_error(format!("mesh.{key}_elements"), format!("{n} is outside the allowed range [1, 100000]")));
+                return Err(ctx.input_error(
+                    format!("mesh.{key}_elements"),
+                    format!("{n} is outside the allowed range [1, 100000]"),
+                ));
             }
             Ok(Divisions::Count(n))
         }
@@ -106,7 +119,10 @@ pub(crate) fn check_points(ctx: &CaseContext, key: &str, n: usize) -> Result<(),
     if (2..=5).contains(&n) {
         Ok(())
     } else {
-        Err(ctx.input_error(key, format!("{n} is outside the allowed range [2, 5] Gauss points per direction")))
+        Err(ctx.input_error(
+            key,
+            format!("{n} is outside the allowed range [2, 5] Gauss points per direction"),
+        ))
     }
 }
 
@@ -116,102 +132,152 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<(ThermalSetup, StripCase),
     let geometry = match c.geometry.as_str() {
         "planar" => Geometry::Planar { thickness: 1.0 },
         "axisymmetric" => Geometry::Axisymmetric,
-        g => return Err(ctx.input_error("geometry", format!("`{g}`: expected \"planar\" or \"axisymmetric\""))),
-    };
-    check_range(ctx, "initial_temperature", c.initial_temperature, 1.0, 5000.0, "K")?;
-    schema::check_disc(ctx, &c.disc)?;
-    let disc = c.disc.material.resolve(ctx, "disc.material")?;
-    let pad = c.pad.material.resolve(ctx, "pad.material")?;
-    let band = schema::resolve_band(ctx, &c.pad, &c.disc)?;
-    let load = schema::resolve_load(ctx, &c.load, &band, &disc, &pad)?;
-    let (end_time, scheme) = schema::resolve_time(ctx, &c.time, load.summary.stop_time)?;
-    check_range(ctx, "convection.film_coefficient", c.convection.film_coefficient, 0.0, 1e6, "W/(m² K)")?;
-    check_range(ctx, "convection.ambient", c.convection.ambient, 1.0, 5000.0, "K")?;
-    check_range(ctx, "mesh.axial_grading", c.mesh.axial_grading, 1e-3, 1e3, "")?;
-    check_points(ctx, "mesh.cell_points", c.mesh.cell_points)?;
-    check_points(ctx, "mesh.face_points", c.mesh.face_points)?;
-
-    let clock = Instant::now();
-    let spec = StripSpec {
-        r_inner: c.disc.inner_radius,
-        r_outer: c.disc.outer_radius,
-        half_thickness: c.disc.half_thickness,
-        radial: divisions(ctx, "radial", c.mesh.radial_elements, c.mesh.radial_size, 57)?,
-        axial: divisions(ctx, "axial", c.mesh.axial_elements, c.mesh.axial_size, 2)?,
-        pad_band: Some((band.r1, band.r2)),
-        axial_grading: c.mesh.axial_grading,
-    };
-    let mesh = mesh::strip::strip(&spec).map_err(|e| match e {
-        mesh::MeshError::Input { key, reason } => ctx.input_error(key, reason),
-        other => CaseError::Analysis { file: ctx.file.clone(), reason: other.to_string() },
-    })?;
-    let quality = mesh::quality::quality(&mesh);
-    let mesh_seconds = clock.elapsed().as_secs_f64();
-
-    let sets = match &c.convection.sets {
-        Some(s) => {
-            for (i, name) in s.iter().enumerate() {
-                if !mesh.face_sets.contains_key(name) {
-                    let known: Vec<&str> = mesh.face_sets.keys().map(String::as_str).collect();
-                    return Err(ctx.input_error(format!("convection.sets[{i}]"), format!("unknown set `{name}`; known: {}", known.join(", "))));
-                }
-            }
-            s.clone()
+        g => {
+            return Err(ctx.input_error(
+                "geometry",
+                format!("`{g}`: expected \"planar\" or \"axisymmetric\""),
+            ))
         }
-        None => vec!["friction_face_free".into(), "inner_rim".into(), "outer_rim".into()],
     };
-    let h = c.disc.half_thickness;
-    let re = band.effective_radius;
-    let defaults = [("surface", 0.0), ("mid_depth", 0.5 * h), ("mid_plane", h)];
-    let mut probes = Vec::new();
-    if c.probe.is_empty() {
-        for (n, x) in defaults {
-            probes.push(Probe::locate(ctx, &mesh, n, [re, x, 0.0], "probe")?);
-        }
-    }
+    let r = schema::resolve_common(
+        ctx,
+        &c.disc,
+        &c.pad,
+        &c.load,
+        &c.time,
+        &c.convection,
+        c.initial_temperature,
+    )?;
     for (i, p) in c.probe.iter().enumerate() {
         if p.theta_deg.is_some() {
             return Err(ctx.input_error(format!("probe[{i}].theta_deg"), "only for sector3d cases"));
         }
-        if p.name.is_empty() || p.name.contains(',') || probes.iter().any(|q: &Probe| q.name == p.name) {
-            return Err(ctx.input_error(format!("probe[{i}].name"), format!("`{}` must be non-empty, unique and without commas", p.name)));
+    }
+    let setup = build(ctx, &c, r, geometry, &c.geometry, &c.mesh)?;
+    Ok((setup, c))
+}
+
+/// The strip setup of resolved inputs (also used for the sector's 2D comparison).
+pub fn build(
+    ctx: &CaseContext,
+    c: &impl StripInputs,
+    r: schema::Resolved,
+    geometry: Geometry,
+    geometry_name: &str,
+    m: &StripMesh,
+) -> Result<ThermalSetup, CaseError> {
+    check_range(ctx, "mesh.axial_grading", m.axial_grading, 1e-3, 1e3, "")?;
+    check_points(ctx, "mesh.cell_points", m.cell_points)?;
+    check_points(ctx, "mesh.face_points", m.face_points)?;
+    let disc = c.disc();
+    let clock = Instant::now();
+    let spec = StripSpec {
+        r_inner: disc.inner_radius,
+        r_outer: disc.outer_radius,
+        half_thickness: disc.half_thickness,
+        radial: divisions(ctx, "radial", m.radial_elements, m.radial_size, 57)?,
+        axial: divisions(ctx, "axial", m.axial_elements, m.axial_size, 2)?,
+        pad_band: Some((r.band.r1, r.band.r2)),
+        axial_grading: m.axial_grading,
+    };
+    let mesh = mesh::strip::strip(&spec).map_err(|e| crate::mesh_error(ctx, e))?;
+    let quality = mesh::quality::quality(&mesh);
+    let mesh_seconds = clock.elapsed().as_secs_f64();
+    let sets = schema::convection_sets(
+        ctx,
+        c.convection(),
+        &mesh,
+        &["friction_face_free", "inner_rim", "outer_rim"],
+    )?;
+    let h = disc.half_thickness;
+    let re = r.band.effective_radius;
+    let mut probes = Vec::new();
+    if c.probes().is_empty() {
+        for (n, x) in [("surface", 0.0), ("mid_depth", 0.5 * h), ("mid_plane", h)] {
+            probes.push(Probe::locate(ctx, &mesh, n, [re, x, 0.0], "probe")?);
         }
-        probes.push(Probe::locate(ctx, &mesh, &p.name, [p.r, p.x, 0.0], &format!("probe[{i}]"))?);
+    }
+    for (i, p) in c.probes().iter().enumerate() {
+        crate::thermal::check_probe_name(ctx, i, &p.name, &probes)?;
+        probes.push(Probe::locate(
+            ctx,
+            &mesh,
+            &p.name,
+            [p.r, p.x, 0.0],
+            &format!("probe[{i}]"),
+        )?);
     }
     let surface_probe = Probe::locate(ctx, &mesh, "surface_re", [re, 0.0, 0.0], "pad")?;
-    let setup = ThermalSetup {
-        name: c.name.clone(),
+    Ok(ThermalSetup {
+        name: c.name().to_string(),
         model: "strip2d".into(),
         geometry,
-        geometry_name: c.geometry.clone(),
-        disc,
-        pad,
-        band,
-        load,
+        geometry_name: geometry_name.to_string(),
+        disc: r.disc,
+        pad: r.pad,
+        band: r.band,
+        load: r.load,
         convection_sets: sets,
-        film_coefficient: c.convection.film_coefficient,
-        ambient: c.convection.ambient,
-        initial_temperature: c.initial_temperature,
-        end_time,
-        steps: c.time.steps,
-        scheme,
-        output_every: c.time.output_every,
+        film_coefficient: c.convection().film_coefficient,
+        ambient: c.convection().ambient,
+        initial_temperature: c.initial_temperature(),
+        end_time: r.end_time,
+        steps: c.time().steps,
+        scheme: r.scheme,
+        output_every: c.time().output_every,
         probes,
         surface_probe,
-        seed_check: c.seed_check.clone(),
-        cell_points: c.mesh.cell_points,
-        face_points: c.mesh.face_points,
+        seed_check: c.seed_check().clone(),
+        cell_points: m.cell_points,
+        face_points: m.face_points,
         mesh_info: json!({ "radial_elements": spec_count(&mesh, true), "axial_elements": spec_count(&mesh, false), "quality": quality }),
         mesh,
         mesh_seconds,
         location: |x| json!({ "r": x[0], "x": x[1] }),
         radius_of: |x| x[0],
-    };
-    Ok((setup, c))
+    })
+}
+
+/// What a strip setup needs from a case document (strip or sector).
+pub trait StripInputs {
+    fn name(&self) -> &str;
+    fn disc(&self) -> &Disc;
+    fn convection(&self) -> &ConvectionSpec;
+    fn time(&self) -> &TimeSpec;
+    fn probes(&self) -> &[ProbeSpec];
+    fn seed_check(&self) -> &SeedCheck;
+    fn initial_temperature(&self) -> f64;
+}
+
+impl StripInputs for StripCase {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn disc(&self) -> &Disc {
+        &self.disc
+    }
+    fn convection(&self) -> &ConvectionSpec {
+        &self.convection
+    }
+    fn time(&self) -> &TimeSpec {
+        &self.time
+    }
+    fn probes(&self) -> &[ProbeSpec] {
+        &self.probe
+    }
+    fn seed_check(&self) -> &SeedCheck {
+        &self.seed_check
+    }
+    fn initial_temperature(&self) -> f64 {
+        self.initial_temperature
+    }
 }
 
 fn spec_count(mesh: &mesh::Mesh, radial: bool) -> usize {
-    let n = mesh.face_sets.get(if radial { "friction_face" } else { "inner_rim" }).map(|s| s.len(mesh.face_kind()));
+    let n = mesh
+        .face_sets
+        .get(if radial { "friction_face" } else { "inner_rim" })
+        .map(|s| s.len(mesh.face_kind()));
     n.unwrap_or(0)
 }
 

@@ -11,7 +11,9 @@ use crate::{CaseContext, CaseError, CaseOutcome};
 use materials::Material;
 use mesh::Mesh;
 use serde_json::{json, Value};
-use solver::heat::{assemble_heat, interpolation_weights, locate, ConvectionBc, FluxBc, HeatModel, ThermalMaterial};
+use solver::heat::{
+    assemble_heat, interpolation_weights, locate, ConvectionBc, FluxBc, HeatModel, ThermalMaterial,
+};
 use solver::linsolve::Cholesky;
 use solver::mapping::Geometry;
 use solver::transient::{solve_transient, Scheme, StepState, TimeGrid};
@@ -28,14 +30,48 @@ pub struct Probe {
 
 impl Probe {
     /// Locate `point` in `mesh`; `key` names the probe in errors.
-    pub fn locate(ctx: &CaseContext, mesh: &Mesh, name: &str, point: [f64; 3], key: &str) -> Result<Probe, CaseError> {
-        let (cell, xi) = locate(mesh, point)
-            .ok_or_else(|| ctx.input_error(key, format!("probe `{name}` at {point:?} m lies outside the meshed domain")))?;
-        Ok(Probe { name: name.to_string(), point, weights: interpolation_weights(mesh, cell, xi) })
+    pub fn locate(
+        ctx: &CaseContext,
+        mesh: &Mesh,
+        name: &str,
+        point: [f64; 3],
+        key: &str,
+    ) -> Result<Probe, CaseError> {
+        let (cell, xi) = locate(mesh, point).ok_or_else(|| {
+            ctx.input_error(
+                key,
+                format!("probe `{name}` at {point:?} m lies outside the meshed domain"),
+            )
+        })?;
+        Ok(Probe {
+            name: name.to_string(),
+            point,
+            weights: interpolation_weights(mesh, cell, xi),
+        })
     }
     pub fn value(&self, field: &[f64]) -> f64 {
         self.weights.iter().map(|(i, w)| w * field[*i]).sum()
     }
+}
+
+/// Probe names must be non-empty, unique and usable as CSV column names.
+pub fn check_probe_name(
+    ctx: &CaseContext,
+    i: usize,
+    name: &str,
+    existing: &[Probe],
+) -> Result<(), CaseError> {
+    if name.is_empty()
+        || name.contains([',', '"', '\n'])
+        || name == "time"
+        || existing.iter().any(|q| q.name == name)
+    {
+        return Err(ctx.input_error(
+            format!("probe[{i}].name"),
+            format!("`{name}` must be non-empty, unique, not `time` and without commas or quotes"),
+        ));
+    }
+    Ok(())
 }
 
 /// Everything a thermal run needs, model-independent.
@@ -97,7 +133,10 @@ fn scheme_name(s: Scheme) -> String {
 
 /// Assemble and integrate; nothing is written here.
 pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult, CaseError> {
-    let analysis = |e: solver::SolverError| CaseError::Analysis { file: ctx.file.clone(), reason: e.to_string() };
+    let analysis = |e: solver::SolverError| CaseError::Analysis {
+        file: ctx.file.clone(),
+        reason: e.to_string(),
+    };
     let clock = Instant::now();
     let space = s.load.space.clone();
     let radius_of = s.radius_of;
@@ -112,7 +151,11 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         convection: s
             .convection_sets
             .iter()
-            .map(|set| ConvectionBc { set: set.clone(), film_coefficient: s.film_coefficient, ambient: s.ambient })
+            .map(|set| ConvectionBc {
+                set: set.clone(),
+                film_coefficient: s.film_coefficient,
+                ambient: s.ambient,
+            })
             .collect(),
         fluxes: vec![FluxBc {
             set: "pad_band".into(),
@@ -127,7 +170,11 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
     let assemble_seconds = clock.elapsed().as_secs_f64();
 
     let dt = s.end_time / s.steps as f64;
-    let grid = TimeGrid { start: 0.0, dt, steps: s.steps };
+    let grid = TimeGrid {
+        start: 0.0,
+        dt,
+        steps: s.steps,
+    };
     let initial = vec![s.initial_temperature; s.mesh.num_nodes()];
     let mut times = Vec::new();
     let mut fields = Vec::new();
@@ -158,7 +205,16 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         }
         Ok(())
     };
-    let report = solve_transient(&system, &initial, s.scheme, grid, None, &mut solver, &mut observer).map_err(analysis)?;
+    let report = solve_transient(
+        &system,
+        &initial,
+        s.scheme,
+        grid,
+        None,
+        &mut solver,
+        &mut observer,
+    )
+    .map_err(analysis)?;
     let solve_seconds = clock.elapsed().as_secs_f64() - assemble_seconds;
     let surface_avg_rise = rise_integral / stop.min(s.end_time);
 
@@ -272,24 +328,33 @@ pub fn thermal_metrics(r: &ThermalResult) -> Vec<(String, f64)> {
         ("q0".into(), g(&["load", "q0"])),
         ("partition".into(), g(&["load", "partition"])),
         ("fe_surface_avg_rise".into(), r.surface_avg_rise),
-        ("seed_delta_t_avg".into(), g(&["seed_check", "delta_t_avg_seed"])),
-        ("balance_residual".into(), g(&["energy", "balance_residual"])),
+        (
+            "seed_delta_t_avg".into(),
+            g(&["seed_check", "delta_t_avg_seed"]),
+        ),
+        (
+            "balance_residual".into(),
+            g(&["energy", "balance_residual"]),
+        ),
     ]
 }
 
 /// Outcome for the batch table.
 pub fn outcome(ctx: &CaseContext, s: &ThermalSetup, r: &ThermalResult) -> CaseOutcome {
-    CaseOutcome { name: s.name.clone(), model: s.model.clone(), out_dir: ctx.out_dir.clone(), metrics: thermal_metrics(r) }
+    CaseOutcome {
+        name: s.name.clone(),
+        model: s.model.clone(),
+        out_dir: ctx.out_dir.clone(),
+        metrics: thermal_metrics(r),
+    }
 }
 
 /// Run a thermal setup and write its result directory.
 pub fn run_and_write(ctx: &CaseContext, setup: &ThermalSetup) -> Result<CaseOutcome, CaseError> {
     let total = Instant::now();
     let result = run_thermal(ctx, setup)?;
-    let clock = Instant::now();
     let mut summary = result.summary.clone();
-    crate::write::write_thermal(ctx, setup, &result, &[], &[], &summary)?;
-    summary["timing"]["output"] = json!(clock.elapsed().as_secs_f64());
     summary["timing"]["total"] = json!(total.elapsed().as_secs_f64() + setup.mesh_seconds);
+    crate::write::write_thermal(ctx, setup, &result, &[], &[], &summary)?;
     Ok(outcome(ctx, setup, &result))
 }

@@ -6,11 +6,16 @@ use crate::thermal::{ThermalResult, ThermalSetup};
 use crate::{CaseContext, CaseError};
 use mesh::{CellKind, Mesh};
 use output::{CellType, Cells, Field, StagedDir};
+use rayon::prelude::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 fn out_err(ctx: &CaseContext, e: output::OutputError) -> CaseError {
-    CaseError::Output { file: ctx.file.clone(), dir: ctx.out_dir.clone(), reason: e.to_string() }
+    CaseError::Output {
+        file: ctx.file.clone(),
+        dir: ctx.out_dir.clone(),
+        reason: e.to_string(),
+    }
 }
 
 /// The VTK cell type of a mesh.
@@ -43,10 +48,22 @@ pub fn write_mesh_only(ctx: &CaseContext, mesh: &Mesh, name: &str) -> Result<Pat
             (format!("set_{k}"), v)
         })
         .collect();
-    let fields: Vec<Field> = sets.iter().map(|(n, v)| Field::Scalar { name: n, values: v }).collect();
+    let fields: Vec<Field> = sets
+        .iter()
+        .map(|(n, v)| Field::Scalar { name: n, values: v })
+        .collect();
     let path = staged.path().join(format!("{name}_mesh.vtu"));
-    output::write_vtu(&path, &mesh.coords, &Cells { cell_type: cell_type(mesh), connectivity: &mesh.cells }, &fields, &[])
-        .map_err(|e| out_err(ctx, e))?;
+    output::write_vtu(
+        &path,
+        &mesh.coords,
+        &Cells {
+            cell_type: cell_type(mesh),
+            connectivity: &mesh.cells,
+        },
+        &fields,
+        &[],
+    )
+    .map_err(|e| out_err(ctx, e))?;
     let dir = staged.commit().map_err(|e| out_err(ctx, e))?;
     Ok(dir.join(format!("{name}_mesh.vtu")))
 }
@@ -90,22 +107,50 @@ fn write_series(
     extra: &[(usize, ExtraFields)],
 ) -> Result<(), CaseError> {
     let mesh = &setup.mesh;
-    let cells = Cells { cell_type: cell_type(mesh), connectivity: &mesh.cells };
-    let mut entries = Vec::new();
-    for (k, (_step, time, temp)) in result.fields.iter().enumerate() {
-        let rise: Vec<f64> = temp.iter().map(|t| t - setup.initial_temperature).collect();
-        let mut fields = vec![
-            Field::Scalar { name: "temperature", values: temp },
-            Field::Scalar { name: "temperature_rise", values: &rise },
-        ];
-        if let Some((_, x)) = extra.iter().find(|(i, _)| *i == k) {
-            fields.extend(x.vectors.iter().map(|(n, v)| Field::Vector { name: n, values: v }));
-            fields.extend(x.tensors.iter().map(|(n, v)| Field::Tensor { name: n, values: v }));
-            fields.extend(x.scalars.iter().map(|(n, v)| Field::Scalar { name: n, values: v }));
-        }
-        let file = format!("result_{k:04}.vtu");
-        output::write_vtu(&dir.join(&file), &mesh.coords, &cells, &fields, &[]).map_err(|e| out_err(ctx, e))?;
-        entries.push((*time, file));
-    }
+    let cells = Cells {
+        cell_type: cell_type(mesh),
+        connectivity: &mesh.cells,
+    };
+    // One file per output time, written in parallel (each file is independent; the
+    // bytes do not depend on the thread count).
+    let entries: Vec<(f64, String)> = result
+        .fields
+        .par_iter()
+        .enumerate()
+        .map(|(k, (_step, time, temp))| {
+            let rise: Vec<f64> = temp.iter().map(|t| t - setup.initial_temperature).collect();
+            let mut fields = vec![
+                Field::Scalar {
+                    name: "temperature",
+                    values: temp,
+                },
+                Field::Scalar {
+                    name: "temperature_rise",
+                    values: &rise,
+                },
+            ];
+            if let Some((_, x)) = extra.iter().find(|(i, _)| *i == k) {
+                fields.extend(
+                    x.vectors
+                        .iter()
+                        .map(|(n, v)| Field::Vector { name: n, values: v }),
+                );
+                fields.extend(
+                    x.tensors
+                        .iter()
+                        .map(|(n, v)| Field::Tensor { name: n, values: v }),
+                );
+                fields.extend(
+                    x.scalars
+                        .iter()
+                        .map(|(n, v)| Field::Scalar { name: n, values: v }),
+                );
+            }
+            let file = format!("result_{k:04}.vtu");
+            output::write_vtu(&dir.join(&file), &mesh.coords, &cells, &fields, &[])
+                .map_err(|e| out_err(ctx, e))?;
+            Ok((*time, file))
+        })
+        .collect::<Result<_, CaseError>>()?;
     output::write_pvd(&dir.join("result.pvd"), &entries).map_err(|e| out_err(ctx, e))
 }

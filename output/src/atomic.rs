@@ -1,9 +1,13 @@
 //! Crash-safe file and directory replacement.
 //!
 //! - [`atomic_write`]: one file. The bytes go to a temporary sibling
-//!   `.<name>.tmp-<pid>-<n>`, are flushed with `fsync`, and the temporary is renamed over
-//!   `path`. `rename(2)` within one directory is atomic on POSIX file systems, so a reader
-//!   sees either the old or the new content, never a prefix.
+//!   `.<name>.tmp-<pid>-<n>` and the temporary is renamed over `path`. `rename(2)` within
+//!   one directory is atomic on POSIX file systems, so a reader (or a crashed or killed
+//!   brakefe) sees either the old or the new content, never a prefix.
+//!
+//! No `fsync`: the guarantee is against process failure and concurrent readers, not
+//! power loss. Forcing every result file to disk cost 6 s of a 12 s sector run (21
+//! files of 3 MB) on the build machine, for a result that can simply be recomputed.
 //! - [`StagedDir`]: a whole result set. Files are written into a hidden sibling
 //!   `.<name>.staging-<pid>-<n>` and the directory is moved into place by
 //!   [`StagedDir::commit`].
@@ -37,15 +41,8 @@ fn sibling(parent: &Path, name: &str, tag: &str) -> PathBuf {
     parent.join(format!(".{name}.{tag}-{}-{n}", std::process::id()))
 }
 
-/// Flush a directory entry to disk (best effort: not every file system supports it).
-fn sync_dir(dir: &Path) {
-    if let Ok(d) = File::open(dir) {
-        let _ = d.sync_all();
-    }
-}
-
-/// Write `bytes` to `path` atomically: temporary file in the same directory, `fsync`,
-/// rename over `path`.
+/// Write `bytes` to `path` atomically: temporary file in the same directory, renamed
+/// over `path`.
 ///
 /// Missing parent directories are created. On any failure the temporary file is removed
 /// and `path` keeps its previous content (or stays absent).
@@ -56,8 +53,6 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let result = write_and_rename(&tmp, path, bytes);
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
-    } else {
-        sync_dir(&parent);
     }
     result
 }
@@ -71,8 +66,6 @@ fn write_and_rename(tmp: &Path, path: &Path, bytes: &[u8]) -> Result<(), OutputE
         .map_err(|e| OutputError::io(tmp, "create temp file", e))?;
     file.write_all(bytes)
         .map_err(|e| OutputError::io(tmp, "write temp file", e))?;
-    file.sync_all()
-        .map_err(|e| OutputError::io(tmp, "fsync temp file", e))?;
     drop(file);
     fs::rename(tmp, path).map_err(|e| OutputError::io(path, "rename temp file onto", e))
 }
@@ -163,7 +156,6 @@ impl StagedDir {
             ));
         }
         self.committed = true;
-        sync_dir(&parent);
         if let Some(old) = old {
             let _ = fs::remove_dir_all(old);
         }

@@ -5,9 +5,12 @@
 //! *end* of cell `e` in it (VTK XML has no leading 0).
 //!
 //! Encoding: binary inline (base64), little-endian, `UInt64` headers, `Float64` values,
-//! zlib-compressed in vtkio's 32 KiB blocks. Read back by vtkio, meshio 5.3 and VTK 9.7
-//! (including arrays whose size is an exact multiple of the block size, for which vtkio
-//! writes an extra empty block that both readers tolerate).
+//! uncompressed. Read back by vtkio, meshio 5.3 and VTK 9.7.
+//!
+//! Why not zlib: vtkio 0.7.0-rc2 builds a new deflate state for every 32 KiB block and
+//! spends most of its time zeroing it; on the default 37k-node sector, zlib output took
+//! 6 s for 21 files (longer than the 200-step solve) against 1 s uncompressed, for a 2×
+//! smaller file. Files are read by ParaView either way.
 
 use std::path::Path;
 
@@ -18,9 +21,6 @@ use vtkio::model::{
 use vtkio::xml::{Compressor, VTKFile};
 
 use crate::{atomic_write, OutputError};
-
-/// zlib level: 6 is zlib's own default balance of speed and size.
-const ZLIB_LEVEL: u32 = 6;
 
 /// Element kinds brakefe writes; brakefe's node order equals VTK's for all of them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -168,7 +168,7 @@ impl Field<'_> {
 }
 
 /// Write an XML `UnstructuredGrid` with `Float64` points and fields, binary inline
-/// (base64 of zlib-compressed blocks).
+/// (base64, uncompressed).
 ///
 /// Checks before anything is written: connectivity length a multiple of `nnode`, every
 /// index `< points.len()`, each point field has `points.len()` and each cell field
@@ -226,7 +226,7 @@ pub fn write_vtu(
         reason,
     };
     let file: VTKFile = vtk
-        .try_into_xml_format(Compressor::ZLib, ZLIB_LEVEL)
+        .try_into_xml_format(Compressor::None, 0)
         .map_err(|e| vtk_err(e.to_string()))?;
     let mut bytes = Vec::new();
     file.write(&mut bytes).map_err(|e| vtk_err(e.to_string()))?;

@@ -106,8 +106,8 @@ fn round_trip(cell_type: CellType, points: &[[f64; 3]], conn: &[usize], vtk_id: 
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("type=\"UnstructuredGrid\""));
     assert!(
-        text.contains("compressor=\"vtkZLibDataCompressor\""),
-        "small arrays are zlib'd"
+        !text.contains("compressor="),
+        "arrays are written uncompressed"
     );
     assert!(text.contains("NumberOfComponents=\"9\""));
     assert!(!text.contains("Float32"));
@@ -209,7 +209,7 @@ fn exact_compression_block_multiple_round_trips() {
     )
     .unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.contains("compressor=\"vtkZLibDataCompressor\""));
+    assert!(!text.contains("compressor="));
     let piece = read_piece(&path);
     assert_eq!(array(&piece.data.point, "T").1, t);
     assert!(piece.cells.types.iter().all(|&c| c as u8 == 3));
