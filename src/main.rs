@@ -11,7 +11,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "brakefe", version, about = "Finite-element thermal-structural solver for brake discs")]
+#[command(
+    name = "brakefe",
+    version,
+    about = "Finite-element thermal-structural solver for brake discs"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -33,6 +37,15 @@ enum Command {
         /// Parallel cases (default: all cores).
         #[arg(long)]
         jobs: Option<usize>,
+    },
+    /// Time the stages of cases (median of --repeat runs, release build recommended).
+    Bench {
+        /// Case files (default: the default strip and sector seed cases).
+        cases: Vec<PathBuf>,
+        #[arg(long, default_value_t = 5)]
+        repeat: usize,
+        #[arg(long, default_value = "out/bench")]
+        out: PathBuf,
     },
     /// Write only the mesh of a case (VTU, with node sets as point data).
     Mesh {
@@ -70,8 +83,25 @@ fn real_main() -> Result<ExitCode> {
             println!("mesh written to {}", path.display());
             Ok(ExitCode::SUCCESS)
         }
+        Command::Bench { cases: files, repeat, out } => {
+            let files = if files.is_empty() {
+                let seeds = cases::batch::seed_dir();
+                vec![
+                    seeds.join("strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml"),
+                    seeds.join("sector3d/sector3d-ci-191kg-r55-60kmph.toml"),
+                ]
+            } else {
+                files
+            };
+            bench(&files, repeat.max(1), &out)?;
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Batch { inputs, out, jobs } => {
-            let inputs = if inputs.is_empty() { vec![cases::batch::seed_dir()] } else { inputs };
+            let inputs = if inputs.is_empty() {
+                vec![cases::batch::seed_dir()]
+            } else {
+                inputs
+            };
             let files = cases::batch::collect(&inputs)?;
             if files.is_empty() {
                 anyhow::bail!("no *.toml case files found in {inputs:?}");
@@ -81,7 +111,10 @@ fn real_main() -> Result<ExitCode> {
                 .build()
                 .context("building the thread pool")?;
             let bar = ProgressBar::new(files.len() as u64);
-            bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}").expect("valid template"));
+            bar.set_style(
+                ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
+                    .expect("valid template"),
+            );
             let clock = std::time::Instant::now();
             let rows = pool.install(|| {
                 cases::batch::run_batch(&files, &out, &|row| {
@@ -104,7 +137,51 @@ fn real_main() -> Result<ExitCode> {
                 clock.elapsed().as_secs_f64(),
                 summary.display()
             );
-            Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
+            Ok(if failed == 0 {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
         }
     }
+}
+
+/// Run each case `repeat` times and print the median of every timing stage that the
+/// case's summary.json reports, with the machine's thread count.
+fn bench(files: &[PathBuf], repeat: usize, out: &std::path::Path) -> Result<()> {
+    println!("brakefe bench: {} threads, median of {repeat} runs (seconds)", rayon::current_num_threads());
+    for f in files {
+        let dir = out.join(cases::case_name(f));
+        let mut stages: Vec<(String, Vec<f64>)> = Vec::new();
+        let mut wall = Vec::new();
+        let mut info = String::new();
+        for _ in 0..repeat {
+            let clock = std::time::Instant::now();
+            cases::run_case(f, &dir)?;
+            wall.push(clock.elapsed().as_secs_f64());
+            let text = std::fs::read_to_string(dir.join("summary.json")).context("reading summary.json")?;
+            let v: serde_json::Value = serde_json::from_str(&text)?;
+            if let Some(t) = v.get("timing").and_then(|t| t.as_object()) {
+                for (k, x) in t {
+                    if let Some(x) = x.as_f64() {
+                        match stages.iter_mut().find(|s| s.0 == *k) {
+                            Some(s) => s.1.push(x),
+                            None => stages.push((k.clone(), vec![x])),
+                        }
+                    }
+                }
+            }
+            info = format!(
+                "nodes {} elements {} dofs {} steps {}",
+                v["nodes"], v["elements"], v["dofs"], v["steps"]
+            );
+        }
+        println!("{}  ({info})", f.display());
+        stages.push(("wall (incl. output)".into(), wall));
+        for (k, mut xs) in stages {
+            xs.sort_by(f64::total_cmp);
+            println!("  {k:<22} {:>10.4}", xs[xs.len() / 2]);
+        }
+    }
+    Ok(())
 }
