@@ -7,8 +7,16 @@
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+/// `println!` that ignores a closed stdout (e.g. `brakefe run … | head`) instead of panicking.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
 
 #[derive(Parser)]
 #[command(
@@ -71,19 +79,23 @@ fn real_main() -> Result<ExitCode> {
         Command::Run { case, out } => {
             let dir = out.join(cases::case_name(&case));
             let o = cases::run_case(&case, &dir)?;
-            println!("{}: {} → {}", o.name, o.model, o.out_dir.display());
+            say!("{}: {} → {}", o.name, o.model, o.out_dir.display());
             for (k, v) in &o.metrics {
-                println!("  {k:<24} {v}");
+                say!("  {k:<24} {v}");
             }
             Ok(ExitCode::SUCCESS)
         }
         Command::Mesh { case, out } => {
             let dir = out.join(format!("{}-mesh", cases::case_name(&case)));
             let path = cases::mesh_case(&case, &dir)?;
-            println!("mesh written to {}", path.display());
+            say!("mesh written to {}", path.display());
             Ok(ExitCode::SUCCESS)
         }
-        Command::Bench { cases: files, repeat, out } => {
+        Command::Bench {
+            cases: files,
+            repeat,
+            out,
+        } => {
             let files = if files.is_empty() {
                 let seeds = cases::batch::seed_dir();
                 vec![
@@ -129,7 +141,7 @@ fn real_main() -> Result<ExitCode> {
             let summary = out.join("summary.csv");
             cases::batch::write_summary(&rows, &summary)?;
             let failed = rows.iter().filter(|r| r.result.is_err()).count();
-            println!(
+            say!(
                 "{} cases, {} ok, {} failed in {:.2} s; summary: {}",
                 rows.len(),
                 rows.len() - failed,
@@ -149,7 +161,10 @@ fn real_main() -> Result<ExitCode> {
 /// Run each case `repeat` times and print the median of every timing stage that the
 /// case's summary.json reports, with the machine's thread count.
 fn bench(files: &[PathBuf], repeat: usize, out: &std::path::Path) -> Result<()> {
-    println!("brakefe bench: {} threads, median of {repeat} runs (seconds)", rayon::current_num_threads());
+    say!(
+        "brakefe bench: {} threads, median of {repeat} runs (seconds)",
+        rayon::current_num_threads()
+    );
     for f in files {
         let dir = out.join(cases::case_name(f));
         let mut stages: Vec<(String, Vec<f64>)> = Vec::new();
@@ -159,7 +174,8 @@ fn bench(files: &[PathBuf], repeat: usize, out: &std::path::Path) -> Result<()> 
             let clock = std::time::Instant::now();
             cases::run_case(f, &dir)?;
             wall.push(clock.elapsed().as_secs_f64());
-            let text = std::fs::read_to_string(dir.join("summary.json")).context("reading summary.json")?;
+            let text = std::fs::read_to_string(dir.join("summary.json"))
+                .context("reading summary.json")?;
             let v: serde_json::Value = serde_json::from_str(&text)?;
             if let Some(t) = v.get("timing").and_then(|t| t.as_object()) {
                 for (k, x) in t {
@@ -176,11 +192,11 @@ fn bench(files: &[PathBuf], repeat: usize, out: &std::path::Path) -> Result<()> 
                 v["nodes"], v["elements"], v["dofs"], v["steps"]
             );
         }
-        println!("{}  ({info})", f.display());
+        say!("{}  ({info})", f.display());
         stages.push(("wall (incl. output)".into(), wall));
         for (k, mut xs) in stages {
             xs.sort_by(f64::total_cmp);
-            println!("  {k:<22} {:>10.4}", xs[xs.len() / 2]);
+            say!("  {k:<22} {:>10.4}", xs[xs.len() / 2]);
         }
     }
     Ok(())

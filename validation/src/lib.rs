@@ -2,3 +2,4 @@
 //! in [`analytic`], checked against the FE solver by the integration tests in `tests/`.
 
 pub mod analytic;
+pub mod dynamics_ref;

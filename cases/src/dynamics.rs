@@ -1,1 +1,0 @@
-//! Runners for `frame2d` and `bounce_pitch` cases.

@@ -1,1 +1,0 @@
-//! Structural dynamics: frame elements, Newmark, Guyan reduction, modal analysis.
