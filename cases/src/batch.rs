@@ -19,7 +19,10 @@ pub fn collect(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, CaseError> {
         } else if p.is_file() {
             files.push(p.clone());
         } else {
-            return Err(CaseError::File { file: p.clone(), reason: "no such file or directory".into() });
+            return Err(CaseError::File {
+                file: p.clone(),
+                reason: "no such file or directory".into(),
+            });
         }
     }
     files.sort();
@@ -28,7 +31,10 @@ pub fn collect(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, CaseError> {
 }
 
 fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> Result<(), CaseError> {
-    let rd = std::fs::read_dir(dir).map_err(|e| CaseError::File { file: dir.to_path_buf(), reason: e.to_string() })?;
+    let rd = std::fs::read_dir(dir).map_err(|e| CaseError::File {
+        file: dir.to_path_buf(),
+        reason: e.to_string(),
+    })?;
     let mut entries: Vec<PathBuf> = rd.filter_map(|e| e.ok().map(|e| e.path())).collect();
     entries.sort();
     for p in entries {
@@ -51,7 +57,11 @@ pub struct BatchRow {
 
 /// Run `files` in parallel (in the current rayon pool), each into `out/<name>/`;
 /// `progress` is called once per finished case.
-pub fn run_batch(files: &[PathBuf], out: &Path, progress: &(dyn Fn(&BatchRow) + Sync)) -> Vec<BatchRow> {
+pub fn run_batch(
+    files: &[PathBuf],
+    out: &Path,
+    progress: &(dyn Fn(&BatchRow) + Sync),
+) -> Vec<BatchRow> {
     let names: Vec<String> = files.iter().map(|f| case_name(f)).collect();
     let mut rows: Vec<BatchRow> = files
         .par_iter()
@@ -63,7 +73,12 @@ pub fn run_batch(files: &[PathBuf], out: &Path, progress: &(dyn Fn(&BatchRow) + 
             let dir_name = if dup { format!("{n}-{i}") } else { n.clone() };
             let clock = std::time::Instant::now();
             let result = run_case(f, &out.join(&dir_name));
-            let row = BatchRow { file: f.clone(), name: dir_name, result, seconds: clock.elapsed().as_secs_f64() };
+            let row = BatchRow {
+                file: f.clone(),
+                name: dir_name,
+                result,
+                seconds: clock.elapsed().as_secs_f64(),
+            };
             progress(&row);
             row
         })
@@ -84,7 +99,10 @@ pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::Outpu
             }
         }
     }
-    let mut header: Vec<String> = ["case", "file", "model", "status", "seconds", "error"].iter().map(|s| s.to_string()).collect();
+    let mut header: Vec<String> = ["case", "file", "model", "status", "seconds", "error"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
     header.extend(metric_names.iter().cloned());
     let table: Vec<Vec<String>> = rows
         .iter()
@@ -92,13 +110,29 @@ pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::Outpu
             let mut v = vec![r.name.clone(), r.file.display().to_string()];
             match &r.result {
                 Ok(o) => {
-                    v.extend([o.model.clone(), "ok".into(), format!("{:.4}", r.seconds), String::new()]);
+                    v.extend([
+                        o.model.clone(),
+                        "ok".into(),
+                        format!("{:.4}", r.seconds),
+                        String::new(),
+                    ]);
                     for m in &metric_names {
-                        v.push(o.metrics.iter().find(|(k, _)| k == m).map(|(_, x)| format!("{x}")).unwrap_or_default());
+                        v.push(
+                            o.metrics
+                                .iter()
+                                .find(|(k, _)| k == m)
+                                .map(|(_, x)| format!("{x}"))
+                                .unwrap_or_default(),
+                        );
                     }
                 }
                 Err(e) => {
-                    v.extend([String::new(), "failed".into(), format!("{:.4}", r.seconds), e.to_string()]);
+                    v.extend([
+                        String::new(),
+                        "failed".into(),
+                        format!("{:.4}", r.seconds),
+                        e.to_string(),
+                    ]);
                     v.extend(metric_names.iter().map(|_| String::new()));
                 }
             }

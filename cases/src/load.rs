@@ -88,7 +88,10 @@ impl TimeShape {
     pub fn integral(&self) -> f64 {
         match self {
             TimeShape::LinearDecay { stop } => 0.5 * stop,
-            TimeShape::Table(pts) => pts.windows(2).map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0)).sum(),
+            TimeShape::Table(pts) => pts
+                .windows(2)
+                .map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0))
+                .sum(),
         }
     }
     /// The time at which the flux ends.
@@ -149,7 +152,13 @@ pub struct FluxLoad {
 }
 
 /// Rear-wheel-limited deceleration a = g c μ/(1 + d μ), d = h/l.
-pub fn rear_wheel_deceleration(gravity: f64, rear_fraction: f64, cg_height: f64, wheelbase: f64, friction: f64) -> f64 {
+pub fn rear_wheel_deceleration(
+    gravity: f64,
+    rear_fraction: f64,
+    cg_height: f64,
+    wheelbase: f64,
+    friction: f64,
+) -> f64 {
     let d = cg_height / wheelbase;
     gravity * rear_fraction * friction / (1.0 + d * friction)
 }
@@ -202,7 +211,15 @@ impl Vehicle {
 }
 
 /// The seed's own energy check (SPEC §2): ΔT_avg = ½(½ K1 m V₁²)/(ρ_d c_d A_p L_total).
-pub fn seed_average_rise(k1: f64, mass: f64, speed: f64, density: f64, specific_heat: f64, swept_area: f64, thickness: f64) -> f64 {
+pub fn seed_average_rise(
+    k1: f64,
+    mass: f64,
+    speed: f64,
+    density: f64,
+    specific_heat: f64,
+    swept_area: f64,
+    thickness: f64,
+) -> f64 {
     let ke_avg = 0.5 * (0.5 * k1 * mass * speed * speed);
     ke_avg / (density * swept_area * thickness * specific_heat)
 }
@@ -234,7 +251,11 @@ mod tests {
         let f = v.flux();
         assert!((f.summary.stop_time - 5.128).abs() < 1e-3);
         assert!((f.summary.swept_area - 8.6394e-3).abs() < 1e-7);
-        assert!((f.summary.q0 - 528_117.0).abs() / 528_117.0 < 1e-4, "{}", f.summary.q0);
+        assert!(
+            (f.summary.q0 - 528_117.0).abs() / 528_117.0 < 1e-4,
+            "{}",
+            f.summary.q0
+        );
         // total heat of one face = σ K E / 2
         let expect = 0.5 * v.partition * 0.5 * k1 * 191.0 * v.speed * v.speed;
         assert!((f.summary.total_heat_face - expect).abs() / expect < 1e-12);
@@ -247,7 +268,15 @@ mod tests {
     /// SPEC §2: cast iron, 191 kg, r = 110 mm, 40 km/h, K1 = 1.1 → 20.65 K.
     #[test]
     fn seed_average_rise_reproduces_the_surviving_row() {
-        let dt = seed_average_rise(1.1, 191.0, 40.0 / 3.6, 7228.0, 419.0, 2.0 * PI * 0.110 * 0.025, 0.006);
+        let dt = seed_average_rise(
+            1.1,
+            191.0,
+            40.0 / 3.6,
+            7228.0,
+            419.0,
+            2.0 * PI * 0.110 * 0.025,
+            0.006,
+        );
         assert!((dt - 20.65).abs() < 0.01, "{dt}");
     }
 

@@ -62,8 +62,17 @@ impl Material {
     }
     /// Check that every given value is finite and in its physical range.
     pub fn validate(&self) -> Result<(), MaterialError> {
-        let err = |key, value, reason| MaterialError { material: self.name.clone(), key, value, reason };
-        for (key, v) in [("density", self.density), ("specific_heat", self.specific_heat), ("conductivity", self.conductivity)] {
+        let err = |key, value, reason| MaterialError {
+            material: self.name.clone(),
+            key,
+            value,
+            reason,
+        };
+        for (key, v) in [
+            ("density", self.density),
+            ("specific_heat", self.specific_heat),
+            ("conductivity", self.conductivity),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(err(key, v, "must be finite and > 0"));
             }
@@ -97,7 +106,13 @@ pub const LIBRARY: [&str; 3] = ["cast_iron", "stainless_steel", "pad"];
 
 /// A material of the built-in library by name.
 pub fn library(name: &str) -> Option<Material> {
-    let m = |name: &str, density, specific_heat, conductivity, e: Option<f64>, nu: Option<f64>, a: Option<f64>| Material {
+    let m = |name: &str,
+             density,
+             specific_heat,
+             conductivity,
+             e: Option<f64>,
+             nu: Option<f64>,
+             a: Option<f64>| Material {
         name: name.to_string(),
         density,
         specific_heat,
@@ -107,8 +122,24 @@ pub fn library(name: &str) -> Option<Material> {
         thermal_expansion: a,
     };
     match name {
-        "cast_iron" => Some(m(name, 7228.0, 419.0, 48.0, Some(1.0e11), Some(0.3), Some(9e-6))),
-        "stainless_steel" => Some(m(name, 7800.0, 460.0, 25.0, Some(2.0e11), Some(0.3), Some(11e-6))),
+        "cast_iron" => Some(m(
+            name,
+            7228.0,
+            419.0,
+            48.0,
+            Some(1.0e11),
+            Some(0.3),
+            Some(9e-6),
+        )),
+        "stainless_steel" => Some(m(
+            name,
+            7800.0,
+            460.0,
+            25.0,
+            Some(2.0e11),
+            Some(0.3),
+            Some(11e-6),
+        )),
         "pad" => Some(m(name, 2592.0, 1465.0, 1.61, None, None, None)),
         _ => None,
     }

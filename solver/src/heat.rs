@@ -12,7 +12,9 @@
 
 use crate::mapping::{map_cell, map_face, Geometry, Mapped, ShapeTable};
 use crate::quadrature::Rule;
-use crate::sparse::{add_matrix, assemble_matrix, assemble_vector, ElementDofs, SparsePattern, SymMatrix};
+use crate::sparse::{
+    add_matrix, assemble_matrix, assemble_vector, ElementDofs, SparsePattern, SymMatrix,
+};
 use crate::SolverError;
 use mesh::shape::{cell_shape, face_shape};
 use mesh::Mesh;
@@ -134,7 +136,12 @@ pub fn boundary_mass_kernel(table: &ShapeTable, m: &Mapped, h: f64, ae: &mut [f6
 }
 
 /// Boundary load `fᵉ_i = ∫_Γ q(x) N_i dΓ`, added into `fe`.
-pub fn boundary_load_kernel(table: &ShapeTable, m: &Mapped, q: &dyn Fn(&[f64; 3]) -> f64, fe: &mut [f64]) {
+pub fn boundary_load_kernel(
+    table: &ShapeTable,
+    m: &Mapped,
+    q: &dyn Fn(&[f64; 3]) -> f64,
+    fe: &mut [f64],
+) {
     for p in 0..table.npoints() {
         let n = table.values(p);
         let w = q(&m.x[p]) * m.dmeasure[p];
@@ -164,7 +171,10 @@ pub fn cell_dofs(mesh: &Mesh) -> ElementDofs {
 }
 
 fn face_dofs(mesh: &Mesh, set: &str) -> Result<ElementDofs, SolverError> {
-    let fs = mesh.face_sets.get(set).ok_or_else(|| SolverError::UnknownSet(set.to_string()))?;
+    let fs = mesh
+        .face_sets
+        .get(set)
+        .ok_or_else(|| SolverError::UnknownSet(set.to_string()))?;
     Ok(ElementDofs::new(mesh.face_kind().nodes(), fs.nodes.clone()))
 }
 
@@ -182,7 +192,8 @@ pub fn assemble_heat(model: &HeatModel) -> Result<HeatSystem, SolverError> {
 
     let map = |s: &mut Scratch, e: usize| -> Result<(), SolverError> {
         s.gather(mesh, cells.element(e));
-        map_cell(&ctable, &s.nodes, geometry, &mut s.mapped).map_err(|det| SolverError::InvertedElement { element: e, det })
+        map_cell(&ctable, &s.nodes, geometry, &mut s.mapped)
+            .map_err(|det| SolverError::InvertedElement { element: e, det })
     };
     let capacity = assemble_matrix(&pattern, &cells, |s: &mut Scratch, e, ae| {
         map(s, e)?;
@@ -195,14 +206,17 @@ pub fn assemble_heat(model: &HeatModel) -> Result<HeatSystem, SolverError> {
         Ok(())
     })?;
 
-    let map_f = |s: &mut Scratch, faces: &ElementDofs, set: &str, f: usize| -> Result<(), SolverError> {
-        s.gather(mesh, faces.element(f));
-        map_face(&ftable, &s.nodes, geometry, &mut s.mapped).map_err(|jac| SolverError::DegenerateFace {
-            set: set.to_string(),
-            face: f,
-            jac,
-        })
-    };
+    let map_f =
+        |s: &mut Scratch, faces: &ElementDofs, set: &str, f: usize| -> Result<(), SolverError> {
+            s.gather(mesh, faces.element(f));
+            map_face(&ftable, &s.nodes, geometry, &mut s.mapped).map_err(|jac| {
+                SolverError::DegenerateFace {
+                    set: set.to_string(),
+                    face: f,
+                    jac,
+                }
+            })
+        };
     let mut loads = Vec::new();
     for bc in &model.convection {
         let faces = face_dofs(mesh, &bc.set)?;
@@ -220,7 +234,11 @@ pub fn assemble_heat(model: &HeatModel) -> Result<HeatSystem, SolverError> {
             boundary_load_kernel(&ftable, &s.mapped, &|_| hta, fe);
             Ok(())
         })?;
-        loads.push(TimeLoad { account: "convection".into(), vector, time: Arc::new(|_| 1.0) });
+        loads.push(TimeLoad {
+            account: "convection".into(),
+            vector,
+            time: Arc::new(|_| 1.0),
+        });
     }
     for bc in &model.fluxes {
         let faces = face_dofs(mesh, &bc.set)?;
@@ -230,9 +248,17 @@ pub fn assemble_heat(model: &HeatModel) -> Result<HeatSystem, SolverError> {
             boundary_load_kernel(&ftable, &s.mapped, &|x| q(x), fe);
             Ok(())
         })?;
-        loads.push(TimeLoad { account: bc.account.clone(), vector, time: bc.time.clone() });
+        loads.push(TimeLoad {
+            account: bc.account.clone(),
+            vector,
+            time: bc.time.clone(),
+        });
     }
-    Ok(HeatSystem { capacity, stiffness, loads })
+    Ok(HeatSystem {
+        capacity,
+        stiffness,
+        loads,
+    })
 }
 
 /// Measure (area, length, volume) of a face set or of the whole mesh under a geometry:
@@ -245,10 +271,12 @@ pub fn face_set_measure(mesh: &Mesh, set: &str, geometry: Geometry) -> Result<f6
     let mut total = 0.0;
     for f in 0..faces.count() {
         s.gather(mesh, faces.element(f));
-        map_face(&table, &s.nodes, geometry, &mut s.mapped).map_err(|jac| SolverError::DegenerateFace {
-            set: set.to_string(),
-            face: f,
-            jac,
+        map_face(&table, &s.nodes, geometry, &mut s.mapped).map_err(|jac| {
+            SolverError::DegenerateFace {
+                set: set.to_string(),
+                face: f,
+                jac,
+            }
         })?;
         total += s.mapped.dmeasure.iter().sum::<f64>();
     }
@@ -269,8 +297,14 @@ pub fn locate(mesh: &Mesh, x: [f64; 3]) -> Option<(usize, [f64; 3])> {
         // bounding-box prefilter
         let mut inside = true;
         for a in 0..dim {
-            let lo = cell.iter().map(|&i| mesh.coords[i][a]).fold(f64::INFINITY, f64::min);
-            let hi = cell.iter().map(|&i| mesh.coords[i][a]).fold(f64::NEG_INFINITY, f64::max);
+            let lo = cell
+                .iter()
+                .map(|&i| mesh.coords[i][a])
+                .fold(f64::INFINITY, f64::min);
+            let hi = cell
+                .iter()
+                .map(|&i| mesh.coords[i][a])
+                .fold(f64::NEG_INFINITY, f64::max);
             let pad = 1e-9 * (hi - lo).max(1e-12);
             if x[a] < lo - pad || x[a] > hi + pad {
                 inside = false;
@@ -299,7 +333,11 @@ pub fn locate(mesh: &Mesh, x: [f64; 3]) -> Option<(usize, [f64; 3])> {
             }
             let d = if dim == 2 {
                 let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-                [(j[1][1] * r[0] - j[0][1] * r[1]) / det, (-j[1][0] * r[0] + j[0][0] * r[1]) / det, 0.0]
+                [
+                    (j[1][1] * r[0] - j[0][1] * r[1]) / det,
+                    (-j[1][0] * r[0] + j[0][0] * r[1]) / det,
+                    0.0,
+                ]
             } else {
                 let (_, inv) = crate::mapping::invert3(&j);
                 let mut d = [0.0; 3];
@@ -315,7 +353,10 @@ pub fn locate(mesh: &Mesh, x: [f64; 3]) -> Option<(usize, [f64; 3])> {
                 break;
             }
         }
-        let out = xi[..dim].iter().map(|v| (v.abs() - 1.0).max(0.0)).fold(0.0, f64::max);
+        let out = xi[..dim]
+            .iter()
+            .map(|v| (v.abs() - 1.0).max(0.0))
+            .fold(0.0, f64::max);
         if out < 1e-9 {
             return Some((e, xi));
         }

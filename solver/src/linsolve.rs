@@ -42,8 +42,9 @@ impl LinearSolver for Cholesky {
         let sym = match &self.symbolic {
             Some((k, s)) if *k == key => s.clone(),
             _ => {
-                let s = SymbolicLlt::try_new(a.pattern.symbolic().as_ref(), Side::Lower)
-                    .map_err(|e| SolverError::NotPositiveDefinite(format!("symbolic analysis: {e:?}")))?;
+                let s = SymbolicLlt::try_new(a.pattern.symbolic().as_ref(), Side::Lower).map_err(
+                    |e| SolverError::NotPositiveDefinite(format!("symbolic analysis: {e:?}")),
+                )?;
                 self.symbolic = Some((key, s.clone()));
                 s
             }
@@ -91,7 +92,11 @@ impl Dirichlet {
         for &d in &dofs {
             mask[d] = true;
         }
-        Dirichlet { dofs, mask, columns: Vec::new() }
+        Dirichlet {
+            dofs,
+            mask,
+            columns: Vec::new(),
+        }
     }
     pub fn is_empty(&self) -> bool {
         self.dofs.is_empty()
@@ -176,6 +181,9 @@ mod tests {
         })
         .unwrap();
         let mut s = Cholesky::new();
-        assert!(matches!(s.factorize(&a), Err(SolverError::NotPositiveDefinite(_))));
+        assert!(matches!(
+            s.factorize(&a),
+            Err(SolverError::NotPositiveDefinite(_))
+        ));
     }
 }

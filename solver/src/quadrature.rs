@@ -79,7 +79,10 @@ pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
             (vec![-b, -a, a, b], vec![wb, wa, wa, wb])
         }
         _ => {
-            assert!(n == 5, "Gauss–Legendre rules are tabulated for 1..=5 points");
+            assert!(
+                n == 5,
+                "Gauss–Legendre rules are tabulated for 1..=5 points"
+            );
             let r = (10.0f64 / 7.0).sqrt();
             let a = (5.0 - 2.0 * r).sqrt() / 3.0;
             let b = (5.0 + 2.0 * r).sqrt() / 3.0;

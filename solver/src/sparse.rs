@@ -127,17 +127,36 @@ impl SymMatrix {
     }
     /// `a·A + b·B` on the same pattern.
     pub fn combine(a: f64, am: &SymMatrix, b: f64, bm: &SymMatrix) -> SymMatrix {
-        assert!(Arc::ptr_eq(&am.pattern, &bm.pattern), "matrices must share a pattern");
-        let values = am.values.iter().zip(&bm.values).map(|(x, y)| a * x + b * y).collect();
-        SymMatrix { pattern: am.pattern.clone(), values }
+        assert!(
+            Arc::ptr_eq(&am.pattern, &bm.pattern),
+            "matrices must share a pattern"
+        );
+        let values = am
+            .values
+            .iter()
+            .zip(&bm.values)
+            .map(|(x, y)| a * x + b * y)
+            .collect();
+        SymMatrix {
+            pattern: am.pattern.clone(),
+            values,
+        }
     }
     /// `self += s·other`.
     pub fn add_scaled(&mut self, s: f64, other: &SymMatrix) {
-        assert!(Arc::ptr_eq(&self.pattern, &other.pattern), "matrices must share a pattern");
-        self.values.iter_mut().zip(&other.values).for_each(|(x, y)| *x += s * y);
+        assert!(
+            Arc::ptr_eq(&self.pattern, &other.pattern),
+            "matrices must share a pattern"
+        );
+        self.values
+            .iter_mut()
+            .zip(&other.values)
+            .for_each(|(x, y)| *x += s * y);
     }
     pub fn diagonal(&self) -> Vec<f64> {
-        (0..self.n()).map(|i| self.values[self.pattern.find(i, i).expect("diagonal in pattern")]).collect()
+        (0..self.n())
+            .map(|i| self.values[self.pattern.find(i, i).expect("diagonal in pattern")])
+            .collect()
     }
     /// A faer view for the linear solvers.
     pub fn as_faer(&self) -> SparseColMatRef<'_, usize, f64> {
@@ -191,7 +210,10 @@ where
             let ae = &buf[k * size..(k + 1) * size];
             for (a, &ca) in dofs.iter().enumerate() {
                 for (b, &rb) in dofs.iter().enumerate() {
-                    let pos = m.pattern.find(rb, ca).expect("element entry outside the pattern");
+                    let pos = m
+                        .pattern
+                        .find(rb, ca)
+                        .expect("element entry outside the pattern");
                     m.values[pos] += ae[b * nd + a];
                 }
             }

@@ -73,16 +73,26 @@ pub struct EnergyLedger {
 
 impl EnergyLedger {
     pub fn account(&self, name: &str) -> f64 {
-        self.accounts.iter().filter(|(n, _)| n == name).map(|(_, v)| v).sum()
+        self.accounts
+            .iter()
+            .filter(|(n, _)| n == name)
+            .map(|(_, v)| v)
+            .sum()
     }
     /// An account integrated by the trapezoidal rule.
     pub fn account_trapezoid(&self, name: &str) -> f64 {
-        self.accounts_trapezoid.iter().filter(|(n, _)| n == name).map(|(_, v)| v).sum()
+        self.accounts_trapezoid
+            .iter()
+            .filter(|(n, _)| n == name)
+            .map(|(_, v)| v)
+            .sum()
     }
     /// |stored − (trapezoidal net heat)| relative to the largest term: the
     /// time-discretisation error of the energy, O(Δt²) for second-order schemes.
     pub fn physical_residual(&self) -> f64 {
-        let net = self.accounts_trapezoid.iter().map(|(_, v)| v).sum::<f64>() - self.boundary_exchange_trapezoid + self.prescribed;
+        let net = self.accounts_trapezoid.iter().map(|(_, v)| v).sum::<f64>()
+            - self.boundary_exchange_trapezoid
+            + self.prescribed;
         let scale = self
             .accounts_trapezoid
             .iter()
@@ -105,7 +115,11 @@ impl EnergyLedger {
             .accounts
             .iter()
             .map(|(_, v)| v.abs())
-            .chain([self.boundary_exchange.abs(), self.prescribed.abs(), self.stored_scheme.abs()])
+            .chain([
+                self.boundary_exchange.abs(),
+                self.prescribed.abs(),
+                self.stored_scheme.abs(),
+            ])
             .fold(0.0, f64::max);
         if scale == 0.0 {
             0.0
@@ -157,15 +171,23 @@ pub fn solve_transient(
 ) -> Result<TransientReport, SolverError> {
     let n = sys.n();
     if initial.len() != n {
-        return Err(SolverError::Input(format!("initial field has {} values for {n} dofs", initial.len())));
+        return Err(SolverError::Input(format!(
+            "initial field has {} values for {n} dofs",
+            initial.len()
+        )));
     }
     if !(grid.dt > 0.0 && grid.dt.is_finite()) || grid.steps == 0 {
-        return Err(SolverError::Input(format!("time grid needs dt > 0 and steps ≥ 1 (dt = {}, steps = {})", grid.dt, grid.steps)));
+        return Err(SolverError::Input(format!(
+            "time grid needs dt > 0 and steps ≥ 1 (dt = {}, steps = {})",
+            grid.dt, grid.steps
+        )));
     }
     let dt = grid.dt;
     if let Scheme::Theta { theta } = scheme {
         if !(0.5..=1.0).contains(&theta) {
-            return Err(SolverError::Input(format!("theta = {theta} outside [0.5, 1]")));
+            return Err(SolverError::Input(format!(
+                "theta = {theta} outside [0.5, 1]"
+            )));
         }
     }
     // Step matrix coefficients (of C and K) and the scheme used at each step.
@@ -180,7 +202,12 @@ pub fn solve_transient(
     let mut bc = Dirichlet::new(n, prescribed.map(|p| p.dofs.clone()).unwrap_or_default());
     let bc_values: Vec<f64> = match prescribed {
         Some(p) => {
-            let mut pairs: Vec<(usize, f64)> = p.dofs.iter().copied().zip(p.values.iter().copied()).collect();
+            let mut pairs: Vec<(usize, f64)> = p
+                .dofs
+                .iter()
+                .copied()
+                .zip(p.values.iter().copied())
+                .collect();
             pairs.sort_by_key(|x| x.0);
             pairs.dedup_by_key(|x| x.0);
             pairs.into_iter().map(|x| x.1).collect()
@@ -190,7 +217,10 @@ pub fn solve_transient(
     let mut factored: Option<(f64, f64)> = None;
     let mut factorizations = 0;
     let mut factor_seconds = 0.0;
-    let mut factorize = |coef: (f64, f64), bc: &mut Dirichlet, solver: &mut dyn LinearSolver| -> Result<(), SolverError> {
+    let mut factorize = |coef: (f64, f64),
+                         bc: &mut Dirichlet,
+                         solver: &mut dyn LinearSolver|
+     -> Result<(), SolverError> {
         if factored == Some(coef) {
             return Ok(());
         }
@@ -221,7 +251,13 @@ pub fn solve_transient(
     let account_of: Vec<usize> = sys
         .loads
         .iter()
-        .map(|l| ledger.accounts.iter().position(|(n, _)| *n == l.account).unwrap())
+        .map(|l| {
+            ledger
+                .accounts
+                .iter()
+                .position(|(n, _)| *n == l.account)
+                .unwrap()
+        })
         .collect();
 
     let t0: Vec<f64> = initial.to_vec();
@@ -234,7 +270,12 @@ pub fn solve_transient(
     let mut tmp = vec![0.0; n];
     let mut tmp2 = vec![0.0; n];
     sys.load_at(grid.time(0), &mut f_cur);
-    observer(&StepState { step: 0, time: grid.time(0), temperature: &t_cur, energy: &ledger })?;
+    observer(&StepState {
+        step: 0,
+        time: grid.time(0),
+        temperature: &t_cur,
+        energy: &ledger,
+    })?;
     let mut max_residual: f64 = 0.0;
     let mut bdf2_offset = 0.0;
 
@@ -249,7 +290,9 @@ pub fn solve_transient(
                 sys.capacity.mul_vec(&t_cur, &mut tmp);
                 sys.stiffness.mul_vec(&t_cur, &mut tmp2);
                 for i in 0..n {
-                    b[i] = tmp[i] / dt - (1.0 - theta) * tmp2[i] + theta * f_next[i] + (1.0 - theta) * f_cur[i];
+                    b[i] = tmp[i] / dt - (1.0 - theta) * tmp2[i]
+                        + theta * f_next[i]
+                        + (1.0 - theta) * f_cur[i];
                 }
             }
             Scheme::Bdf2 => {
@@ -313,7 +356,12 @@ pub fn solve_transient(
             Scheme::Bdf2 => 1.5 * c1t - 0.5 * dot(&c1, &t_prev) - c1t0 - bdf2_offset,
         };
         max_residual = max_residual.max(ledger.residual());
-        observer(&StepState { step, time: t_new, temperature: &t_cur, energy: &ledger })?;
+        observer(&StepState {
+            step,
+            time: t_new,
+            temperature: &t_cur,
+            energy: &ledger,
+        })?;
     }
     Ok(TransientReport {
         energy: ledger,
@@ -336,7 +384,12 @@ pub fn solve_steady(
     let mut b = vec![0.0; n];
     sys.load_at(t_eval, &mut b);
     if let Some(p) = prescribed {
-        let mut pairs: Vec<(usize, f64)> = p.dofs.iter().copied().zip(p.values.iter().copied()).collect();
+        let mut pairs: Vec<(usize, f64)> = p
+            .dofs
+            .iter()
+            .copied()
+            .zip(p.values.iter().copied())
+            .collect();
         pairs.sort_by_key(|x| x.0);
         pairs.dedup_by_key(|x| x.0);
         let mut bc = Dirichlet::new(n, pairs.iter().map(|x| x.0).collect());
@@ -347,7 +400,10 @@ pub fn solve_steady(
     solver.factorize(&a)?;
     solver.solve_in_place(&mut b)?;
     if b.iter().any(|v| !v.is_finite()) {
-        return Err(SolverError::NonFinite { step: 0, time: t_eval });
+        return Err(SolverError::NonFinite {
+            step: 0,
+            time: t_eval,
+        });
     }
     Ok(b)
 }
