@@ -22,6 +22,15 @@ pub fn parse_case<T: DeserializeOwned>(ctx: &CaseContext, text: &str) -> Result<
     })
 }
 
+/// " unit", or nothing for a dimensionless value.
+fn with_unit(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
 /// Check `lo <= value <= hi` (both inclusive), naming the key and the range otherwise.
 pub fn check_range(
     ctx: &CaseContext,
@@ -34,9 +43,10 @@ pub fn check_range(
     if value.is_finite() && value >= lo && value <= hi {
         Ok(())
     } else {
+        let u = with_unit(unit);
         Err(ctx.input_error(
             key,
-            format!("{value} {unit} is outside the allowed range [{lo}, {hi}] {unit}"),
+            format!("{value}{u} is outside the allowed range [{lo}, {hi}]{u}"),
         ))
     }
 }
@@ -51,10 +61,8 @@ pub fn check_positive(
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(ctx.input_error(
-            key,
-            format!("{value} {unit} must be a finite number > 0 {unit}"),
-        ))
+        let u = with_unit(unit);
+        Err(ctx.input_error(key, format!("{value}{u} must be a finite number > 0{u}")))
     }
 }
 

@@ -324,9 +324,13 @@ pub fn thermal_metrics(r: &ThermalResult) -> Vec<(String, f64)> {
     vec![
         ("max_temperature".into(), r.max_value),
         ("max_temperature_time".into(), r.max_time),
+        ("deceleration".into(), g(&["load", "deceleration"])),
+        ("k1".into(), g(&["load", "k1"])),
         ("stop_time".into(), g(&["load", "stop_time"])),
-        ("q0".into(), g(&["load", "q0"])),
         ("partition".into(), g(&["load", "partition"])),
+        ("swept_area".into(), g(&["load", "swept_area"])),
+        ("q0".into(), g(&["load", "q0"])),
+        ("total_heat_face".into(), g(&["load", "total_heat_face"])),
         ("fe_surface_avg_rise".into(), r.surface_avg_rise),
         (
             "seed_delta_t_avg".into(),
@@ -337,6 +341,9 @@ pub fn thermal_metrics(r: &ThermalResult) -> Vec<(String, f64)> {
             g(&["energy", "balance_residual"]),
         ),
     ]
+    .into_iter()
+    .filter(|(_, v)| v.is_finite())
+    .collect()
 }
 
 /// Outcome for the batch table.
