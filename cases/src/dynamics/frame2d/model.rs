@@ -1,0 +1,559 @@
+//! Building the solver model of a `frame2d` case: nodes and elements (incl. generated
+//! beam lines), constraints, assembled matrices, derived inputs, load steps, and the
+//! output (history column) definitions with their evaluation.
+
+use super::super::common::*;
+use super::super::vehicle::BrakingResult;
+use super::schema::*;
+use crate::parse::check_range;
+use crate::{CaseContext, CaseError};
+use solver::dynamics::frame::{DofMap, Matrices, Node};
+use solver::dynamics::loads::GridPoint;
+use solver::dynamics::{
+    Dof, Element, ElementKind, Frame, LoadHistory, LoadStep, Mat, SpringAction, State, Vector,
+};
+
+#[derive(Clone, Copy, Debug)]
+enum Eval {
+    Dof { global: usize, quantity: Quantity },
+    Element { index: usize, component: usize },
+    Reaction { global: usize },
+    Load { global: usize },
+}
+
+#[derive(Clone, Debug)]
+struct OutputDef {
+    name: String,
+    eval: Eval,
+    response: ResponseSpec,
+    scale: f64,
+}
+
+/// A validated, assembled frame case.
+pub struct FrameModel {
+    pub frame: Frame,
+    /// Global matrices (all DOFs).
+    pub global: Matrices,
+    /// Free-DOF K, M, C.
+    pub k: Mat,
+    pub m: Mat,
+    pub c: Mat,
+    pub gravity: f64,
+    /// Global gravity load.
+    pub f_gravity: Vector,
+    pub history: Option<LoadHistory>,
+    /// Global DOF of each load channel.
+    pub channels: Vec<usize>,
+    outputs: Vec<OutputDef>,
+    pub braking: Option<BrakingResult>,
+    pub derived: Derived,
+}
+
+/// Validate and assemble a frame case.
+pub fn build_frame_model(ctx: &CaseContext, case: &Frame2dCase) -> Result<FrameModel, CaseError> {
+    check_range(ctx, "gravity", case.gravity, 0.0, 100.0, "m/s²")?;
+    let mut nodes: Vec<Node> = case
+        .nodes
+        .iter()
+        .map(|n| Node {
+            id: n.id,
+            x: n.x,
+            y: n.y,
+        })
+        .collect();
+    let mut elements = Vec::new();
+    for (i, bl) in case.beam_lines.iter().enumerate() {
+        let key = format!("beam_lines[{i}]");
+        if bl.divisions == 0 || bl.divisions > 10_000 {
+            return Err(ctx.input_error(
+                format!("{key}.divisions"),
+                format!("{} is outside the allowed range [1, 10000]", bl.divisions),
+            ));
+        }
+        let (a, inertia) = section(ctx, &key, bl.area, bl.inertia, bl.diameter)?;
+        for k in 0..=bl.divisions {
+            let w = k as f64 / bl.divisions as f64;
+            nodes.push(Node {
+                id: bl.first_node + k,
+                x: bl.start[0] + w * (bl.end[0] - bl.start[0]),
+                y: bl.start[1] + w * (bl.end[1] - bl.start[1]),
+            });
+        }
+        for k in 0..bl.divisions {
+            elements.push(Element {
+                id: bl.first_element + k,
+                kind: ElementKind::Beam {
+                    nodes: [bl.first_node + k, bl.first_node + k + 1],
+                    youngs_modulus: bl.youngs_modulus,
+                    area: a,
+                    inertia,
+                    density: bl.density,
+                },
+            });
+        }
+    }
+    for (i, e) in case.elements.iter().enumerate() {
+        let key = format!("elements[{i}]");
+        let el = match e {
+            ElementSpec::Beam {
+                id,
+                nodes,
+                youngs_modulus,
+                area,
+                inertia,
+                diameter,
+                density,
+            } => {
+                let (a, inertia) = section(ctx, &key, *area, *inertia, *diameter)?;
+                Element {
+                    id: *id,
+                    kind: ElementKind::Beam {
+                        nodes: *nodes,
+                        youngs_modulus: *youngs_modulus,
+                        area: a,
+                        inertia,
+                        density: *density,
+                    },
+                }
+            }
+            ElementSpec::SpringDamper {
+                id,
+                nodes,
+                stiffness,
+                damping,
+                action,
+            } => {
+                let action = if action.eq_ignore_ascii_case("axial") {
+                    SpringAction::Axial
+                } else {
+                    SpringAction::OnDof(Dof::parse(action).ok_or_else(|| {
+                        ctx.input_error(format!("{key}.action"), format!("\"{action}\" is not allowed; use \"axial\", \"UX\", \"UY\" or \"ROTZ\""))
+                    })?)
+                };
+                Element {
+                    id: *id,
+                    kind: ElementKind::SpringDamper {
+                        nodes: *nodes,
+                        stiffness: *stiffness,
+                        damping: *damping,
+                        action,
+                    },
+                }
+            }
+            ElementSpec::Mass {
+                id,
+                node,
+                mass,
+                rotary_inertia,
+            } => Element {
+                id: *id,
+                kind: ElementKind::Mass {
+                    node: *node,
+                    mass: *mass,
+                    rotary_inertia: *rotary_inertia,
+                },
+            },
+        };
+        elements.push(el);
+    }
+    let mut constraints = Vec::new();
+    for (i, c) in case.constraints.iter().enumerate() {
+        for (j, d) in c.dofs.iter().enumerate() {
+            if d.eq_ignore_ascii_case("all") {
+                constraints.extend(Dof::ALL.iter().map(|&x| (c.node, x)));
+            } else {
+                constraints.push((
+                    c.node,
+                    parse_dof(ctx, &format!("constraints[{i}].dofs[{j}]"), d)?,
+                ));
+            }
+        }
+    }
+    if nodes.is_empty() {
+        return Err(ctx.input_error("nodes", "the frame has no nodes"));
+    }
+    if 3 * nodes.len() > 6000 {
+        return Err(ctx.input_error(
+            "nodes",
+            format!(
+                "{} nodes: at most 2000 are supported (dense matrices)",
+                nodes.len()
+            ),
+        ));
+    }
+    let frame = Frame::new(nodes, elements, &constraints).map_err(|e| {
+        use solver::dynamics::DynError as D;
+        let elem_key =
+            |id: usize, field: &str| match case.elements.iter().position(|x| spec_id(x) == id) {
+                Some(i) => format!("elements[{i}].{field}"),
+                None => "beam_lines".to_string(),
+            };
+        let key = match &e {
+            D::UnknownNodeRef { .. } => "constraints".to_string(),
+            D::DuplicateNode { .. } => "nodes".to_string(),
+            D::BadProperty { element, what, .. } => elem_key(*element, what),
+            D::UnknownNode { element, .. } | D::ZeroLength { element, .. } => {
+                // a point mass names its one node `node`, the two-node elements `nodes`
+                let field = match case.elements.iter().find(|x| spec_id(x) == *element) {
+                    Some(ElementSpec::Mass { .. }) => "node",
+                    _ => "nodes",
+                };
+                elem_key(*element, field)
+            }
+            _ => "elements".to_string(),
+        };
+        dyn_err(ctx, &key, e)
+    })?;
+    if frame.dofmap().nfree() == 0 {
+        return Err(ctx.input_error("constraints", "every DOF is constrained: nothing to solve"));
+    }
+    let global = frame.assemble();
+    let dm: &DofMap = frame.dofmap();
+    let (k, m, c) = (
+        dm.restrict(&global.k),
+        dm.restrict(&global.m),
+        dm.restrict(&global.c),
+    );
+    frame
+        .factor_stiffness(&k)
+        .map_err(|e| dyn_err(ctx, "constraints", e))?;
+    let f_gravity = frame.gravity_load(&global.m, case.gravity);
+
+    // derived inputs
+    let mut derived = Derived::default();
+    let braking = match &case.braking {
+        Some(b) => {
+            let r = b.evaluate(ctx)?;
+            derived.values.push(("pitch_moment".into(), r.pitch_moment));
+            Some(r)
+        }
+        None => None,
+    };
+    if let Some(curb) = &case.curb {
+        check_range(ctx, "curb.height", curb.height, -1.0, 1.0, "m")?;
+        let ids = curb.elements.as_ref().ok_or_else(|| {
+            ctx.input_error(
+                "curb.elements",
+                "list the spring_damper element ids whose stiffnesses add up to the curb force",
+            )
+        })?;
+        let mut ksum = 0.0;
+        for (j, id) in ids.iter().enumerate() {
+            let e = frame.element_position(*id).map(|p| &frame.elements()[p]);
+            match e.map(|e| &e.kind) {
+                Some(ElementKind::SpringDamper { stiffness, .. }) => ksum += stiffness,
+                _ => {
+                    return Err(ctx.input_error(
+                        format!("curb.elements[{j}]"),
+                        format!("element {id} is not a spring_damper of this frame"),
+                    ))
+                }
+            }
+        }
+        derived
+            .values
+            .push(("curb_force".into(), ksum * curb.height));
+    }
+
+    // load steps
+    let mut channels: Vec<usize> = Vec::new();
+    let mut steps = Vec::new();
+    for (i, ls) in case.load_steps.iter().enumerate() {
+        let mut values = Vec::new();
+        for (j, l) in ls.loads.iter().enumerate() {
+            let key = format!("load_steps[{i}].loads[{j}]");
+            let dof = parse_dof(ctx, &format!("{key}.dof"), &l.dof)?;
+            let g = frame.global_dof(l.node, dof).ok_or_else(|| {
+                ctx.input_error(
+                    format!("{key}.node"),
+                    format!("node {} does not exist", l.node),
+                )
+            })?;
+            if frame.dofmap().to_free[g].is_none() {
+                return Err(ctx.input_error(
+                    key,
+                    format!(
+                        "{} of node {} is constrained; a load there has no effect",
+                        dof.name(),
+                        l.node
+                    ),
+                ));
+            }
+            let ch = match channels.iter().position(|&x| x == g) {
+                Some(p) => p,
+                None => {
+                    channels.push(g);
+                    channels.len() - 1
+                }
+            };
+            values.push((ch, derived.resolve(ctx, &format!("{key}.value"), &l.value)?));
+        }
+        steps.push(LoadStep {
+            end_time: ls.end_time,
+            time_step: ls.time_step,
+            application: ls.application.into(),
+            values,
+        });
+    }
+    let history = if steps.is_empty() {
+        if case.transient.is_some() {
+            return Err(ctx.input_error(
+                "load_steps",
+                "a [transient] analysis needs at least one [[load_steps]] (end time and time step)",
+            ));
+        }
+        None
+    } else {
+        let h = LoadHistory::new(channels.len(), steps).map_err(|e| match e {
+            solver::dynamics::DynError::BadLoadStep { step, reason } => {
+                ctx.input_error(format!("load_steps[{}]", step.saturating_sub(1)), reason)
+            }
+            other => dyn_err(ctx, "load_steps", other),
+        })?;
+        check_grid_len(ctx, h.grid().len())?;
+        Some(h)
+    };
+
+    // outputs
+    let mut outputs = Vec::new();
+    for (i, o) in case.outputs.iter().enumerate() {
+        let key = format!("outputs[{i}]");
+        let node_dof = |node: usize, dof: &str| -> Result<usize, CaseError> {
+            let d = parse_dof(ctx, &format!("{key}.dof"), dof)?;
+            frame.global_dof(node, d).ok_or_else(|| {
+                ctx.input_error(format!("{key}.node"), format!("node {node} does not exist"))
+            })
+        };
+        let (name, eval, response, scale) = match o {
+            OutputSpec::Dof {
+                name,
+                node,
+                dof,
+                quantity,
+                response,
+                scale,
+            } => {
+                let g = node_dof(*node, dof)?;
+                if *response == ResponseSpec::QuasiStatic && *quantity != Quantity::Displacement {
+                    return Err(ctx.input_error(
+                        format!("{key}.quantity"),
+                        "a quasi-static response has no velocity or acceleration",
+                    ));
+                }
+                (
+                    name,
+                    Eval::Dof {
+                        global: g,
+                        quantity: *quantity,
+                    },
+                    *response,
+                    *scale,
+                )
+            }
+            OutputSpec::Element {
+                name,
+                element,
+                component,
+                response,
+                scale,
+            } => {
+                let index = frame.element_position(*element).ok_or_else(|| {
+                    ctx.input_error(
+                        format!("{key}.element"),
+                        format!("element {element} does not exist"),
+                    )
+                })?;
+                let names = frame.force_component_names(index);
+                let comp = names.iter().position(|c| c.eq_ignore_ascii_case(component)).ok_or_else(|| {
+                    ctx.input_error(
+                        format!("{key}.component"),
+                        if names.is_empty() {
+                            format!("element {element} is a point mass and has no force components")
+                        } else {
+                            format!("\"{component}\" is not a component of element {element}; allowed: {}", names.join(", "))
+                        },
+                    )
+                })?;
+                (
+                    name,
+                    Eval::Element {
+                        index,
+                        component: comp,
+                    },
+                    *response,
+                    *scale,
+                )
+            }
+            OutputSpec::Reaction {
+                name,
+                node,
+                dof,
+                response,
+                scale,
+            } => {
+                let g = node_dof(*node, dof)?;
+                if frame.dofmap().to_free[g].is_some() {
+                    return Err(ctx.input_error(
+                        format!("{key}.dof"),
+                        format!(
+                            "{} is not constrained, so it has no reaction",
+                            frame.dof_label(g)
+                        ),
+                    ));
+                }
+                (name, Eval::Reaction { global: g }, *response, *scale)
+            }
+            OutputSpec::Load {
+                name,
+                node,
+                dof,
+                scale,
+            } => (
+                name,
+                Eval::Load {
+                    global: node_dof(*node, dof)?,
+                },
+                ResponseSpec::Dynamic,
+                *scale,
+            ),
+        };
+        if name.is_empty() || name.contains(',') || name.contains('"') || name == "time" {
+            return Err(ctx.input_error(format!("{key}.name"), format!("\"{name}\": output names must be non-empty, not \"time\", without commas or quotes")));
+        }
+        if outputs.iter().any(|x: &OutputDef| &x.name == name) {
+            return Err(ctx.input_error(
+                format!("{key}.name"),
+                format!("output name \"{name}\" is used twice"),
+            ));
+        }
+        if !scale.is_finite() {
+            return Err(ctx.input_error(format!("{key}.scale"), "must be a finite number"));
+        }
+        outputs.push(OutputDef {
+            name: name.clone(),
+            eval,
+            response,
+            scale,
+        });
+    }
+    Ok(FrameModel {
+        frame,
+        global,
+        k,
+        m,
+        c,
+        gravity: case.gravity,
+        f_gravity,
+        history,
+        channels,
+        outputs,
+        braking,
+        derived,
+    })
+}
+
+impl FrameModel {
+    /// Global load vector (nodal loads + gravity) at grid point p.
+    pub fn load_global(&self, p: GridPoint) -> Vector {
+        let mut f = self.f_gravity.clone();
+        if let Some(h) = &self.history {
+            let mut vals = vec![0.0; h.nchannels()];
+            h.values_at(p, &mut vals);
+            for (ch, &g) in self.channels.iter().enumerate() {
+                f[g] += vals[ch];
+            }
+        }
+        f
+    }
+
+    /// Names of the output columns (without time).
+    pub fn output_names(&self) -> Vec<String> {
+        self.outputs.iter().map(|o| o.name.clone()).collect()
+    }
+
+    pub(super) fn needs_quasi_static(&self) -> bool {
+        self.outputs
+            .iter()
+            .any(|o| o.response == ResponseSpec::QuasiStatic)
+    }
+
+    /// Evaluate every output for a free-DOF state and the global load `f`.
+    pub(super) fn eval_outputs(&self, s: &State, f: &Vector, uqs: Option<&Vector>) -> Vec<f64> {
+        let dm = self.frame.dofmap();
+        let (u, v, a) = (
+            dm.expand_vec(&s.u),
+            dm.expand_vec(&s.v),
+            dm.expand_vec(&s.a),
+        );
+        let zero = Vector::zeros(u.len());
+        let uq = uqs.map(|x| dm.expand_vec(x));
+        self.outputs
+            .iter()
+            .map(|o| {
+                let (uu, vv, aa) = match (o.response, &uq) {
+                    (ResponseSpec::QuasiStatic, Some(q)) => (q, &zero, &zero),
+                    _ => (&u, &v, &a),
+                };
+                let val = match o.eval {
+                    Eval::Dof { global, quantity } => match quantity {
+                        Quantity::Displacement => uu[global],
+                        Quantity::Velocity => vv[global],
+                        Quantity::Acceleration => aa[global],
+                    },
+                    Eval::Element { index, component } => {
+                        self.frame.element_force(index, uu, vv)[component].1
+                    }
+                    Eval::Reaction { global } => {
+                        let row = |m: &Mat, x: &Vector| {
+                            (0..x.len()).map(|j| m[(global, j)] * x[j]).sum::<f64>()
+                        };
+                        row(&self.global.k, uu) + row(&self.global.c, vv) + row(&self.global.m, aa)
+                            - f[global]
+                    }
+                    Eval::Load { global } => f[global] - self.f_gravity[global],
+                };
+                o.scale * val
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::parse_frame2d;
+    use super::*;
+
+    fn build_err(elements: &str) -> String {
+        let ctx = CaseContext {
+            file: "bad.toml".into(),
+            out_dir: "unused".into(),
+        };
+        let text = format!(
+            "name = \"f\"\nmodel = \"frame2d\"\n\
+             nodes = [{{ id = 1, x = 0.0, y = 0.0 }}, {{ id = 2, x = 0.0, y = 1.0 }}]\n\
+             elements = [{elements}]\nconstraints = [{{ node = 1, dofs = [\"ALL\"] }}]\n"
+        );
+        let case = parse_frame2d(&ctx, &text).unwrap();
+        match build_frame_model(&ctx, &case) {
+            Ok(_) => panic!("accepted: {elements}"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    /// An unknown node id is reported under the key the element type uses in the file.
+    #[test]
+    fn unknown_node_key_follows_element_type() {
+        let spring = "{ id = 1, type = \"spring_damper\", nodes = [1, 2], stiffness = 1.0 }";
+        let msg = build_err(&format!(
+            "{spring}, {{ id = 2, type = \"mass\", node = 9, mass = 1.0 }}"
+        ));
+        assert!(
+            msg.contains("elements[1].node") && !msg.contains("elements[1].nodes"),
+            "{msg}"
+        );
+        assert!(msg.contains("node 9"), "{msg}");
+        let msg =
+            build_err("{ id = 1, type = \"spring_damper\", nodes = [1, 9], stiffness = 1.0 }");
+        assert!(msg.contains("elements[0].nodes"), "{msg}");
+    }
+}
