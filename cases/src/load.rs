@@ -110,13 +110,8 @@ impl TimeShape {
 fn table_eval(pts: &[(f64, f64)], t: f64) -> f64 {
     match pts.iter().position(|p| p.0 >= t) {
         None => 0.0,
-        Some(0) => {
-            if t == pts[0].0 {
-                pts[0].1
-            } else {
-                0.0
-            }
-        }
+        Some(0) if t == pts[0].0 => pts[0].1,
+        Some(0) => 0.0,
         Some(i) => {
             let (a, b) = (pts[i - 1], pts[i]);
             a.1 + (b.1 - a.1) * (t - a.0) / (b.0 - a.0)

@@ -488,7 +488,7 @@ pub fn resolve_load(
                         );
                     }
                     for (i, w) in t.windows(2).enumerate() {
-                        if !(w[1][0] > w[0][0]) {
+                        if w[1][0] <= w[0][0] || w[1][0].is_nan() {
                             return Err(ctx.input_error(
                                 format!("load.table[{}]", i + 1),
                                 "times must increase strictly",

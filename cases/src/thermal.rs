@@ -199,7 +199,7 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
             rise_integral += 0.5 * (rise + prev_rise) * (t1 - prev_t);
         }
         (prev_rise, prev_t) = (rise, st.time);
-        if st.step % s.output_every == 0 || st.step == s.steps {
+        if st.step.is_multiple_of(s.output_every) || st.step == s.steps {
             times.push(st.time);
             fields.push((st.step, st.time, st.temperature.to_vec()));
         }

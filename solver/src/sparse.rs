@@ -22,7 +22,7 @@ pub struct ElementDofs {
 
 impl ElementDofs {
     pub fn new(per_element: usize, dofs: Vec<usize>) -> Self {
-        debug_assert!(per_element > 0 && dofs.len() % per_element == 0);
+        debug_assert!(per_element > 0 && dofs.len().is_multiple_of(per_element));
         ElementDofs { per_element, dofs }
     }
     pub fn count(&self) -> usize {
