@@ -1,0 +1,394 @@
+//! Linear thermo-elastic statics, one-way coupled to a temperature field:
+//!
+//!     K u = f_th,   K = Σ_e ∫ Bᵀ D B dΩ,   f_th = Σ_e ∫ Bᵀ D ε_th dΩ,   ε_th = α (T − T_ref) m
+//!
+//! from ∇·σ = 0, σ = D (ε(u) − ε_th), traction-free boundaries by default and
+//! displacement constraints as data on named node sets ([`Constraint`]). T is
+//! interpolated from the nodal temperatures at the Gauss points.
+//!
+//! Glossary: dim displacement components per node, dof = node · dim + component (in the
+//! node's local frame where a skew constraint rotated it, see [`constraints`]); ncomp
+//! Voigt components ([`law`]); dΩ includes the thickness (planar) or 2πr (axisymmetric).
+//!
+//! [`ElasticSolver`] assembles and factorises K once; each temperature field is one
+//! load assembly, one solve and the stress recovery ([`crate::recovery`]).
+
+pub mod constraints;
+pub mod kernel;
+pub mod law;
+
+pub use constraints::{Constraint, Direction};
+pub use law::{ElasticMaterial, Idealisation, Law};
+
+use crate::linsolve::{Cholesky, Dirichlet, LinearSolver};
+use crate::mapping::{map_cell, Mapped, ShapeTable};
+use crate::quadrature::Rule;
+use crate::recovery::{average_to_nodes, principal, von_mises, Extrapolation};
+use crate::sparse::{assemble_matrix, assemble_vector, ElementDofs, SparsePattern};
+use crate::SolverError;
+use constraints::ConstrainedDofs;
+use mesh::shape::cell_shape;
+use mesh::Mesh;
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// The largest unaveraged Gauss-point von Mises stress.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointMaximum {
+    pub value: f64,
+    pub element: usize,
+    /// Physical position of the Gauss point.
+    pub point: [f64; 3],
+}
+
+/// The result of one static solve.
+///
+/// Tensors are (xx, yy, zz, xy, yz, xz) in the mesh axes. Axisymmetric: xx = σ_rr,
+/// yy = σ_axial, zz = σ_θθ (hoop), xy = τ_rx. Plane stress: zz = 0; plane strain:
+/// zz = ν(σ_xx + σ_yy) − EαΔT.
+#[derive(Clone, Debug)]
+pub struct StressField {
+    /// Nodal displacement in global axes (z = 0 in 2D; axisymmetric: [u_r, u_axial, 0]).
+    pub displacement: Vec<[f64; 3]>,
+    /// Gauss-point stresses extrapolated to the nodes and averaged between elements.
+    pub nodal_stress: Vec<[f64; 6]>,
+    pub von_mises: Vec<f64>,
+    /// σ₁ ≥ σ₂ ≥ σ₃ at each node.
+    pub principal: Vec<[f64; 3]>,
+    pub max_element_von_mises: PointMaximum,
+    /// Sum of the nodal reaction forces at the constrained dofs, global axes (N; for
+    /// axisymmetric, forces of whole rings: the radial sum is not a resultant).
+    pub reaction_sum: [f64; 3],
+}
+
+/// Wall-clock time of the one-off setup in [`ElasticSolver::new`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SetupTimings {
+    /// Constraint resolution, rigid-body check and stiffness assembly.
+    pub assembly: std::time::Duration,
+    /// Dirichlet elimination and Cholesky factorisation.
+    pub factorisation: std::time::Duration,
+}
+
+/// Per-thread scratch of the kernels.
+#[derive(Default)]
+struct Scratch {
+    nodes: Vec<[f64; 3]>,
+    temps: Vec<f64>,
+    rise: Vec<f64>,
+    u: Vec<[f64; 3]>,
+    gauss: Vec<[f64; 6]>,
+    mapped: Mapped,
+}
+
+/// The static thermo-elastic problem on one mesh, factorised once.
+pub struct ElasticSolver {
+    mesh: Mesh,
+    law: Law,
+    table: ShapeTable,
+    extrapolation: Extrapolation,
+    cells: ElementDofs,
+    constrained: ConstrainedDofs,
+    dirichlet: Dirichlet,
+    values: Vec<f64>,
+    /// Original column of K (all rows) at each constrained dof, for the reactions.
+    reaction_columns: Vec<Vec<(usize, f64)>>,
+    solver: Cholesky,
+    timings: SetupTimings,
+}
+
+impl ElasticSolver {
+    /// Assemble K with the constraints, check that no rigid-body mode is left free and
+    /// factorise. `cell_points`: Gauss points per direction (3 = full, 2 = reduced).
+    pub fn new(
+        mesh: &Mesh,
+        idealisation: Idealisation,
+        material: ElasticMaterial,
+        constraints: &[Constraint],
+        cell_points: usize,
+    ) -> Result<Self, SolverError> {
+        let m = material;
+        let valid = m.young.is_finite()
+            && m.young > 0.0
+            && m.poisson > -1.0
+            && m.poisson < 0.5
+            && m.expansion.is_finite();
+        if !valid {
+            return Err(SolverError::Input(format!(
+                "elastic constants E = {} Pa, ν = {}, α = {} 1/K: need E > 0, −1 < ν < 0.5, finite α",
+                m.young, m.poisson, m.expansion
+            )));
+        }
+        if !(1..=5).contains(&cell_points) {
+            return Err(SolverError::Input(format!(
+                "cell_points = {cell_points}, allowed 1..=5"
+            )));
+        }
+        let start = std::time::Instant::now();
+        let law = Law::new(idealisation, material);
+        let constrained = constraints::resolve(mesh, idealisation, constraints)?;
+        constraints::check_rigid_body(mesh, idealisation, &constrained)?;
+        let dim = law.dim;
+        let shape = cell_shape(mesh.kind);
+        let table = ShapeTable::new(shape, Rule::gauss(shape, cell_points));
+        let extrapolation = Extrapolation::new(&table);
+        let dofs: Vec<usize> = mesh
+            .cells
+            .iter()
+            .flat_map(|&p| (0..dim).map(move |c| p * dim + c))
+            .collect();
+        let cells = ElementDofs::new(mesh.kind.nodes() * dim, dofs);
+        let n = mesh.num_nodes() * dim;
+        let pattern = Arc::new(SparsePattern::from_elements(n, &cells));
+        let geometry = idealisation.geometry();
+        let mut k = assemble_matrix(&pattern, &cells, |s: &mut Scratch, e, ke| {
+            let ids = mesh.cell(e);
+            s.nodes.clear();
+            s.nodes.extend(ids.iter().map(|&i| mesh.coords[i]));
+            map_cell(&table, &s.nodes, geometry, &mut s.mapped)
+                .map_err(|det| SolverError::InvertedElement { element: e, det })?;
+            if idealisation == Idealisation::Axisymmetric {
+                if let Some(q) = s.mapped.x.iter().position(|x| x[0] <= 0.0) {
+                    return Err(SolverError::Input(format!(
+                        "axisymmetric element {e} reaches r = {} ≤ 0 at Gauss point {q}",
+                        s.mapped.x[q][0]
+                    )));
+                }
+            }
+            kernel::stiffness_kernel(&law, &table, &s.mapped, ke);
+            rotate_matrix(&constrained, ids, dim, ke);
+            Ok(())
+        })?;
+        let assembled = std::time::Instant::now();
+        let (dof_list, values): (Vec<usize>, Vec<f64>) = constrained.dofs.iter().copied().unzip();
+        let cp = pattern.col_ptr();
+        let ri = pattern.row_idx();
+        let reaction_columns = dof_list
+            .iter()
+            .map(|&p| (cp[p]..cp[p + 1]).map(|i| (ri[i], k.values[i])).collect())
+            .collect();
+        let mut dirichlet = Dirichlet::new(n, dof_list);
+        dirichlet.apply_to_matrix(&mut k);
+        let mut solver = Cholesky::new();
+        solver.factorize(&k).map_err(|e| match e {
+            SolverError::NotPositiveDefinite(msg) => SolverError::NotPositiveDefinite(format!(
+                "elastic stiffness: {msg}; likely a mechanism (zero-energy mode of reduced integration) or a \
+                 rigid-body mode left free"
+            )),
+            other => other,
+        })?;
+        let timings = SetupTimings {
+            assembly: assembled - start,
+            factorisation: assembled.elapsed(),
+        };
+        Ok(ElasticSolver {
+            mesh: mesh.clone(),
+            law,
+            table,
+            extrapolation,
+            cells,
+            constrained,
+            dirichlet,
+            values,
+            reaction_columns,
+            solver,
+            timings,
+        })
+    }
+
+    pub fn timings(&self) -> SetupTimings {
+        self.timings
+    }
+
+    pub fn law(&self) -> &Law {
+        &self.law
+    }
+    pub fn num_dofs(&self) -> usize {
+        self.mesh.num_nodes() * self.law.dim
+    }
+
+    /// Solve for the nodal temperatures `temperature` (K) with ε_th = α (T − t_ref):
+    /// one load assembly, one forward/back substitution, stress recovery.
+    pub fn solve(&mut self, temperature: &[f64], t_ref: f64) -> Result<StressField, SolverError> {
+        let mesh = &self.mesh;
+        let nn_total = mesh.num_nodes();
+        if temperature.len() != nn_total {
+            return Err(SolverError::Input(format!(
+                "temperature field has {} values for {} nodes",
+                temperature.len(),
+                nn_total
+            )));
+        }
+        if let Some(p) = temperature.iter().position(|t| !t.is_finite()) {
+            return Err(SolverError::Input(format!(
+                "temperature at node {p} is not finite"
+            )));
+        }
+        if !t_ref.is_finite() {
+            return Err(SolverError::Input(format!(
+                "reference temperature {t_ref} is not finite"
+            )));
+        }
+        let (law, table, constrained) = (&self.law, &self.table, &self.constrained);
+        let dim = law.dim;
+        let geometry = law.idealisation.geometry();
+        let prepare = |s: &mut Scratch, e: usize| -> Result<(), SolverError> {
+            let ids = mesh.cell(e);
+            s.nodes.clear();
+            s.nodes.extend(ids.iter().map(|&i| mesh.coords[i]));
+            s.temps.clear();
+            s.temps.extend(ids.iter().map(|&i| temperature[i]));
+            map_cell(table, &s.nodes, geometry, &mut s.mapped)
+                .map_err(|det| SolverError::InvertedElement { element: e, det })?;
+            kernel::point_rise(table, &s.temps, t_ref, &mut s.rise);
+            Ok(())
+        };
+        let f = assemble_vector(self.num_dofs(), &self.cells, |s: &mut Scratch, e, fe| {
+            prepare(s, e)?;
+            kernel::thermal_load_kernel(law, table, &s.mapped, &s.rise, fe);
+            rotate_vector(constrained, mesh.cell(e), dim, fe);
+            Ok(())
+        })?;
+        let mut u = f.clone();
+        self.dirichlet.apply_to_rhs(&mut u, &self.values);
+        self.solver.solve_in_place(&mut u)?;
+        if let Some(i) = u.iter().position(|v| !v.is_finite()) {
+            return Err(SolverError::Input(format!(
+                "non-finite displacement at dof {i} (node {})",
+                i / dim
+            )));
+        }
+
+        // reactions r_p = Σ_i K_ip u_i − f_p at the constrained (local) dofs → global
+        let mut reaction_sum = [0.0; 3];
+        for (col, &p) in self.reaction_columns.iter().zip(&self.dirichlet.dofs) {
+            let r: f64 = col.iter().map(|&(i, k)| k * u[i]).sum::<f64>() - f[p];
+            let (node, l) = (p / dim, p % dim);
+            match constrained.rotation(node) {
+                Some(rot) => (0..3).for_each(|g| reaction_sum[g] += rot[g][l] * r),
+                None => reaction_sum[l] += r,
+            }
+        }
+
+        // displacement in global axes
+        let mut displacement = vec![[0.0; 3]; nn_total];
+        for (p, d) in displacement.iter_mut().enumerate() {
+            let loc = &u[p * dim..(p + 1) * dim];
+            match constrained.rotation(p) {
+                Some(rot) => (0..3).for_each(|g| d[g] = (0..dim).map(|l| rot[g][l] * loc[l]).sum()),
+                None => d[..dim].copy_from_slice(loc),
+            }
+        }
+
+        // Gauss-point stresses, extrapolated per element (parallel), averaged (sequential)
+        let nn = table.nnode();
+        let ncell = mesh.num_cells();
+        let mut element_nodal = vec![[0.0; 6]; ncell * nn];
+        let mut maxima = vec![(f64::NEG_INFINITY, [0.0; 3]); ncell];
+        let ext = &self.extrapolation;
+        let disp = &displacement;
+        element_nodal
+            .par_chunks_mut(nn)
+            .zip(maxima.par_iter_mut())
+            .enumerate()
+            .try_for_each_init(
+                Scratch::default,
+                |s, (e, (out, mx))| -> Result<(), SolverError> {
+                    prepare(s, e)?;
+                    s.u.clear();
+                    s.u.extend(mesh.cell(e).iter().map(|&i| disp[i]));
+                    kernel::point_stress(law, table, &s.mapped, &s.u, &s.rise, &mut s.gauss);
+                    for (q, g) in s.gauss.iter().enumerate() {
+                        let vm = von_mises(g);
+                        if vm > mx.0 {
+                            *mx = (vm, s.mapped.x[q]);
+                        }
+                    }
+                    ext.apply(&s.gauss, out);
+                    Ok(())
+                },
+            )?;
+        let mut max = PointMaximum {
+            value: f64::NEG_INFINITY,
+            element: 0,
+            point: [0.0; 3],
+        };
+        for (e, &(v, x)) in maxima.iter().enumerate() {
+            if v > max.value {
+                max = PointMaximum {
+                    value: v,
+                    element: e,
+                    point: x,
+                };
+            }
+        }
+        let nodal_stress = average_to_nodes(nn_total, &mesh.cells, nn, &element_nodal);
+        let von_mises = nodal_stress.iter().map(von_mises).collect();
+        let principal = nodal_stress.iter().map(principal).collect();
+        Ok(StressField {
+            displacement,
+            nodal_stress,
+            von_mises,
+            principal,
+            max_element_von_mises: max,
+            reaction_sum,
+        })
+    }
+}
+
+/// `Kᵉ ← Tᵀ Kᵉ T` for the rotated nodes of a cell (T = diag(R_a)).
+fn rotate_matrix(c: &ConstrainedDofs, ids: &[usize], dim: usize, ke: &mut [f64]) {
+    if c.rotations.is_empty() || ids.iter().all(|&p| c.rotation(p).is_none()) {
+        return;
+    }
+    let nd = ids.len() * dim;
+    for (a, &p) in ids.iter().enumerate() {
+        if let Some(r) = c.rotation(p) {
+            // columns of node a: K[:, a] ← K[:, a] R
+            for row in 0..nd {
+                let old: [f64; 3] = std::array::from_fn(|k| {
+                    if k < dim {
+                        ke[row * nd + a * dim + k]
+                    } else {
+                        0.0
+                    }
+                });
+                for l in 0..dim {
+                    ke[row * nd + a * dim + l] = (0..dim).map(|k| old[k] * r[k][l]).sum();
+                }
+            }
+            // rows of node a: K[a, :] ← Rᵀ K[a, :]
+            for col in 0..nd {
+                let old: [f64; 3] = std::array::from_fn(|k| {
+                    if k < dim {
+                        ke[(a * dim + k) * nd + col]
+                    } else {
+                        0.0
+                    }
+                });
+                for l in 0..dim {
+                    ke[(a * dim + l) * nd + col] = (0..dim).map(|k| r[k][l] * old[k]).sum();
+                }
+            }
+        }
+    }
+}
+
+/// `fᵉ ← Tᵀ fᵉ` for the rotated nodes of a cell.
+fn rotate_vector(c: &ConstrainedDofs, ids: &[usize], dim: usize, fe: &mut [f64]) {
+    if c.rotations.is_empty() {
+        return;
+    }
+    for (a, &p) in ids.iter().enumerate() {
+        if let Some(r) = c.rotation(p) {
+            let old: [f64; 3] =
+                std::array::from_fn(|k| if k < dim { fe[a * dim + k] } else { 0.0 });
+            for l in 0..dim {
+                fe[a * dim + l] = (0..dim).map(|k| r[k][l] * old[k]).sum();
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,239 @@
+//! Unit checks of the elastic kernels and constraints on single cells; the validation
+//! against closed forms is in `validation/tests/stress_*.rs`.
+#![allow(clippy::needless_range_loop)]
+
+use super::*;
+use mesh::shape::Shape;
+use mesh::CellKind;
+use std::collections::BTreeMap;
+
+const MAT: ElasticMaterial = ElasticMaterial {
+    young: 1.0e11,
+    poisson: 0.3,
+    expansion: 9e-6,
+};
+
+/// One cell on [1, 2]^dim (reference nodes shifted by 1.5, halved), one node set per node.
+fn single(kind: CellKind) -> Mesh {
+    let shape = cell_shape(kind);
+    let coords: Vec<[f64; 3]> = (0..shape.nnode())
+        .map(|i| {
+            let p = shape.node(i);
+            let z = if kind == CellKind::Hex20 {
+                1.5 + 0.5 * p[2]
+            } else {
+                0.0
+            };
+            [1.5 + 0.5 * p[0], 1.5 + 0.5 * p[1], z]
+        })
+        .collect();
+    let node_sets: BTreeMap<String, Vec<usize>> = (0..shape.nnode())
+        .map(|i| (format!("n{i}"), vec![i]))
+        .collect();
+    Mesh {
+        kind,
+        coords,
+        cells: (0..shape.nnode()).collect(),
+        node_sets,
+        face_sets: BTreeMap::new(),
+    }
+}
+
+/// Rigid-body displacements have zero strain energy: K φ = 0 for every mode, and K is
+/// symmetric.
+#[test]
+fn stiffness_is_symmetric_with_rigid_body_null_space() {
+    for (kind, ideal) in [
+        (
+            CellKind::Quad8,
+            Idealisation::PlaneStress { thickness: 0.1 },
+        ),
+        (CellKind::Quad8, Idealisation::Axisymmetric),
+        (CellKind::Hex20, Idealisation::Solid),
+    ] {
+        let mesh = single(kind);
+        let law = Law::new(ideal, MAT);
+        let shape = cell_shape(kind);
+        let table = ShapeTable::new(shape, Rule::gauss(shape, 3));
+        let mut m = Mapped::default();
+        map_cell(&table, &mesh.coords, ideal.geometry(), &mut m).unwrap();
+        let nd = shape.nnode() * law.dim;
+        let mut ke = vec![0.0; nd * nd];
+        kernel::stiffness_kernel(&law, &table, &m, &mut ke);
+        let scale = ke.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for i in 0..nd {
+            for j in 0..nd {
+                assert!((ke[i * nd + j] - ke[j * nd + i]).abs() < 1e-12 * scale);
+            }
+        }
+        type Mode = Box<dyn Fn(&[f64; 3]) -> [f64; 3]>;
+        let modes: Vec<Mode> = match ideal {
+            Idealisation::Axisymmetric => vec![Box::new(|_| [0.0, 1.0, 0.0])],
+            Idealisation::Solid => vec![
+                Box::new(|_| [1.0, 0.0, 0.0]),
+                Box::new(|_| [0.0, 0.0, 1.0]),
+                Box::new(|x| [-x[1], x[0], 0.0]),
+                Box::new(|x| [x[2], 0.0, -x[0]]),
+            ],
+            _ => vec![
+                Box::new(|_| [0.0, 1.0, 0.0]),
+                Box::new(|x| [-x[1], x[0], 0.0]),
+            ],
+        };
+        for phi in modes {
+            let u: Vec<f64> = mesh
+                .coords
+                .iter()
+                .flat_map(|x| phi(x)[..law.dim].to_vec())
+                .collect();
+            for i in 0..nd {
+                let f: f64 = (0..nd).map(|j| ke[i * nd + j] * u[j]).sum();
+                assert!(f.abs() < 1e-10 * scale, "{ideal:?}: K φ = {f:e}");
+            }
+        }
+    }
+}
+
+/// A free rigid-body mode is reported by name before factorisation, not as a panic.
+#[test]
+fn free_rigid_body_mode_is_a_clear_error() {
+    let mesh = single(CellKind::Quad8);
+    let ideal = Idealisation::PlaneStress { thickness: 1.0 };
+    // fixes both translations at node 0 but leaves the rotation free
+    let c = [
+        Constraint::component("n0", 0, 0.0),
+        Constraint::component("n0", 1, 0.0),
+    ];
+    let err = ElasticSolver::new(&mesh, ideal, MAT, &c, 3)
+        .err()
+        .expect("must fail");
+    let msg = err.to_string();
+    assert!(
+        matches!(err, SolverError::NotPositiveDefinite(_)) && msg.contains("in-plane rotation"),
+        "{msg}"
+    );
+    let err = ElasticSolver::new(
+        &mesh,
+        ideal,
+        MAT,
+        &[Constraint::component("nope", 0, 0.0)],
+        3,
+    )
+    .err()
+    .unwrap();
+    assert!(
+        matches!(err, SolverError::UnknownSet(ref s) if s == "nope"),
+        "{err}"
+    );
+    let c3 = single(CellKind::Hex20);
+    let c = [
+        Constraint::component("n0", 0, 0.0),
+        Constraint::component("n0", 1, 0.0),
+        Constraint::component("n0", 2, 0.0),
+    ];
+    let msg = ElasticSolver::new(&c3, Idealisation::Solid, MAT, &c, 3)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        msg.contains("rotation about x") && msg.contains("rotation about z"),
+        "{msg}"
+    );
+}
+
+/// A skew roller (u·n = 0 with n at 30° in the plane) through the rotated frame gives
+/// the same free expansion as the equivalent problem: stress-free, u·n = 0 at the node.
+#[test]
+fn skew_roller_free_expansion() {
+    let mesh = single(CellKind::Quad8);
+    let th = 30f64.to_radians();
+    let n = [-th.sin(), th.cos(), 0.0];
+    let t = [th.cos(), th.sin(), 0.0];
+    let c = [
+        Constraint::component("n0", 0, 0.0),
+        Constraint::component("n0", 1, 0.0),
+        Constraint::normal("n1", n, 0.0),
+    ];
+    // n1 is at (2, 1) from n0 at (1, 1): direction (1, 0) is not along t, so u·n = 0 at n1
+    // is a real constraint against rotation.
+    let ideal = Idealisation::PlaneStress { thickness: 1.0 };
+    let mut s = ElasticSolver::new(&mesh, ideal, MAT, &c, 3).unwrap();
+    let dt = 100.0;
+    let f = s.solve(&[300.0 + dt; 8], 300.0).unwrap();
+    let ea = MAT.young * MAT.expansion * dt;
+    for st in &f.nodal_stress {
+        assert!(st.iter().all(|v| v.abs() < 1e-6 * ea), "{st:?}");
+    }
+    // free expansion about n0 plus the rotation ω that makes u(n1)·n = 0
+    let x0 = mesh.coords[0];
+    let a = MAT.expansion * dt;
+    let d1 = [mesh.coords[1][0] - x0[0], mesh.coords[1][1] - x0[1]];
+    // u = a d + ω (−d_y, d_x); (u·n) = 0 → ω
+    let un = a * (d1[0] * n[0] + d1[1] * n[1]);
+    let rn = -d1[1] * n[0] + d1[0] * n[1];
+    let w = -un / rn;
+    for (p, u) in f.displacement.iter().enumerate() {
+        let d = [mesh.coords[p][0] - x0[0], mesh.coords[p][1] - x0[1]];
+        let want = [a * d[0] - w * d[1], a * d[1] + w * d[0]];
+        assert!(
+            (u[0] - want[0]).abs() < 1e-12 && (u[1] - want[1]).abs() < 1e-12,
+            "node {p}: {u:?} vs {want:?}"
+        );
+    }
+    let _ = t;
+    assert!(
+        f.reaction_sum.iter().all(|r| r.abs() < 1e-6 * ea),
+        "{:?}",
+        f.reaction_sum
+    );
+}
+
+#[test]
+fn shapes_and_rules_are_consistent() {
+    assert_eq!(Shape::Hex20.nnode(), 20);
+    let mesh = single(CellKind::Hex20);
+    let c = [
+        Constraint::component("n0", 0, 0.0),
+        Constraint::component("n0", 1, 0.0),
+        Constraint::component("n0", 2, 0.0),
+        Constraint::component("n1", 1, 0.0),
+        Constraint::component("n1", 2, 0.0),
+        Constraint::component("n3", 2, 0.0),
+    ];
+    let mut s = ElasticSolver::new(&mesh, Idealisation::Solid, MAT, &c, 3).unwrap();
+    let f = s.solve(&[400.0; 20], 300.0).unwrap();
+    let a = MAT.expansion * 100.0;
+    for (p, u) in f.displacement.iter().enumerate() {
+        for k in 0..3 {
+            assert!(
+                (u[k] - a * (mesh.coords[p][k] - 1.0)).abs() < 1e-13,
+                "{p} {k}"
+            );
+        }
+    }
+    assert!(f.max_element_von_mises.value < 1e-6 * MAT.young * a);
+}
+
+/// The multiplied-out isotropic Hex20 stiffness equals the generic ∫ BᵀDB on a
+/// distorted cell.
+#[test]
+fn isotropic_solid_kernel_equals_generic_product() {
+    let mut mesh = single(CellKind::Hex20);
+    for (i, x) in mesh.coords.iter_mut().enumerate() {
+        let k = i as f64;
+        x[0] += 0.05 * (1.7 * k).sin();
+        x[1] += 0.04 * (0.9 * k).cos();
+        x[2] += 0.03 * (2.3 * k).sin();
+    }
+    let law = Law::new(Idealisation::Solid, MAT);
+    let table = ShapeTable::new(Shape::Hex20, Rule::gauss(Shape::Hex20, 3));
+    let mut m = Mapped::default();
+    map_cell(&table, &mesh.coords, Idealisation::Solid.geometry(), &mut m).unwrap();
+    let (mut fast, mut slow) = (vec![0.0; 3600], vec![0.0; 3600]);
+    kernel::stiffness_kernel_isotropic_solid(&law, &table, &m, &mut fast);
+    kernel::stiffness_kernel_generic(&law, &table, &m, &mut slow);
+    let scale = slow.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    for (f, s) in fast.iter().zip(&slow) {
+        assert!((f - s).abs() < 1e-12 * scale);
+    }
+}
