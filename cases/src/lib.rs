@@ -5,6 +5,7 @@
 //! `strip2d`, `sector3d`, `frame2d` or `bounce_pitch`.
 
 pub mod batch;
+pub mod coupled;
 pub mod dynamics;
 pub mod error;
 pub mod load;

@@ -191,6 +191,10 @@ impl StripInputs for SectorCase {
     fn initial_temperature(&self) -> f64 {
         self.initial_temperature
     }
+    fn stress(&self) -> Option<&toml::Value> {
+        // the comparison strips are thermal only
+        None
+    }
 }
 
 /// Parse, validate and mesh a sector case.
@@ -303,6 +307,7 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<(ThermalSetup, SectorCase)
         mesh_seconds,
         location: |x| json!({ "x": x[0], "y": x[1], "z": x[2], "r": x[0].hypot(x[1]), "theta_deg": x[1].atan2(x[0]).to_degrees() }),
         radius_of: |x| x[0].hypot(x[1]),
+        stress: crate::stress::parse_section(ctx, c.stress.as_ref())?,
     };
     Ok((setup, c))
 }
@@ -341,8 +346,16 @@ fn pct(a: Option<f64>, b: Option<f64>) -> Value {
 pub fn run(ctx: &CaseContext, text: &str) -> Result<crate::CaseOutcome, CaseError> {
     let total = std::time::Instant::now();
     let (setup, case) = setup(ctx, text)?;
-    let result = crate::thermal::run_thermal(ctx, &setup)?;
+    let mut plan = crate::coupled::prepare(ctx, &setup)?;
+    let mut result = crate::thermal::run_thermal(ctx, &setup)?;
+    let stress = match plan.as_mut() {
+        Some(p) => Some(crate::coupled::stress_pass(ctx, &setup, &mut result, p)?),
+        None => None,
+    };
     let mut summary = result.summary.clone();
+    if let Some(st) = &stress {
+        summary["stress"] = st.summary.clone();
+    }
     if case.compare.strip {
         let mut table = serde_json::Map::new();
         let three = compare_row(&setup, &result);
@@ -385,8 +398,11 @@ pub fn run(ctx: &CaseContext, text: &str) -> Result<crate::CaseOutcome, CaseErro
         summary["comparison_2d_3d"] = Value::Object(table);
     }
     summary["timing"]["total"] = json!(total.elapsed().as_secs_f64());
-    crate::write::write_thermal(ctx, &setup, &result, &[], &[], &summary)?;
+    crate::write::write_thermal(ctx, &setup, &result, stress.as_ref(), &summary)?;
     let mut o = crate::thermal::outcome(ctx, &setup, &result);
+    if let Some(st) = &stress {
+        o.metrics.extend(st.metrics.iter().cloned());
+    }
     if let Some(t) = summary.get("comparison_2d_3d") {
         for g in ["planar", "axisymmetric"] {
             if let Some(v) =

@@ -235,6 +235,7 @@ pub fn build(
         mesh_seconds,
         location: |x| json!({ "r": x[0], "x": x[1] }),
         radius_of: |x| x[0],
+        stress: crate::stress::parse_section(ctx, c.stress())?,
     })
 }
 
@@ -247,6 +248,8 @@ pub trait StripInputs {
     fn probes(&self) -> &[ProbeSpec];
     fn seed_check(&self) -> &SeedCheck;
     fn initial_temperature(&self) -> f64;
+    /// The raw `[stress]` table, if any.
+    fn stress(&self) -> Option<&toml::Value>;
 }
 
 impl StripInputs for StripCase {
@@ -270,6 +273,9 @@ impl StripInputs for StripCase {
     }
     fn initial_temperature(&self) -> f64 {
         self.initial_temperature
+    }
+    fn stress(&self) -> Option<&toml::Value> {
+        self.stress.as_ref()
     }
 }
 

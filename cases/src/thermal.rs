@@ -107,6 +107,8 @@ pub struct ThermalSetup {
     pub location: fn(&[f64; 3]) -> Value,
     /// The disc radius of a point (strip: x₀; sector: √(x² + y²)).
     pub radius_of: fn(&[f64; 3]) -> f64,
+    /// The `[stress]` table (disabled by default).
+    pub stress: crate::stress::StressSection,
 }
 
 /// The temperature history of a run, kept in memory for the writers.
@@ -122,6 +124,11 @@ pub struct ThermalResult {
     /// Time average over [0, stop] of the surface-probe rise (trapezoid over all steps).
     pub surface_avg_rise: f64,
     pub summary: Value,
+    /// Time step, s.
+    pub dt: f64,
+    /// Step and nodal field of the peak temperature (for stress at "peak").
+    pub peak_step: usize,
+    pub peak_field: Vec<f64>,
 }
 
 fn scheme_name(s: Scheme) -> String {
@@ -182,15 +189,19 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
     let (mut max_value, mut max_time, mut max_node) = (f64::NEG_INFINITY, 0.0, 0);
     let stop = s.load.summary.stop_time;
     let (mut rise_integral, mut prev_rise, mut prev_t) = (0.0, 0.0, 0.0);
+    let keep = stress_steps(s, dt);
+    let (mut peak_field, mut peak_step) = (Vec::new(), 0);
     let mut solver = Cholesky::new();
     let mut observer = |st: &StepState| -> Result<(), solver::SolverError> {
         let mut row = Vec::with_capacity(s.probes.len() + 1);
         row.push(st.time);
         row.extend(s.probes.iter().map(|p| p.value(st.temperature)));
         history.push(row);
+        let mut max_node_step = None;
         for (i, &t) in st.temperature.iter().enumerate() {
             if t > max_value {
                 (max_value, max_time, max_node) = (t, st.time, i);
+                max_node_step = Some(st.step);
             }
         }
         let rise = s.surface_probe.value(st.temperature) - s.initial_temperature;
@@ -199,7 +210,12 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
             rise_integral += 0.5 * (rise + prev_rise) * (t1 - prev_t);
         }
         (prev_rise, prev_t) = (rise, st.time);
-        if st.step.is_multiple_of(s.output_every) || st.step == s.steps {
+        if s.stress.enabled && (max_node_step == Some(st.step) || peak_field.is_empty()) {
+            peak_field.clear();
+            peak_field.extend_from_slice(st.temperature);
+            peak_step = st.step;
+        }
+        if st.step.is_multiple_of(s.output_every) || st.step == s.steps || keep.contains(&st.step) {
             times.push(st.time);
             fields.push((st.step, st.time, st.temperature.to_vec()));
         }
@@ -309,7 +325,34 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         max_node,
         surface_avg_rise,
         summary,
+        dt,
+        peak_step,
+        peak_field,
     })
+}
+
+/// Steps whose fields the stress pass needs besides the output steps: the numeric
+/// `[stress] times` and the stop time, each at its nearest step.
+fn stress_steps(s: &ThermalSetup, dt: f64) -> Vec<usize> {
+    if !s.stress.enabled {
+        return Vec::new();
+    }
+    let mut steps = vec![nearest_step(
+        s.load.summary.stop_time.min(s.end_time),
+        dt,
+        s.steps,
+    )];
+    for t in s.stress.times.iter().flatten() {
+        if let crate::stress::TimeSpec::Seconds(x) = t {
+            steps.push(nearest_step(*x, dt, s.steps));
+        }
+    }
+    steps
+}
+
+/// The step of the grid nearest to time t.
+pub fn nearest_step(t: f64, dt: f64, steps: usize) -> usize {
+    ((t / dt).round().max(0.0) as usize).min(steps)
 }
 
 /// The per-model batch metrics of a thermal run.
@@ -356,12 +399,22 @@ pub fn outcome(ctx: &CaseContext, s: &ThermalSetup, r: &ThermalResult) -> CaseOu
     }
 }
 
-/// Run a thermal setup and write its result directory.
+/// Run a thermal setup (with its stress pass) and write its result directory.
 pub fn run_and_write(ctx: &CaseContext, setup: &ThermalSetup) -> Result<CaseOutcome, CaseError> {
     let total = Instant::now();
-    let result = run_thermal(ctx, setup)?;
+    let mut plan = crate::coupled::prepare(ctx, setup)?;
+    let mut result = run_thermal(ctx, setup)?;
+    let stress = match plan.as_mut() {
+        Some(p) => Some(crate::coupled::stress_pass(ctx, setup, &mut result, p)?),
+        None => None,
+    };
     let mut summary = result.summary.clone();
+    let mut o = outcome(ctx, setup, &result);
+    if let Some(st) = &stress {
+        summary["stress"] = st.summary.clone();
+        o.metrics.extend(st.metrics.iter().cloned());
+    }
     summary["timing"]["total"] = json!(total.elapsed().as_secs_f64() + setup.mesh_seconds);
-    crate::write::write_thermal(ctx, setup, &result, &[], &[], &summary)?;
-    Ok(outcome(ctx, setup, &result))
+    crate::write::write_thermal(ctx, setup, &result, stress.as_ref(), &summary)?;
+    Ok(o)
 }

@@ -68,33 +68,44 @@ pub fn write_mesh_only(ctx: &CaseContext, mesh: &Mesh, name: &str) -> Result<Pat
     Ok(dir.join(format!("{name}_mesh.vtu")))
 }
 
-/// Write all outputs of a thermal run; `extra[k]` are added to output field k,
-/// `extra_history` columns are appended to history.csv (same rows).
+/// Write all outputs of a thermal run, with the stress fields and probe columns of the
+/// stress pass when there is one (history.csv then leaves the stress cells of steps
+/// without a stress solve empty).
 pub fn write_thermal(
     ctx: &CaseContext,
     setup: &ThermalSetup,
     result: &ThermalResult,
-    extra: &[(usize, ExtraFields)],
-    extra_history: &[(String, Vec<f64>)],
+    stress: Option<&crate::coupled::StressOutputs>,
     summary: &Value,
 ) -> Result<PathBuf, CaseError> {
     let staged = StagedDir::new(&ctx.out_dir).map_err(|e| out_err(ctx, e))?;
     let dir = staged.path().to_path_buf();
+    let extra = stress.map(|s| s.extra.as_slice()).unwrap_or(&[]);
     write_series(ctx, &dir, setup, result, extra)?;
     let mut header = vec!["time".to_string()];
     header.extend(setup.probes.iter().map(|p| p.name.clone()));
-    header.extend(extra_history.iter().map(|c| c.0.clone()));
-    let rows: Vec<Vec<f64>> = result
-        .history
-        .iter()
-        .enumerate()
-        .map(|(i, r)| {
-            let mut r = r.clone();
-            r.extend(extra_history.iter().map(|c| c.1[i]));
-            r
-        })
-        .collect();
-    output::write_csv(&dir.join("history.csv"), &header, &rows).map_err(|e| out_err(ctx, e))?;
+    let path = dir.join("history.csv");
+    match stress {
+        None => output::write_csv(&path, &header, &result.history),
+        Some(st) => {
+            header.extend(st.columns.iter().cloned());
+            let rows: Vec<Vec<String>> = result
+                .history
+                .iter()
+                .enumerate()
+                .map(|(step, r)| {
+                    let mut v: Vec<String> = r.iter().map(|x| format!("{x}")).collect();
+                    match st.rows.iter().find(|(s, _)| *s == step) {
+                        Some((_, vals)) => v.extend(vals.iter().map(|x| format!("{x}"))),
+                        None => v.extend(st.columns.iter().map(|_| String::new())),
+                    }
+                    v
+                })
+                .collect();
+            output::write_csv_table(&path, &header, &rows)
+        }
+    }
+    .map_err(|e| out_err(ctx, e))?;
     output::write_json(&dir.join("summary.json"), summary).map_err(|e| out_err(ctx, e))?;
     staged.commit().map_err(|e| out_err(ctx, e))
 }

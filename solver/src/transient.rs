@@ -69,6 +69,10 @@ pub struct EnergyLedger {
     pub accounts_trapezoid: Vec<(String, f64)>,
     /// Boundary exchange by the trapezoidal rule.
     pub boundary_exchange_trapezoid: f64,
+    /// The largest Σ_i |(C·1)_i (T_i − T⁰_i)| seen so far: the scale of the stored energy
+    /// even where it sums to ~0 (a closed system redistributing heat), so that the
+    /// residuals stay relative to a meaningful magnitude.
+    pub stored_magnitude: f64,
 }
 
 impl EnergyLedger {
@@ -97,7 +101,11 @@ impl EnergyLedger {
             .accounts_trapezoid
             .iter()
             .map(|(_, v)| v.abs())
-            .chain([self.boundary_exchange_trapezoid.abs(), self.stored.abs()])
+            .chain([
+                self.boundary_exchange_trapezoid.abs(),
+                self.stored.abs(),
+                self.stored_magnitude,
+            ])
             .fold(0.0, f64::max);
         if scale == 0.0 {
             0.0
@@ -119,6 +127,7 @@ impl EnergyLedger {
                 self.boundary_exchange.abs(),
                 self.prescribed.abs(),
                 self.stored_scheme.abs(),
+                self.stored_magnitude,
             ])
             .fold(0.0, f64::max);
         if scale == 0.0 {
@@ -351,6 +360,13 @@ pub fn solve_transient(
         std::mem::swap(&mut f_cur, &mut f_next);
         let c1t = dot(&c1, &t_cur);
         ledger.stored = c1t - c1t0;
+        let magnitude: f64 = c1
+            .iter()
+            .zip(&t_cur)
+            .zip(&t0)
+            .map(|((c, t), z)| (c * (t - z)).abs())
+            .sum();
+        ledger.stored_magnitude = ledger.stored_magnitude.max(magnitude);
         ledger.stored_scheme = match scheme {
             Scheme::Theta { .. } => ledger.stored,
             Scheme::Bdf2 => 1.5 * c1t - 0.5 * dot(&c1, &t_prev) - c1t0 - bdf2_offset,

@@ -1,0 +1,594 @@
+//! The `[stress]` table: one-way coupled thermal stress after the thermal transient
+//! (SPEC §5), the glue between a case file and [`solver::elastic`].
+//!
+//! For each selected time the static problem K u = f_th(T(t)) is solved with the
+//! temperature field of that time and ε_th = α (T − T_ref); K is assembled and factorised
+//! once in [`prepare`], so every time is one load assembly and one solve.
+//!
+//! Defaults (used when `constraints` is absent; `hub_constraint = true` adds
+//! `inner_rim` fixed radially on top of either):
+//! - **strip, plane stress / plane strain**: `mid_plane` u_axial = 0 (symmetry), and the
+//!   radial displacement of the one node on both `inner_rim` and `mid_plane` (the inner
+//!   corner of the mid-plane) = 0, which removes the remaining radial translation (the
+//!   in-plane rotation is already removed by the symmetry plane). With the hub constraint
+//!   that node constraint is not needed and is left out.
+//! - **strip, axisymmetric**: `mid_plane` u_axial = 0 only; uniform radial motion is not
+//!   rigid (it strains the hoop), so nothing else is needed.
+//! - **sector (Hex20)**: `mid_plane` u_z = 0; `cut_face_0` (θ = 0) u_y = 0; `cut_face_1`
+//!   (θ = Θ) u·n = 0 with n = (−sin Θ, cos Θ, 0), a skew constraint imposed by rotating the
+//!   dofs of those nodes (Θ is read from the mesh). Together these remove all six
+//!   rigid-body modes for 0 < Θ < 180°. A full annulus (no cut faces) needs explicit
+//!   constraints.
+//!
+//! Explicit `constraints` replace the defaults. Whatever the set, a left-free rigid-body
+//! mode is an input error naming the mode, raised before anything is solved or written.
+
+use crate::parse::check_range;
+use crate::{CaseContext, CaseError};
+use materials::Material;
+use mesh::Mesh;
+use serde::Deserialize;
+use solver::elastic::{
+    Constraint, Direction, ElasticMaterial, ElasticSolver, Idealisation, StressField,
+};
+use solver::mapping::Geometry;
+use solver::SolverError;
+use std::path::PathBuf;
+
+/// The `[stress]` table of a strip or sector case.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StressSection {
+    /// Run the stress analysis (default false).
+    #[serde(default)]
+    pub enabled: bool,
+    /// "plane_stress" | "plane_strain" | "axisymmetric" (2D); default: planar strip →
+    /// plane_stress (as in ANSYS), axisymmetric strip → axisymmetric, sector → solid.
+    #[serde(default)]
+    pub idealisation: Option<String>,
+    /// Times to solve at: seconds, or "peak" (time of the peak temperature), "stop",
+    /// "all" (every output time; the default).
+    #[serde(default)]
+    pub times: Option<Vec<TimeSpec>>,
+    /// Displacement constraints; absent → the documented defaults.
+    #[serde(default)]
+    pub constraints: Option<Vec<ConstraintSpec>>,
+    /// T_ref in K (default: the initial temperature).
+    #[serde(default)]
+    pub reference_temperature: Option<f64>,
+    /// Fix `inner_rim` radially (a rigid hub), default false.
+    #[serde(default)]
+    pub hub_constraint: bool,
+}
+
+/// A time of the thermal run: seconds or a name.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum TimeSpec {
+    Seconds(f64),
+    Named(String),
+}
+
+/// `u_component = value` on a named node set.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ConstraintSpec {
+    pub set: String,
+    /// 2D strip: "r" | "radial" | "x" | "axial"; 3D: "x" | "y" | "z" | "axial" | "r" |
+    /// "radial" (local radial direction).
+    pub component: String,
+    /// Prescribed displacement, m (default 0).
+    #[serde(default)]
+    pub value: f64,
+}
+
+/// A prepared stress analysis: the factorised stiffness and the resolved settings.
+pub struct StressPlan {
+    solver: ElasticSolver,
+    file: PathBuf,
+    pub idealisation: Idealisation,
+    pub reference_temperature: f64,
+    /// The constraints in force, one readable line each (for logs and summary.json).
+    pub constraint_summary: Vec<String>,
+    times: Vec<TimeSpec>,
+}
+
+const NAMED_TIMES: &str = "\"peak\", \"stop\", \"all\"";
+
+fn elastic_constants(ctx: &CaseContext, material: &Material) -> Result<ElasticMaterial, CaseError> {
+    let need = |v: Option<f64>, key: &str| {
+        v.ok_or_else(|| {
+            ctx.input_error(
+                "stress.enabled",
+                format!(
+                    "the stress analysis needs `{key}` of material `{}`, which is not given (set young_modulus, \
+                     poisson_ratio and thermal_expansion in the material)",
+                    material.name
+                ),
+            )
+        })
+    };
+    let young = need(material.young_modulus, "young_modulus")?;
+    let poisson = need(material.poisson_ratio, "poisson_ratio")?;
+    let expansion = need(material.thermal_expansion, "thermal_expansion")?;
+    let key = |k: &str| format!("material `{}`.{k}", material.name);
+    if !(young.is_finite() && young > 0.0) {
+        return Err(ctx.input_error(
+            key("young_modulus"),
+            format!("{young} Pa must be finite and > 0"),
+        ));
+    }
+    if !(poisson.is_finite() && poisson > -1.0 && poisson < 0.5) {
+        return Err(ctx.input_error(
+            key("poisson_ratio"),
+            format!("{poisson} must lie in (-1, 0.5); ν = 0.5 (incompressible) is not supported"),
+        ));
+    }
+    if !(expansion.is_finite() && expansion >= 0.0) {
+        return Err(ctx.input_error(
+            key("thermal_expansion"),
+            format!("{expansion} 1/K must be finite and >= 0"),
+        ));
+    }
+    Ok(ElasticMaterial {
+        young,
+        poisson,
+        expansion,
+    })
+}
+
+fn idealisation(
+    ctx: &CaseContext,
+    section: &StressSection,
+    mesh: &Mesh,
+    geometry: Geometry,
+) -> Result<Idealisation, CaseError> {
+    let key = "stress.idealisation";
+    if mesh.dim() == 3 {
+        return match section.idealisation.as_deref() {
+            None | Some("solid") => Ok(Idealisation::Solid),
+            Some(other) => Err(ctx.input_error(
+                key,
+                format!("\"{other}\" is not available for a 3D sector mesh (allowed: \"solid\")"),
+            )),
+        };
+    }
+    let thickness = match geometry {
+        Geometry::Planar { thickness } => Some(thickness),
+        _ => None,
+    };
+    let planar = |ok: fn(f64) -> Idealisation, name: &str| {
+        thickness.map(ok).ok_or_else(|| {
+            ctx.input_error(key, format!("\"{name}\" needs a planar thermal geometry (the strip is axisymmetric); use \"axisymmetric\""))
+        })
+    };
+    match section.idealisation.as_deref() {
+        None => Ok(match thickness {
+            Some(t) => Idealisation::PlaneStress { thickness: t },
+            None => Idealisation::Axisymmetric,
+        }),
+        Some("plane_stress") => planar(|t| Idealisation::PlaneStress { thickness: t }, "plane_stress"),
+        Some("plane_strain") => planar(|t| Idealisation::PlaneStrain { thickness: t }, "plane_strain"),
+        Some("axisymmetric") => Ok(Idealisation::Axisymmetric),
+        Some(other) => Err(ctx.input_error(
+            key,
+            format!("\"{other}\" is not an idealisation (allowed: \"plane_stress\", \"plane_strain\", \"axisymmetric\")"),
+        )),
+    }
+}
+
+fn component(ctx: &CaseContext, key: &str, name: &str, dim: usize) -> Result<Direction, CaseError> {
+    let d = match (dim, name) {
+        (2, "r" | "radial") => Direction::Component(0),
+        (2, "x" | "axial") => Direction::Component(1),
+        (3, "x") => Direction::Component(0),
+        (3, "y") => Direction::Component(1),
+        (3, "z" | "axial") => Direction::Component(2),
+        (3, "r" | "radial") => Direction::Radial,
+        _ => {
+            let allowed = if dim == 2 {
+                "\"r\", \"radial\", \"x\", \"axial\" (strip: coordinate 0 is the radius, 1 the axial x)"
+            } else {
+                "\"x\", \"y\", \"z\", \"axial\", \"r\", \"radial\""
+            };
+            return Err(ctx.input_error(
+                key,
+                format!("\"{name}\" is not a displacement component here (allowed: {allowed})"),
+            ));
+        }
+    };
+    Ok(d)
+}
+
+fn need_set(ctx: &CaseContext, mesh: &Mesh, key: &str, set: &str) -> Result<(), CaseError> {
+    if mesh.node_sets.contains_key(set) {
+        return Ok(());
+    }
+    let known: Vec<&str> = mesh.node_sets.keys().map(String::as_str).collect();
+    Err(ctx.input_error(
+        key,
+        format!(
+            "no node set `{set}` in the mesh (available: {})",
+            known.join(", ")
+        ),
+    ))
+}
+
+/// Angle Θ of the plane through the nodes of a set containing the z axis, checked.
+fn cut_plane_angle(ctx: &CaseContext, mesh: &Mesh, set: &str) -> Result<Option<f64>, CaseError> {
+    let nodes = match mesh.node_sets.get(set) {
+        Some(n) if !n.is_empty() => n,
+        _ => return Ok(None),
+    };
+    let (mut s, mut c, mut rmax) = (0.0, 0.0, 0.0f64);
+    for &p in nodes {
+        let x = mesh.coords[p];
+        let r = x[0].hypot(x[1]);
+        rmax = rmax.max(r);
+        if r > 0.0 {
+            s += x[1] / r;
+            c += x[0] / r;
+        }
+    }
+    let theta = s.atan2(c);
+    let n = [-theta.sin(), theta.cos()];
+    let off = nodes
+        .iter()
+        .map(|&p| (mesh.coords[p][0] * n[0] + mesh.coords[p][1] * n[1]).abs())
+        .fold(0.0, f64::max);
+    if off > 1e-9 * rmax.max(1e-12) {
+        return Err(ctx.input_error(
+            "stress.constraints",
+            format!("the nodes of `{set}` do not lie on one plane through the axis (off by {off:.3e} m); give explicit constraints"),
+        ));
+    }
+    Ok(Some(theta))
+}
+
+fn describe(c: &Constraint) -> String {
+    match c.direction {
+        Direction::Component(k) => format!("{}: u_{k} = {}", c.set, c.value),
+        Direction::Normal(n) => format!(
+            "{}: u·({:.6}, {:.6}, {:.6}) = {}",
+            c.set, n[0], n[1], n[2], c.value
+        ),
+        Direction::Radial => format!("{}: u_r = {}", c.set, c.value),
+    }
+}
+
+/// Validate the `[stress]` table against the mesh and material, build the constraints
+/// and factorise the stiffness. Nothing is solved or written here.
+pub fn prepare(
+    ctx: &CaseContext,
+    section: &StressSection,
+    mesh: &Mesh,
+    geometry: Geometry,
+    material: &Material,
+    initial_temperature: f64,
+) -> Result<StressPlan, CaseError> {
+    let mat = elastic_constants(ctx, material)?;
+    let ideal = idealisation(ctx, section, mesh, geometry)?;
+    let t_ref = section.reference_temperature.unwrap_or(initial_temperature);
+    check_range(ctx, "stress.reference_temperature", t_ref, 0.0, 5000.0, "K")?;
+    let times = section
+        .times
+        .clone()
+        .unwrap_or_else(|| vec![TimeSpec::Named("all".into())]);
+    for (i, t) in times.iter().enumerate() {
+        let key = format!("stress.times[{i}]");
+        match t {
+            TimeSpec::Named(n) if !matches!(n.as_str(), "peak" | "stop" | "all") => {
+                return Err(ctx.input_error(
+                    key,
+                    format!("\"{n}\" is not a time (give seconds or one of {NAMED_TIMES})"),
+                ))
+            }
+            TimeSpec::Seconds(s) if !s.is_finite() || *s < 0.0 => {
+                return Err(ctx.input_error(key, format!("{s} s must be a finite time >= 0 s")))
+            }
+            _ => {}
+        }
+    }
+
+    let dim = mesh.dim();
+    let axial = if dim == 2 { 1 } else { 2 };
+    let mut mesh = mesh.clone();
+    let mut list = Vec::new();
+    match &section.constraints {
+        Some(specs) => {
+            for (i, c) in specs.iter().enumerate() {
+                need_set(ctx, &mesh, &format!("stress.constraints[{i}].set"), &c.set)?;
+                let direction = component(
+                    ctx,
+                    &format!("stress.constraints[{i}].component"),
+                    &c.component,
+                    dim,
+                )?;
+                if !c.value.is_finite() {
+                    return Err(ctx.input_error(
+                        format!("stress.constraints[{i}].value"),
+                        format!("{} is not a finite number", c.value),
+                    ));
+                }
+                list.push(Constraint {
+                    set: c.set.clone(),
+                    direction,
+                    value: c.value,
+                });
+            }
+        }
+        None => {
+            need_set(ctx, &mesh, "stress.constraints", "mid_plane")?;
+            list.push(Constraint::component("mid_plane", axial, 0.0));
+            match ideal {
+                Idealisation::PlaneStress { .. } | Idealisation::PlaneStrain { .. }
+                    if !section.hub_constraint =>
+                {
+                    need_set(ctx, &mesh, "stress.constraints", "inner_rim")?;
+                    let both: Vec<usize> = mesh.node_sets["inner_rim"]
+                        .iter()
+                        .copied()
+                        .filter(|p| mesh.node_sets["mid_plane"].binary_search(p).is_ok())
+                        .collect();
+                    let name = "inner_rim∩mid_plane".to_string();
+                    mesh.node_sets.insert(name.clone(), both);
+                    list.push(Constraint::component(&name, 0, 0.0));
+                }
+                Idealisation::Solid => {
+                    // θ of each cut plane from its nodes (0 and Θ for the sector mesher; the
+                    // normal at θ = 0 is e_y, imposed without rotation)
+                    for set in ["cut_face_0", "cut_face_1"] {
+                        if let Some(theta) = cut_plane_angle(ctx, &mesh, set)? {
+                            list.push(Constraint::normal(
+                                set,
+                                [-theta.sin(), theta.cos(), 0.0],
+                                0.0,
+                            ));
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    if section.hub_constraint {
+        need_set(ctx, &mesh, "stress.hub_constraint", "inner_rim")?;
+        list.push(Constraint::radial("inner_rim", 0.0));
+    }
+    let solver = ElasticSolver::new(&mesh, ideal, mat, &list, 3).map_err(|e| match e {
+        SolverError::NotPositiveDefinite(reason) => ctx.input_error("stress.constraints", reason),
+        SolverError::UnknownSet(set) => ctx.input_error(
+            "stress.constraints",
+            format!("no node set `{set}` in the mesh"),
+        ),
+        SolverError::Input(reason) => ctx.input_error("stress.constraints", reason),
+        other => CaseError::Analysis {
+            file: ctx.file.clone(),
+            reason: format!("stress analysis: {other}"),
+        },
+    })?;
+    Ok(StressPlan {
+        solver,
+        file: ctx.file.clone(),
+        idealisation: ideal,
+        reference_temperature: t_ref,
+        constraint_summary: list.iter().map(describe).collect(),
+        times,
+    })
+}
+
+impl StressPlan {
+    /// One static solve for the nodal temperatures (K) of one time.
+    pub fn solve(&mut self, temperature: &[f64]) -> Result<StressField, CaseError> {
+        self.solver
+            .solve(temperature, self.reference_temperature)
+            .map_err(|e| CaseError::Analysis {
+                file: self.file.clone(),
+                reason: format!("stress solve: {e}"),
+            })
+    }
+
+    /// The times to solve at, sorted and distinct: numbers as given, "peak" →
+    /// `peak_time`, "stop" → `stop_time`, "all" → every output time. A time outside the
+    /// thermal run [min(0, first output), stop] is an error. The runner must record the
+    /// temperature field at each returned time.
+    pub fn resolve_times(
+        &self,
+        ctx: &CaseContext,
+        output_times: &[f64],
+        peak_time: f64,
+        stop_time: f64,
+    ) -> Result<Vec<f64>, CaseError> {
+        let lo = output_times.first().copied().unwrap_or(0.0).min(0.0);
+        let tol = 1e-9 * stop_time.abs().max(1.0);
+        let mut out = Vec::new();
+        for (i, t) in self.times.iter().enumerate() {
+            match t {
+                TimeSpec::Seconds(s) => {
+                    if *s < lo - tol || *s > stop_time + tol {
+                        return Err(ctx.input_error(
+                            format!("stress.times[{i}]"),
+                            format!("{s} s is outside the thermal run [{lo}, {stop_time}] s"),
+                        ));
+                    }
+                    out.push(s.clamp(lo, stop_time));
+                }
+                TimeSpec::Named(n) => match n.as_str() {
+                    "peak" => out.push(peak_time),
+                    "stop" => out.push(stop_time),
+                    _ => out.extend_from_slice(output_times),
+                },
+            }
+        }
+        out.sort_by(f64::total_cmp);
+        out.dedup_by(|a, b| (*a - *b).abs() <= tol);
+        Ok(out)
+    }
+
+    /// History columns for a probe with interpolation weights (node, N_i): the stress
+    /// components named for the idealisation, then von Mises (nodal, interpolated).
+    pub fn probe_columns(
+        &self,
+        field: &StressField,
+        weights: &[(usize, f64)],
+    ) -> Vec<(String, f64)> {
+        let names: &[&str] = match self.idealisation {
+            Idealisation::Axisymmetric => {
+                &["stress_rr", "stress_axial", "stress_hoop", "stress_rx"]
+            }
+            Idealisation::PlaneStress { .. } | Idealisation::PlaneStrain { .. } => {
+                &["stress_rr", "stress_axial", "stress_zz", "stress_rx"]
+            }
+            Idealisation::Solid => &[
+                "stress_xx",
+                "stress_yy",
+                "stress_zz",
+                "stress_xy",
+                "stress_yz",
+                "stress_xz",
+            ],
+        };
+        let mut s = [0.0; 6];
+        let mut vm = 0.0;
+        for &(p, w) in weights {
+            for (c, v) in s.iter_mut().enumerate() {
+                *v += w * field.nodal_stress[p][c];
+            }
+            vm += w * field.von_mises[p];
+        }
+        let mut out: Vec<(String, f64)> = names
+            .iter()
+            .enumerate()
+            .map(|(c, n)| (n.to_string(), s[c]))
+            .collect();
+        out.push(("von_mises".into(), vm));
+        out
+    }
+}
+
+/// Point data of one stress solve for a `.vtu`: `displacement` (vector), `stress`
+/// (tensor xx, yy, zz, xy, yz, xz; axisymmetric rr, axial, hoop, rx), `von_mises`,
+/// `principal_1..3` (σ₁ ≥ σ₂ ≥ σ₃).
+pub struct StressArrays<'a> {
+    field: &'a StressField,
+    principal: [Vec<f64>; 3],
+}
+
+impl<'a> StressArrays<'a> {
+    pub fn new(field: &'a StressField) -> Self {
+        let principal = [0, 1, 2].map(|k| field.principal.iter().map(|p| p[k]).collect());
+        StressArrays { field, principal }
+    }
+    pub fn fields(&self) -> Vec<output::Field<'_>> {
+        vec![
+            output::Field::Vector {
+                name: "displacement",
+                values: &self.field.displacement,
+            },
+            output::Field::Tensor {
+                name: "stress",
+                values: &self.field.nodal_stress,
+            },
+            output::Field::Scalar {
+                name: "von_mises",
+                values: &self.field.von_mises,
+            },
+            output::Field::Scalar {
+                name: "principal_1",
+                values: &self.principal[0],
+            },
+            output::Field::Scalar {
+                name: "principal_2",
+                values: &self.principal[1],
+            },
+            output::Field::Scalar {
+                name: "principal_3",
+                values: &self.principal[2],
+            },
+        ]
+    }
+}
+
+/// The owned point data of one stress solve for [`crate::write::write_thermal`]: the same
+/// arrays and names as [`StressArrays`].
+pub fn extra_fields(field: &StressField) -> crate::write::ExtraFields {
+    let principal = |k: usize| field.principal.iter().map(|p| p[k]).collect();
+    crate::write::ExtraFields {
+        scalars: vec![
+            ("von_mises".into(), field.von_mises.clone()),
+            ("principal_1".into(), principal(0)),
+            ("principal_2".into(), principal(1)),
+            ("principal_3".into(), principal(2)),
+        ],
+        vectors: vec![("displacement".into(), field.displacement.clone())],
+        tensors: vec![("stress".into(), field.nodal_stress.clone())],
+    }
+}
+
+/// Deserialize the `[stress]` table of a case (absent → disabled defaults), with error
+/// keys `stress.<path>`.
+pub fn parse_section(
+    ctx: &CaseContext,
+    value: Option<&toml::Value>,
+) -> Result<StressSection, CaseError> {
+    let Some(v) = value else {
+        return Ok(StressSection::default());
+    };
+    serde_path_to_error::deserialize(v.clone()).map_err(|e| {
+        let path = e.path().to_string();
+        let key = if path == "." {
+            "stress".to_string()
+        } else {
+            format!("stress.{path}")
+        };
+        ctx.input_error(key, e.into_inner().to_string())
+    })
+}
+
+/// `summary.json` entry of the largest unaveraged (Gauss-point) von Mises stress.
+pub fn max_von_mises_json(field: &StressField, time: f64) -> serde_json::Value {
+    let m = field.max_element_von_mises;
+    serde_json::json!({ "value_pa": m.value, "element": m.element, "point_m": m.point, "time_s": time })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn section_parses_numbers_and_names() {
+        let s: StressSection = toml::from_str(
+            "enabled = true\ntimes = [\"peak\", 2, 3.5]\n[[constraints]]\nset = \"mid_plane\"\ncomponent = \"axial\"\n",
+        )
+        .unwrap();
+        assert!(s.enabled && !s.hub_constraint);
+        assert_eq!(
+            s.times.unwrap(),
+            vec![
+                TimeSpec::Named("peak".into()),
+                TimeSpec::Seconds(2.0),
+                TimeSpec::Seconds(3.5)
+            ]
+        );
+        assert_eq!(s.constraints.unwrap()[0].value, 0.0);
+        assert!(toml::from_str::<StressSection>("enable = true").is_err());
+    }
+
+    #[test]
+    fn parse_section_prefixes_keys() {
+        let ctx = CaseContext {
+            file: "c.toml".into(),
+            out_dir: "o".into(),
+        };
+        let v: toml::Value = toml::from_str(
+            "[stress]\nenabled = true\n[[stress.constraints]]\nset = 'a'\ncomponent = 1\n",
+        )
+        .unwrap();
+        let e = parse_section(&ctx, v.get("stress")).unwrap_err();
+        assert!(
+            e.to_string().contains("stress.constraints[0].component"),
+            "{e}"
+        );
+        assert!(!parse_section(&ctx, None).unwrap().enabled);
+    }
+}

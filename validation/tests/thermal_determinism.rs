@@ -1,0 +1,106 @@
+//! Determinism of the thermal path across thread counts (issue 2, "Determinism").
+//!
+//! Source: the assembly design of `solver::sparse` (element matrices computed in parallel,
+//! scattered sequentially in element order) and `solver::linsolve` (faer with `Par::Seq`),
+//! which promise bit-identical results for any rayon pool size.
+//!
+//! What it checks: two shipped seed cases (cast iron 191 kg r_e 55 mm 60 km/h, planar; and
+//! stainless 261 kg r_e 84 mm 40 km/h, axisymmetric; 2 × 57 Quad8, 200 BDF2 steps) run by
+//! `cases::run_case` inside rayon pools of 1 and 4 threads. Asserted: `summary.json`
+//! identical once the `timing` object (wall-clock seconds) is removed — compared both as
+//! parsed JSON and as the re-serialised bytes — and `history.csv`, `result.pvd` and every
+//! `result_NNNN.vtu` byte-identical. A third, temporary variant of the planar case on a
+//! 400 × 8 mesh (3200 cells, more than one 2048-element assembly batch) with 20 steps
+//! covers the batched scatter. Tolerance: none (bit-for-bit).
+
+use cases::batch::seed_dir;
+use std::path::Path;
+
+fn run_in_pool(threads: usize, case: &Path, out: &Path) {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| cases::run_case(case, out))
+        .unwrap_or_else(|e| panic!("{}: {e}", case.display()));
+}
+
+fn summary_without_timing(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let obj = v.as_object_mut().expect("summary is an object");
+    assert!(
+        obj.remove("timing").is_some(),
+        "summary has a timing object"
+    );
+    v
+}
+
+fn check_case(name: &str) {
+    check_file(
+        name,
+        &seed_dir().join("strip2d").join(format!("{name}.toml")),
+    );
+}
+
+fn check_file(name: &str, case: &Path) {
+    let tmp = tempfile::tempdir().unwrap();
+    let (one, four) = (tmp.path().join("one"), tmp.path().join("four"));
+    run_in_pool(1, case, &one);
+    run_in_pool(4, case, &four);
+
+    let (s1, s4) = (summary_without_timing(&one), summary_without_timing(&four));
+    assert_eq!(
+        s1, s4,
+        "{name}: summary.json differs between 1 and 4 threads"
+    );
+    assert_eq!(
+        serde_json::to_string(&s1).unwrap(),
+        serde_json::to_string(&s4).unwrap()
+    );
+    let mut files: Vec<String> = std::fs::read_dir(&one)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|f| f != "summary.json")
+        .collect();
+    files.sort();
+    assert!(files.iter().any(|f| f == "history.csv"));
+    assert!(files.iter().any(|f| f == "result.pvd"));
+    let vtus = files.iter().filter(|f| f.ends_with(".vtu")).count();
+    for f in &files {
+        let (a, b) = (
+            std::fs::read(one.join(f)).unwrap(),
+            std::fs::read(four.join(f)).unwrap(),
+        );
+        assert!(a == b, "{name}: {f} differs between 1 and 4 threads");
+    }
+    println!(
+        "{name}: max T {} K, residual {:.2e}; summary (minus timing), history.csv, result.pvd and {vtus} vtu files identical for 1 and 4 threads",
+        s1["max_temperature"]["value"], s1["energy"]["balance_residual"].as_f64().unwrap()
+    );
+}
+
+#[test]
+fn one_and_four_threads_give_identical_outputs_planar() {
+    check_case("strip2d-ci-191kg-r55-60kmph-planar");
+}
+
+#[test]
+fn one_and_four_threads_give_identical_outputs_axisymmetric() {
+    check_case("strip2d-ss-261kg-r84-40kmph-axi");
+}
+
+#[test]
+fn one_and_four_threads_give_identical_outputs_over_several_assembly_batches() {
+    let seed = seed_dir().join("strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml");
+    let text = std::fs::read_to_string(seed).unwrap();
+    let fine = text
+        .replace("radial_elements = 57", "radial_elements = 400")
+        .replace("axial_elements = 2", "axial_elements = 8")
+        .replace("steps = 200", "steps = 20");
+    assert!(fine.contains("radial_elements = 400") && fine.contains("steps = 20"));
+    let tmp = tempfile::tempdir().unwrap();
+    let case = tmp.path().join("fine.toml");
+    std::fs::write(&case, fine).unwrap();
+    check_file("fine 400 x 8", &case);
+}

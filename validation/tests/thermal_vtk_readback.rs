@@ -1,0 +1,108 @@
+//! The written `.pvd`/`.vtu` of a strip run read back by an independent reader (issue 2,
+//! "A test that reads the written .vtu/.pvd back"; STYLE.md item 11).
+//!
+//! Reader: meshio (Python) through `validation/py/read_vtk.py`, which prints a JSON summary.
+//! Runs when `CI=true` or `BRAKEFE_PY_CHECK=1` (then a missing python3/meshio fails the
+//! test); otherwise it prints a note and passes, as `output/tests/python_check.rs`.
+//!
+//! Case: the shipped cast-iron 191 kg r_e 55 mm 60 km/h planar strip with 20 steps and
+//! output at every step (so the fields hold every temperature the summary saw).
+//! Asserted, for every collection entry: time steps equal the history times of the
+//! output steps; one cell block, meshio `quad8` = VTK 23, `elements` cells; `nodes`
+//! points; point arrays `temperature` and `temperature_rise` (1 component);
+//! min temperature ≥ initial − 1e-9; first entry uniform at the initial temperature;
+//! max over entries equal to summary `max_temperature.value` to 1e-9 K; temperature_rise
+//! = temperature − initial (min and max to 1e-9). The bounds are the strip's
+//! [r_i, r_o] × [0, h].
+
+use std::path::Path;
+use std::process::Command;
+
+fn enabled() -> bool {
+    std::env::var("BRAKEFE_PY_CHECK").is_ok_and(|v| v == "1")
+        || std::env::var("CI").is_ok_and(|v| v == "true")
+}
+
+fn f(v: &serde_json::Value) -> f64 {
+    v.as_f64()
+        .unwrap_or_else(|| panic!("expected a number, got {v}"))
+}
+
+#[test]
+fn meshio_reads_the_strip_result_collection() {
+    if !enabled() {
+        println!("note: meshio read-back skipped; set BRAKEFE_PY_CHECK=1 (or CI=true) to run it");
+        return;
+    }
+    let seed = cases::batch::seed_dir().join("strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml");
+    let text = std::fs::read_to_string(seed)
+        .unwrap()
+        .replace("steps = 200", "steps = 20")
+        .replace("output_every = 10", "output_every = 1");
+    assert!(text.contains("steps = 20\n") && text.contains("output_every = 1\n"));
+    let tmp = tempfile::tempdir().unwrap();
+    let case = tmp.path().join("case.toml");
+    std::fs::write(&case, text).unwrap();
+    let out = tmp.path().join("out");
+    cases::run_case(&case, &out).unwrap();
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let (header, history) = output::read_csv(&out.join("history.csv")).unwrap();
+    assert_eq!(header[0], "time");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("py/read_vtk.py");
+    let run = Command::new("python3")
+        .arg(&script)
+        .arg(out.join("result.pvd"))
+        .output()
+        .expect("python3 must be installed when BRAKEFE_PY_CHECK=1 or CI=true");
+    assert!(
+        run.status.success(),
+        "read_vtk.py failed ({:?}): {}",
+        run.status.code(),
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let info: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let entries = info["entries"].as_array().unwrap();
+    let nodes = summary["nodes"].as_u64().unwrap();
+    let elements = summary["elements"].as_u64().unwrap();
+    let t0 = f(&summary["initial_temperature"]);
+    let tmax = f(&summary["max_temperature"]["value"]);
+    assert_eq!(
+        entries.len(),
+        history.len(),
+        "one entry per step (output_every = 1)"
+    );
+    let mut seen_max = f64::NEG_INFINITY;
+    for (k, e) in entries.iter().enumerate() {
+        assert!((f(&e["timestep"]) - history[k][0]).abs() < 1e-12 * (1.0 + history[k][0]));
+        let v = &e["vtu"];
+        assert_eq!(v["points"].as_u64(), Some(nodes));
+        assert_eq!(v["cells"].as_object().unwrap().len(), 1, "{}", v["cells"]);
+        assert_eq!(v["cells"]["quad8"].as_u64(), Some(elements));
+        assert_eq!(v["cell_vtk_ids"]["quad8"].as_u64(), Some(23));
+        let t = &v["point_data"]["temperature"];
+        let rise = &v["point_data"]["temperature_rise"];
+        assert_eq!(t["components"].as_u64(), Some(1));
+        assert_eq!(rise["components"].as_u64(), Some(1));
+        let (lo, hi) = (f(&t["min"]), f(&t["max"]));
+        assert!(
+            lo >= t0 - 1e-9,
+            "entry {k}: min temperature {lo} below {t0}"
+        );
+        assert!((f(&rise["min"]) - (lo - t0)).abs() < 1e-9);
+        assert!((f(&rise["max"]) - (hi - t0)).abs() < 1e-9);
+        if k == 0 {
+            assert_eq!((lo, hi), (t0, t0), "initial field uniform");
+        }
+        seen_max = seen_max.max(hi);
+        let (bmin, bmax) = (&v["bounds"]["min"], &v["bounds"]["max"]);
+        assert!((f(&bmin[0]) - 0.040).abs() < 1e-15 && (f(&bmax[0]) - 0.125).abs() < 1e-15);
+        assert!(f(&bmin[1]).abs() < 1e-15 && (f(&bmax[1]) - 0.003).abs() < 1e-15);
+    }
+    println!(
+        "meshio: {} entries, {nodes} points, {elements} quad8 (VTK 23) cells; max temperature {seen_max:.9} K vs summary {tmax:.9} K",
+        entries.len()
+    );
+    assert!((seen_max - tmax).abs() < 1e-9);
+}
