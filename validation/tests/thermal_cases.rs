@@ -29,6 +29,29 @@ fn model_of(file: &Path) -> String {
     doc["model"].as_str().unwrap().to_string()
 }
 
+/// A history table: every cell a number, except that stress columns may be empty at the
+/// steps without a stress solve (those cells read as 0 here: only their presence and
+/// parseability are checked).
+fn read_history(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
+    let (header, rows) = output::read_csv_table(path).map_err(|e| e.to_string())?;
+    let mut out = Vec::with_capacity(rows.len());
+    for (i, r) in rows.iter().enumerate() {
+        let mut v = Vec::with_capacity(r.len());
+        for (c, cell) in r.iter().enumerate() {
+            let stress_col = header[c].contains("stress") || header[c].ends_with("von_mises");
+            if cell.is_empty() && stress_col {
+                v.push(0.0);
+                continue;
+            }
+            v.push(cell.parse::<f64>().map_err(|_| {
+                format!("row {i} column {:?}: {cell:?} is not a number", header[c])
+            })?);
+        }
+        out.push(v);
+    }
+    Ok((header, out))
+}
+
 fn check_outputs(file: &Path, model: &str, dir: &Path) -> Result<String, String> {
     let ctx = |m: String| format!("{}: {m}", file.display());
     let text = std::fs::read_to_string(dir.join("summary.json"))
@@ -45,14 +68,14 @@ fn check_outputs(file: &Path, model: &str, dir: &Path) -> Result<String, String>
     for entry in std::fs::read_dir(dir).map_err(|e| ctx(e.to_string()))? {
         let p = entry.map_err(|e| ctx(e.to_string()))?.path();
         if p.extension().is_some_and(|e| e == "csv") {
-            output::read_csv(&p).map_err(|e| ctx(format!("{}: {e}", p.display())))?;
+            read_history(&p).map_err(|e| ctx(format!("{}: {e}", p.display())))?;
         }
     }
     if !thermal && !dir.join("history.csv").exists() {
         return Ok("no history.csv (not a time history)".into());
     }
     let (header, rows) =
-        output::read_csv(&dir.join("history.csv")).map_err(|e| ctx(format!("history.csv: {e}")))?;
+        read_history(&dir.join("history.csv")).map_err(|e| ctx(format!("history.csv: {e}")))?;
     if header.first().map(String::as_str) != Some("time") {
         return Err(ctx(format!(
             "history.csv header starts with {:?}",
