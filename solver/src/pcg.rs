@@ -1,0 +1,554 @@
+//! Preconditioned conjugate gradients for the symmetric positive-definite step matrices
+//! A = C/Δt + θK of the transient heat problem, warm-started from the previous solution.
+//!
+//! Glossary: A the matrix of the last [`LinearSolver::factorize`] call, b the right-hand
+//! side, x the iterate, r = b − A x the residual, M ≈ A the preconditioner, z = M⁻¹ r,
+//! p the search direction; converged when ‖b − A x‖₂ ≤ tol · ‖b‖₂ for the TRUE residual.
+//!
+//! Algorithm (Saad, *Iterative Methods for Sparse Linear Systems*, alg. 9.1):
+//!
+//!     r = b − A x₀,  z = M⁻¹ r,  p = z
+//!     repeat: α = (r·z)/(p·Ap);  x += α p;  r −= α Ap
+//!             z = M⁻¹ r;  β = (r·z)_new/(r·z)_old;  p = z + β p
+//!
+//! When the recursive residual meets the tolerance, the true residual b − A x is computed;
+//! if it does not (recursive and true residuals drift apart in floating point) the
+//! iteration restarts from the true residual, and if `max_iterations` runs out the solve is
+//! an error — never a silently wrong answer.
+//!
+//! Why a hand-written loop: faer's `conjugate_gradient` with `InitialGuessStatus::Zero`
+//! never loads b into the residual and can report convergence after one iteration
+//! (/work/shared/CRATES.md); a loop on [`SymMatrix::mul_vec`] is short and lets us control
+//! the summation order. Every dot product and sweep is sequential in index order, so the
+//! result is bit-identical for any thread count.
+//!
+//! Preconditioners ([`Preconditioner`]):
+//! - `Jacobi` (default): M = diag(A); one multiply per iteration.
+//! - `SymmetricGaussSeidel`: M = (D + L) D⁻¹ (D + Lᵀ), L the strict lower triangle. It is
+//!   symmetric positive definite for every SPD A (unlike IC(0), which can break down on
+//!   the non-M-matrices of quadratic elements with consistent capacity) and needs 2.7×
+//!   fewer iterations than Jacobi on the Hex20 step matrices, but its two sequential
+//!   sweeps made each iteration ~3.5× dearer, so it lost in time (bench `thermal`,
+//!   default sector: 43 iterations 0.38 s vs Jacobi 117 iterations 0.28 s).
+//!
+//! Warm start: the transient loop factorises once and then solves with a new b every step;
+//! the previous solution Tⁿ is the initial guess for Tⁿ⁺¹ (close, since Δt is small).
+
+use crate::linsolve::LinearSolver;
+use crate::sparse::SymMatrix;
+use crate::SolverError;
+
+/// The preconditioner of [`Pcg`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Preconditioner {
+    /// M = diag(A).
+    #[default]
+    Jacobi,
+    /// M = (D + L) D⁻¹ (D + Lᵀ) (symmetric Gauss–Seidel, SSOR with ω = 1).
+    SymmetricGaussSeidel,
+}
+
+/// Jacobi- or SGS-preconditioned CG with warm start; see the module docs.
+#[derive(Clone, Debug)]
+pub struct Pcg {
+    /// Relative residual ‖b − A x‖₂ / ‖b‖₂ to reach (default 1e-10).
+    pub tolerance: f64,
+    /// Iteration limit per solve (default 10 000).
+    pub max_iterations: usize,
+    pub preconditioner: Preconditioner,
+    /// Reuse the previous solution as the initial guess (default true).
+    pub warm_start: bool,
+    matrix: Option<SymMatrix>,
+    /// Position of each diagonal entry in the value array, and its inverse.
+    diag_pos: Vec<usize>,
+    inv_diag: Vec<f64>,
+    guess: Option<Vec<f64>>,
+    /// Iterations of the last solve, and of all solves since `factorize`.
+    last_iterations: usize,
+    total_iterations: usize,
+    solves: usize,
+    last_residual: f64,
+}
+
+impl Default for Pcg {
+    fn default() -> Self {
+        Pcg {
+            tolerance: 1e-10,
+            max_iterations: 10_000,
+            preconditioner: Preconditioner::default(),
+            warm_start: true,
+            matrix: None,
+            diag_pos: Vec::new(),
+            inv_diag: Vec::new(),
+            guess: None,
+            last_iterations: 0,
+            total_iterations: 0,
+            solves: 0,
+            last_residual: 0.0,
+        }
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut s = 0.0;
+    for (x, y) in a.iter().zip(b) {
+        s += x * y;
+    }
+    s
+}
+
+impl Pcg {
+    pub fn new() -> Self {
+        Self::default()
+    }
+    pub fn with_preconditioner(preconditioner: Preconditioner) -> Self {
+        Pcg {
+            preconditioner,
+            ..Self::default()
+        }
+    }
+    /// Iterations of the last solve (0: the initial guess already met the tolerance).
+    pub fn last_iterations(&self) -> usize {
+        self.last_iterations
+    }
+    /// Mean iterations per solve since the last factorisation.
+    pub fn mean_iterations(&self) -> f64 {
+        if self.solves == 0 {
+            0.0
+        } else {
+            self.total_iterations as f64 / self.solves as f64
+        }
+    }
+    /// True relative residual ‖b − A x‖ / ‖b‖ of the last solve.
+    pub fn last_residual(&self) -> f64 {
+        self.last_residual
+    }
+    /// Set the initial guess of the next solve (e.g. the state a benchmark restarts from).
+    pub fn set_guess(&mut self, x: &[f64]) {
+        self.guess = Some(x.to_vec());
+    }
+
+    /// z = M⁻¹ r.
+    fn precondition(&self, a: &SymMatrix, r: &[f64], z: &mut [f64]) {
+        match self.preconditioner {
+            Preconditioner::Jacobi => {
+                for i in 0..r.len() {
+                    z[i] = r[i] * self.inv_diag[i];
+                }
+            }
+            Preconditioner::SymmetricGaussSeidel => {
+                // Row i of A is column i (both triangles stored, rows sorted).
+                let (cp, ri, v) = (a.pattern.col_ptr(), a.pattern.row_idx(), &a.values);
+                // forward: (D + L) y = r
+                for i in 0..r.len() {
+                    let (lo, d) = (cp[i], self.diag_pos[i]);
+                    let mut s = r[i];
+                    for (a, &j) in v[lo..d].iter().zip(&ri[lo..d]) {
+                        s -= a * z[j];
+                    }
+                    z[i] = s * self.inv_diag[i];
+                }
+                // backward: (D + Lᵀ) z = D y
+                for i in (0..r.len()).rev() {
+                    let (d, hi) = (self.diag_pos[i] + 1, cp[i + 1]);
+                    let mut s = 0.0;
+                    for (a, &j) in v[d..hi].iter().zip(&ri[d..hi]) {
+                        s += a * z[j];
+                    }
+                    z[i] -= s * self.inv_diag[i];
+                }
+            }
+        }
+    }
+}
+
+impl LinearSolver for Pcg {
+    fn factorize(&mut self, a: &SymMatrix) -> Result<(), SolverError> {
+        let n = a.n();
+        let mut diag_pos = Vec::with_capacity(n);
+        let mut inv_diag = Vec::with_capacity(n);
+        for i in 0..n {
+            let pos = a.pattern.find(i, i).ok_or_else(|| {
+                SolverError::NotPositiveDefinite(format!("dof {i} has no diagonal entry"))
+            })?;
+            let d = a.values[pos];
+            if !(d > 0.0 && d.is_finite()) {
+                return Err(SolverError::NotPositiveDefinite(format!(
+                    "diagonal entry {i} is {d:e}; CG needs a positive-definite matrix"
+                )));
+            }
+            diag_pos.push(pos);
+            inv_diag.push(1.0 / d);
+        }
+        if !(self.tolerance > 0.0 && self.tolerance.is_finite()) {
+            return Err(SolverError::Input(format!(
+                "PCG tolerance must be positive, got {}",
+                self.tolerance
+            )));
+        }
+        self.diag_pos = diag_pos;
+        self.inv_diag = inv_diag;
+        self.matrix = Some(a.clone());
+        if self.guess.as_ref().is_some_and(|g| g.len() != n) {
+            self.guess = None;
+        }
+        self.total_iterations = 0;
+        self.solves = 0;
+        Ok(())
+    }
+
+    fn solve_in_place(&mut self, b: &mut [f64]) -> Result<(), SolverError> {
+        let a = self
+            .matrix
+            .take()
+            .ok_or_else(|| SolverError::Input("PCG solve before factorize".into()))?;
+        let out = self.iterate(&a, b);
+        self.matrix = Some(a);
+        out
+    }
+
+    fn name(&self) -> &'static str {
+        match self.preconditioner {
+            Preconditioner::Jacobi => "pcg-jacobi",
+            Preconditioner::SymmetricGaussSeidel => "pcg-sgs",
+        }
+    }
+}
+
+impl Pcg {
+    fn iterate(&mut self, a: &SymMatrix, b: &mut [f64]) -> Result<(), SolverError> {
+        let n = a.n();
+        if b.len() != n {
+            return Err(SolverError::Input(format!(
+                "right-hand side has {} values for {n} dofs",
+                b.len()
+            )));
+        }
+        let bnorm = dot(b, b).sqrt();
+        if !bnorm.is_finite() {
+            return Err(SolverError::Input("non-finite right-hand side".into()));
+        }
+        self.solves += 1;
+        if bnorm == 0.0 {
+            b.iter_mut().for_each(|v| *v = 0.0);
+            self.last_iterations = 0;
+            self.last_residual = 0.0;
+            self.guess = Some(b.to_vec());
+            return Ok(());
+        }
+        let target = self.tolerance * bnorm;
+        let mut x = match (&self.guess, self.warm_start) {
+            (Some(g), true) if g.len() == n => g.clone(),
+            _ => vec![0.0; n],
+        };
+        let (mut r, mut z, mut p, mut ap) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let true_residual = |x: &[f64], r: &mut [f64], ap: &mut [f64]| {
+            a.mul_vec(x, ap);
+            for i in 0..n {
+                r[i] = b[i] - ap[i];
+            }
+            dot(r, r).sqrt()
+        };
+        let mut iterations = 0;
+        let mut rnorm = true_residual(&x, &mut r, &mut ap);
+        // Outer loop: (re)start from the true residual until it meets the target.
+        while rnorm > target {
+            if iterations >= self.max_iterations {
+                break;
+            }
+            self.precondition(a, &r, &mut z);
+            p.copy_from_slice(&z);
+            let mut rz = dot(&r, &z);
+            let mut recursive = rnorm;
+            while recursive > target && iterations < self.max_iterations {
+                a.mul_vec(&p, &mut ap);
+                let pap = dot(&p, &ap);
+                if !(pap > 0.0 && pap.is_finite() && rz > 0.0) {
+                    return Err(SolverError::NotPositiveDefinite(format!(
+                        "PCG breakdown at iteration {iterations}: pᵀAp = {pap:e}, rᵀz = {rz:e}"
+                    )));
+                }
+                let alpha = rz / pap;
+                for i in 0..n {
+                    x[i] += alpha * p[i];
+                    r[i] -= alpha * ap[i];
+                }
+                iterations += 1;
+                recursive = dot(&r, &r).sqrt();
+                if recursive <= target {
+                    break;
+                }
+                self.precondition(a, &r, &mut z);
+                let rz_new = dot(&r, &z);
+                let beta = rz_new / rz;
+                rz = rz_new;
+                for i in 0..n {
+                    p[i] = z[i] + beta * p[i];
+                }
+            }
+            rnorm = true_residual(&x, &mut r, &mut ap);
+        }
+        self.last_iterations = iterations;
+        self.total_iterations += iterations;
+        self.last_residual = rnorm / bnorm;
+        if rnorm > target || !rnorm.is_finite() {
+            return Err(SolverError::Input(format!(
+                "PCG did not converge: relative residual {:.3e} > {:.1e} after {iterations} \
+                 iterations (max_iterations = {})",
+                rnorm / bnorm,
+                self.tolerance,
+                self.max_iterations
+            )));
+        }
+        b.copy_from_slice(&x);
+        self.guess = Some(x);
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::heat::{assemble_heat, ConvectionBc, FluxBc, HeatModel, ThermalMaterial};
+    use crate::linsolve::Cholesky;
+    use crate::mapping::Geometry;
+    use crate::sparse::{assemble_matrix, ElementDofs, SparsePattern};
+    use std::sync::Arc;
+
+    /// A small 3D heat system: the default vented sector with a coarse mesh, cast iron,
+    /// convection on the free faces, a flux on the pad band.
+    fn heat_system() -> (crate::heat::HeatSystem, usize) {
+        let mut spec = mesh::sector::SectorSpec::seed_default();
+        spec.size = 0.008;
+        spec.hole_size_ratio = 0.5;
+        spec.chord_tolerance = 8e-5;
+        spec.layers = 1;
+        let (mesh, _) = mesh::sector::sector(&spec).unwrap();
+        let model = HeatModel {
+            mesh: &mesh,
+            geometry: Geometry::Solid,
+            material: ThermalMaterial {
+                conductivity: 48.0,
+                density: 7228.0,
+                specific_heat: 419.0,
+            },
+            convection: ["friction_face_free", "inner_rim", "outer_rim", "hole_walls"]
+                .iter()
+                .map(|s| ConvectionBc {
+                    set: s.to_string(),
+                    film_coefficient: 12.0,
+                    ambient: 300.0,
+                })
+                .collect(),
+            fluxes: vec![FluxBc {
+                set: "pad_band".into(),
+                account: "heat_in".into(),
+                spatial: Arc::new(|_| 1.0e6),
+                time: Arc::new(|t| (1.0 - t / 3.0).max(0.0)),
+            }],
+            cell_points: 3,
+            face_points: 3,
+        };
+        let n = mesh.num_nodes();
+        (assemble_heat(&model).unwrap(), n)
+    }
+
+    /// Backward-Euler step matrix C/Δt + K and right-hand side C Tⁿ/Δt + f(t + Δt).
+    fn step(sys: &crate::heat::HeatSystem, dt: f64, t: f64, tn: &[f64]) -> Vec<f64> {
+        let n = sys.n();
+        let (mut ct, mut f) = (vec![0.0; n], vec![0.0; n]);
+        sys.capacity.mul_vec(tn, &mut ct);
+        sys.load_at(t + dt, &mut f);
+        (0..n).map(|i| ct[i] / dt + f[i]).collect()
+    }
+
+    #[test]
+    fn pcg_agrees_with_cholesky_and_warm_start_helps() {
+        let (sys, n) = heat_system();
+        let dt = 3.0 / 40.0;
+        let a = SymMatrix::combine(1.0 / dt, &sys.capacity, 1.0, &sys.stiffness);
+        let mut chol = Cholesky::new();
+        chol.factorize(&a).unwrap();
+        let mut t = vec![300.0; n];
+        let mut solvers = [
+            Pcg::with_preconditioner(Preconditioner::Jacobi),
+            Pcg::with_preconditioner(Preconditioner::SymmetricGaussSeidel),
+        ];
+        let mut cold = Pcg::new();
+        cold.warm_start = false;
+        for s in solvers.iter_mut().chain([&mut cold]) {
+            s.factorize(&a).unwrap();
+        }
+        let mut first = [0; 3];
+        let mut later = [0usize; 3];
+        for k in 0..5 {
+            let b = step(&sys, dt, k as f64 * dt, &t);
+            let mut exact = b.clone();
+            chol.solve_in_place(&mut exact).unwrap();
+            let norm = dot(&exact, &exact).sqrt();
+            for (j, s) in solvers.iter_mut().chain([&mut cold]).enumerate() {
+                let mut x = b.clone();
+                s.solve_in_place(&mut x).unwrap();
+                let err = x
+                    .iter()
+                    .zip(&exact)
+                    .map(|(p, q)| (p - q).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+                    / norm;
+                println!(
+                    "step {k}, {} (warm {}): {} iterations, residual {:.2e}, |x − x_chol|/|x| {err:.2e}",
+                    s.name(),
+                    s.warm_start,
+                    s.last_iterations(),
+                    s.last_residual()
+                );
+                assert!(err < 1e-8, "{}: {err:e}", s.name());
+                assert!(s.last_residual() <= 1e-10);
+                if k == 0 {
+                    first[j] = s.last_iterations();
+                } else {
+                    later[j] = later[j].max(s.last_iterations());
+                }
+            }
+            t = exact;
+        }
+        println!(
+            "n = {n}: first-solve / worst later iterations: jacobi {} / {}, sgs {} / {}, \
+             jacobi cold {} / {}",
+            first[0], later[0], first[1], later[1], first[2], later[2]
+        );
+        // warm start: later steps start from Tⁿ, closer than the cold zero guess
+        assert!(
+            later[0] < later[2],
+            "warm {} vs cold {}",
+            later[0],
+            later[2]
+        );
+        // SGS needs fewer iterations than Jacobi
+        assert!(later[1] < later[0]);
+    }
+
+    /// The transient loop (BDF2: a backward-Euler first step, then one more
+    /// factorisation) with PCG gives the Cholesky history and closes the energy ledger.
+    #[test]
+    fn transient_with_pcg_matches_cholesky() {
+        use crate::transient::{solve_transient, Scheme, TimeGrid};
+        let (sys, n) = heat_system();
+        let grid = TimeGrid {
+            start: 0.0,
+            dt: 3.0 / 40.0,
+            steps: 40,
+        };
+        let run = |solver: &mut dyn LinearSolver| {
+            let mut last = Vec::new();
+            let rep = solve_transient(
+                &sys,
+                &vec![300.0; n],
+                Scheme::Bdf2,
+                grid,
+                None,
+                solver,
+                &mut |st| {
+                    last = st.temperature.to_vec();
+                    Ok(())
+                },
+            )
+            .unwrap();
+            (rep, last)
+        };
+        let (rc, tc) = run(&mut Cholesky::new());
+        let mut worst = 0.0f64;
+        for tol in [1e-10, 1e-12] {
+            let mut pcg = Pcg::new();
+            pcg.tolerance = tol;
+            let (rp, tp) = run(&mut pcg);
+            let diff = tc
+                .iter()
+                .zip(&tp)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            println!(
+                "40 BDF2 steps, n = {n}, tol {tol:.0e}: max |T_pcg − T_chol| = {diff:.2e} K, \
+                 ledger residual pcg {:.2e} / cholesky {:.2e}, mean iterations {:.1}",
+                rp.energy.residual(),
+                rc.energy.residual(),
+                pcg.mean_iterations()
+            );
+            assert!(diff < 1e-5 * (tol / 1e-10), "{diff}");
+            worst = rp.energy.residual();
+        }
+        // ‖b‖ carries C·T/Δt with T ≈ 300 K, so 1e-10 of it is ~1e-5 K per step and the
+        // ledger drifts by ~2e-10 per step; 1e-12 keeps it at the issue's 1e-8 over
+        // hundreds of steps.
+        assert!(worst < 1e-9, "{worst}");
+    }
+
+    #[test]
+    fn non_convergence_is_an_error() {
+        let (sys, n) = heat_system();
+        let a = SymMatrix::combine(10.0, &sys.capacity, 1.0, &sys.stiffness);
+        let mut s = Pcg::new();
+        s.max_iterations = 2;
+        s.factorize(&a).unwrap();
+        let mut b = vec![1.0; n];
+        let err = s.solve_in_place(&mut b).unwrap_err();
+        assert!(err.to_string().contains("did not converge"), "{err}");
+    }
+
+    #[test]
+    fn bar_solution_and_errors() {
+        // 1D bar [1 −1; −1 1] per element plus a unit "capacity" diagonal: SPD tridiagonal.
+        let el = ElementDofs::new(2, (0..9).flat_map(|i| [i, i + 1]).collect());
+        let p = Arc::new(SparsePattern::from_elements(10, &el));
+        let a = assemble_matrix::<(), (), _>(&p, &el, |_, _, ae| {
+            ae.copy_from_slice(&[1.5, -1.0, -1.0, 1.5]);
+            Ok(())
+        })
+        .unwrap();
+        let x_true: Vec<f64> = (0..10).map(|i| (i as f64).sin()).collect();
+        let mut b = vec![0.0; 10];
+        a.mul_vec(&x_true, &mut b);
+        let mut s = Pcg::new();
+        assert!(
+            s.solve_in_place(&mut b.clone()).is_err(),
+            "solve before factorize"
+        );
+        s.factorize(&a).unwrap();
+        s.solve_in_place(&mut b).unwrap();
+        for (x, y) in b.iter().zip(&x_true) {
+            assert!((x - y).abs() < 1e-9, "{x} vs {y}");
+        }
+        // a zero right-hand side gives zero in no iterations
+        let mut z = vec![0.0; 10];
+        s.solve_in_place(&mut z).unwrap();
+        assert!(z.iter().all(|v| *v == 0.0) && s.last_iterations() == 0);
+        // indefinite diagonal is refused at factorisation
+        let mut bad = a.clone();
+        let d = bad.pattern.find(3, 3).unwrap();
+        bad.values[d] = -1.0;
+        assert!(matches!(
+            s.factorize(&bad),
+            Err(SolverError::NotPositiveDefinite(_))
+        ));
+    }
+
+    /// Same inputs, same bits.
+    #[test]
+    fn deterministic() {
+        let (sys, n) = heat_system();
+        let a = SymMatrix::combine(20.0, &sys.capacity, 1.0, &sys.stiffness);
+        let b: Vec<f64> = (0..n).map(|i| 1.0 + (i % 7) as f64).collect();
+        let run = || {
+            let mut s = Pcg::new();
+            s.factorize(&a).unwrap();
+            let mut x = b.clone();
+            s.solve_in_place(&mut x).unwrap();
+            x
+        };
+        let x1 = run();
+        let x2 = std::thread::scope(|sc| sc.spawn(run).join().unwrap());
+        assert_eq!(x1, x2);
+    }
+}
