@@ -742,3 +742,72 @@ pub fn convection_sets(
         None => Ok(default.iter().map(|s| s.to_string()).collect()),
     }
 }
+
+/// `[solver]`: the linear solver of the time steps.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    /// "auto" (default) | "cholesky" | "pcg"
+    #[serde(default = "d_linear")]
+    pub linear: String,
+    /// relative residual of PCG, default 1e-12
+    #[serde(default = "d_pcg_tol")]
+    pub pcg_tolerance: f64,
+    /// "auto": Cholesky up to this many dofs (its factor needs ~4 kB per dof on thin
+    /// 3D discs: 2 GB at ~5e5 dofs), PCG above. Default 500 000.
+    #[serde(default = "d_auto_limit")]
+    pub auto_cholesky_limit: usize,
+}
+fn d_linear() -> String {
+    "auto".into()
+}
+fn d_pcg_tol() -> f64 {
+    1e-12
+}
+fn d_auto_limit() -> usize {
+    500_000
+}
+impl Default for SolverSpec {
+    fn default() -> Self {
+        SolverSpec {
+            linear: d_linear(),
+            pcg_tolerance: d_pcg_tol(),
+            auto_cholesky_limit: d_auto_limit(),
+        }
+    }
+}
+
+/// The resolved linear-solver choice.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LinearChoice {
+    Cholesky,
+    Pcg { tolerance: f64 },
+}
+
+impl SolverSpec {
+    /// Check the table and pick the solver for `dofs` unknowns.
+    pub fn resolve(&self, ctx: &CaseContext, dofs: usize) -> Result<LinearChoice, CaseError> {
+        check_range(
+            ctx,
+            "solver.pcg_tolerance",
+            self.pcg_tolerance,
+            1e-15,
+            1e-6,
+            "",
+        )?;
+        match self.linear.as_str() {
+            "cholesky" => Ok(LinearChoice::Cholesky),
+            "pcg" => Ok(LinearChoice::Pcg {
+                tolerance: self.pcg_tolerance,
+            }),
+            "auto" if dofs <= self.auto_cholesky_limit => Ok(LinearChoice::Cholesky),
+            "auto" => Ok(LinearChoice::Pcg {
+                tolerance: self.pcg_tolerance,
+            }),
+            other => Err(ctx.input_error(
+                "solver.linear",
+                format!("`{other}`: expected \"auto\", \"cholesky\" or \"pcg\""),
+            )),
+        }
+    }
+}

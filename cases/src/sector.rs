@@ -39,6 +39,8 @@ pub struct SectorCase {
     #[serde(default)]
     pub compare: Compare,
     pub stress: Option<toml::Value>,
+    #[serde(default)]
+    pub solver: schema::SolverSpec,
 }
 fn d_t0() -> f64 {
     300.0
@@ -195,6 +197,9 @@ impl StripInputs for SectorCase {
         // the comparison strips are thermal only
         None
     }
+    fn solver(&self) -> &schema::SolverSpec {
+        &self.solver
+    }
 }
 
 /// Parse, validate and mesh a sector case.
@@ -303,11 +308,12 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<(ThermalSetup, SectorCase)
         cell_points: c.mesh.cell_points,
         face_points: c.mesh.face_points,
         mesh_info: json!({ "spec": spec, "report": report }),
-        mesh,
         mesh_seconds,
         location: |x| json!({ "x": x[0], "y": x[1], "z": x[2], "r": x[0].hypot(x[1]), "theta_deg": x[1].atan2(x[0]).to_degrees() }),
         radius_of: |x| x[0].hypot(x[1]),
         stress: crate::stress::parse_section(ctx, c.stress.as_ref())?,
+        linear: c.solver.resolve(ctx, mesh.num_nodes())?,
+        mesh,
     };
     Ok((setup, c))
 }

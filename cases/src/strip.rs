@@ -38,6 +38,8 @@ pub struct StripCase {
     #[serde(default)]
     pub seed_check: SeedCheck,
     pub stress: Option<toml::Value>,
+    #[serde(default)]
+    pub solver: schema::SolverSpec,
 }
 fn d_geometry() -> String {
     "planar".into()
@@ -231,11 +233,12 @@ pub fn build(
         cell_points: m.cell_points,
         face_points: m.face_points,
         mesh_info: json!({ "radial_elements": spec_count(&mesh, true), "axial_elements": spec_count(&mesh, false), "quality": quality }),
-        mesh,
         mesh_seconds,
         location: |x| json!({ "r": x[0], "x": x[1] }),
         radius_of: |x| x[0],
         stress: crate::stress::parse_section(ctx, c.stress())?,
+        linear: c.solver().resolve(ctx, mesh.num_nodes())?,
+        mesh,
     })
 }
 
@@ -250,6 +253,7 @@ pub trait StripInputs {
     fn initial_temperature(&self) -> f64;
     /// The raw `[stress]` table, if any.
     fn stress(&self) -> Option<&toml::Value>;
+    fn solver(&self) -> &schema::SolverSpec;
 }
 
 impl StripInputs for StripCase {
@@ -276,6 +280,9 @@ impl StripInputs for StripCase {
     }
     fn stress(&self) -> Option<&toml::Value> {
         self.stress.as_ref()
+    }
+    fn solver(&self) -> &schema::SolverSpec {
+        &self.solver
     }
 }
 

@@ -6,7 +6,7 @@
 //! write everything into a staging directory → commit it atomically.
 
 use crate::load::FluxLoad;
-use crate::schema::{Band, SeedCheck};
+use crate::schema::{Band, LinearChoice, SeedCheck};
 use crate::{CaseContext, CaseError, CaseOutcome};
 use materials::Material;
 use mesh::Mesh;
@@ -109,6 +109,8 @@ pub struct ThermalSetup {
     pub radius_of: fn(&[f64; 3]) -> f64,
     /// The `[stress]` table (disabled by default).
     pub stress: crate::stress::StressSection,
+    /// The linear solver of the time steps.
+    pub linear: crate::schema::LinearChoice,
 }
 
 /// The temperature history of a run, kept in memory for the writers.
@@ -191,7 +193,14 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
     let (mut rise_integral, mut prev_rise, mut prev_t) = (0.0, 0.0, 0.0);
     let keep = stress_steps(s, dt);
     let (mut peak_field, mut peak_step) = (Vec::new(), 0);
-    let mut solver = Cholesky::new();
+    let mut solver: Box<dyn solver::linsolve::LinearSolver> = match s.linear {
+        LinearChoice::Cholesky => Box::new(Cholesky::new()),
+        LinearChoice::Pcg { tolerance } => {
+            let mut pcg = solver::pcg::Pcg::new();
+            pcg.tolerance = tolerance;
+            Box::new(pcg)
+        }
+    };
     let mut observer = |st: &StepState| -> Result<(), solver::SolverError> {
         let mut row = Vec::with_capacity(s.probes.len() + 1);
         row.push(st.time);
@@ -227,7 +236,7 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         s.scheme,
         grid,
         None,
-        &mut solver,
+        solver.as_mut(),
         &mut observer,
     )
     .map_err(analysis)?;
@@ -275,6 +284,7 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         "dt": dt,
         "end_time": s.end_time,
         "scheme": scheme_name(s.scheme),
+        "linear_solver": solver.name(),
         "materials": { "disc": s.disc, "pad": s.pad },
         "pad_band": { "inner_radius": s.band.r1, "outer_radius": s.band.r2, "effective_radius": s.band.effective_radius, "width": s.band.width },
         "convection": { "film_coefficient": s.film_coefficient, "ambient": s.ambient, "sets": s.convection_sets },
