@@ -6,7 +6,7 @@
 use crate::parse::{check_range, parse_case};
 use crate::schema::{self, ConvectionSpec, Disc, LoadSpec, Pad, ProbeSpec, SeedCheck, TimeSpec};
 use crate::strip::{StripInputs, StripMesh};
-use crate::thermal::{Probe, ThermalResult, ThermalSetup};
+use crate::thermal::{ThermalResult, ThermalSetup};
 use crate::{CaseContext, CaseError};
 use mesh::sector::{Hole, SectorSpec};
 use serde::Deserialize;
@@ -260,30 +260,10 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<(ThermalSetup, SectorCase)
     };
     let h = c.disc.half_thickness;
     let re = r.band.effective_radius;
-    let mut probes = Vec::new();
-    if c.probe.is_empty() {
-        for (n, x) in [("surface", 0.0), ("mid_depth", 0.5 * h), ("mid_plane", h)] {
-            probes.push(Probe::locate(
-                ctx,
-                &mesh,
-                n,
-                at(re, x, half_angle),
-                "probe",
-            )?);
-        }
-    }
-    for (i, p) in c.probe.iter().enumerate() {
-        crate::thermal::check_probe_name(ctx, i, &p.name, &probes)?;
-        let pt = at(p.r, p.x, p.theta_deg.unwrap_or(half_angle));
-        probes.push(Probe::locate(
-            ctx,
-            &mesh,
-            &p.name,
-            pt,
-            &format!("probe[{i}]"),
-        )?);
-    }
-    let surface_probe = Probe::locate(ctx, &mesh, "surface_re", at(re, 0.0, half_angle), "pad")?;
+    let (probes, surface_probe) =
+        crate::thermal::place_probes(ctx, &mesh, &c.probe, re, h, |r, x, theta| {
+            at(r, x, theta.unwrap_or(half_angle))
+        })?;
     let mesh_seconds = report.mesh_seconds;
     let setup = ThermalSetup {
         name: c.name.clone(),

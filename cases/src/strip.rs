@@ -4,7 +4,7 @@
 use crate::parse::{check_range, parse_case};
 
 use crate::schema::{self, ConvectionSpec, Disc, LoadSpec, Pad, ProbeSpec, SeedCheck, TimeSpec};
-use crate::thermal::{Probe, ThermalSetup};
+use crate::thermal::ThermalSetup;
 use crate::{CaseContext, CaseError};
 use mesh::strip::{Divisions, StripSpec};
 use serde::Deserialize;
@@ -193,23 +193,8 @@ pub fn build(
     )?;
     let h = disc.half_thickness;
     let re = r.band.effective_radius;
-    let mut probes = Vec::new();
-    if c.probes().is_empty() {
-        for (n, x) in [("surface", 0.0), ("mid_depth", 0.5 * h), ("mid_plane", h)] {
-            probes.push(Probe::locate(ctx, &mesh, n, [re, x, 0.0], "probe")?);
-        }
-    }
-    for (i, p) in c.probes().iter().enumerate() {
-        crate::thermal::check_probe_name(ctx, i, &p.name, &probes)?;
-        probes.push(Probe::locate(
-            ctx,
-            &mesh,
-            &p.name,
-            [p.r, p.x, 0.0],
-            &format!("probe[{i}]"),
-        )?);
-    }
-    let surface_probe = Probe::locate(ctx, &mesh, "surface_re", [re, 0.0, 0.0], "pad")?;
+    let (probes, surface_probe) =
+        crate::thermal::place_probes(ctx, &mesh, c.probes(), re, h, |r, x, _| [r, x, 0.0])?;
     Ok(ThermalSetup {
         name: c.name().to_string(),
         model: "strip2d".into(),

@@ -54,6 +54,38 @@ impl Probe {
     }
 }
 
+/// Locate the case's probes (or, without any, `surface`, `mid_depth` and `mid_plane`
+/// at the effective radius r_e and depths 0, h/2, h) and the surface point at r_e used by
+/// the seed check. `at(r, depth, θ)` maps a probe to mesh coordinates.
+pub fn place_probes(
+    ctx: &CaseContext,
+    mesh: &Mesh,
+    specs: &[crate::schema::ProbeSpec],
+    re: f64,
+    h: f64,
+    at: impl Fn(f64, f64, Option<f64>) -> [f64; 3],
+) -> Result<(Vec<Probe>, Probe), CaseError> {
+    let mut probes = Vec::new();
+    if specs.is_empty() {
+        for (n, x) in [("surface", 0.0), ("mid_depth", 0.5 * h), ("mid_plane", h)] {
+            probes.push(Probe::locate(ctx, mesh, n, at(re, x, None), "probe")?);
+        }
+    }
+    for (i, p) in specs.iter().enumerate() {
+        check_probe_name(ctx, i, &p.name, &probes)?;
+        let point = at(p.r, p.x, p.theta_deg);
+        probes.push(Probe::locate(
+            ctx,
+            mesh,
+            &p.name,
+            point,
+            &format!("probe[{i}]"),
+        )?);
+    }
+    let surface = Probe::locate(ctx, mesh, "surface_re", at(re, 0.0, None), "pad")?;
+    Ok((probes, surface))
+}
+
 /// Probe names must be non-empty, unique and usable as CSV column names.
 pub fn check_probe_name(
     ctx: &CaseContext,

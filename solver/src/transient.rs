@@ -94,23 +94,26 @@ impl EnergyLedger {
     /// |stored − (trapezoidal net heat)| relative to the largest term: the
     /// time-discretisation error of the energy, O(Δt²) for second-order schemes.
     pub fn physical_residual(&self) -> f64 {
-        let net = self.accounts_trapezoid.iter().map(|(_, v)| v).sum::<f64>()
-            - self.boundary_exchange_trapezoid
-            + self.prescribed;
-        let scale = self
-            .accounts_trapezoid
+        let inflow: Vec<f64> = self.accounts_trapezoid.iter().map(|a| a.1).collect();
+        let net = inflow.iter().sum::<f64>() - self.boundary_exchange_trapezoid + self.prescribed;
+        let others = [
+            self.boundary_exchange_trapezoid,
+            self.prescribed,
+            self.stored,
+        ];
+        self.relative(self.stored - net, &inflow, &others)
+    }
+    /// |diff| over the largest magnitude among the terms and the stored-energy scale.
+    fn relative(&self, diff: f64, inflow: &[f64], others: &[f64]) -> f64 {
+        let scale = inflow
             .iter()
-            .map(|(_, v)| v.abs())
-            .chain([
-                self.boundary_exchange_trapezoid.abs(),
-                self.stored.abs(),
-                self.stored_magnitude,
-            ])
-            .fold(0.0, f64::max);
+            .chain(others)
+            .map(|v| v.abs())
+            .fold(self.stored_magnitude, f64::max);
         if scale == 0.0 {
             0.0
         } else {
-            (self.stored - net).abs() / scale
+            diff.abs() / scale
         }
     }
     /// Net heat into the body according to the loads and exchanges.
@@ -119,22 +122,9 @@ impl EnergyLedger {
     }
     /// |stored_scheme − net_in| relative to the largest energy term.
     pub fn residual(&self) -> f64 {
-        let scale = self
-            .accounts
-            .iter()
-            .map(|(_, v)| v.abs())
-            .chain([
-                self.boundary_exchange.abs(),
-                self.prescribed.abs(),
-                self.stored_scheme.abs(),
-                self.stored_magnitude,
-            ])
-            .fold(0.0, f64::max);
-        if scale == 0.0 {
-            0.0
-        } else {
-            (self.stored_scheme - self.net_in()).abs() / scale
-        }
+        let inflow: Vec<f64> = self.accounts.iter().map(|a| a.1).collect();
+        let others = [self.boundary_exchange, self.prescribed, self.stored_scheme];
+        self.relative(self.stored_scheme - self.net_in(), &inflow, &others)
     }
 }
 
