@@ -7,7 +7,7 @@
 //! What it checks: two shipped seed cases (cast iron 191 kg r_e 55 mm 60 km/h, planar; and
 //! stainless 261 kg r_e 84 mm 40 km/h, axisymmetric; 2 × 57 Quad8, 200 BDF2 steps) run by
 //! `cases::run_case` inside rayon pools of 1 and 4 threads. Asserted: `summary.json`
-//! identical once the `timing` object (wall-clock seconds) is removed — compared both as
+//! identical once the `timing` objects (wall-clock seconds) are removed — compared both as
 //! parsed JSON and as the re-serialised bytes — and `history.csv`, `result.pvd` and every
 //! `result_NNNN.vtu` byte-identical. A third, temporary variant of the planar case on a
 //! 400 × 8 mesh (3200 cells, more than one 2048-element assembly batch) with 20 steps
@@ -29,11 +29,21 @@ fn summary_without_timing(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let obj = v.as_object_mut().expect("summary is an object");
-    assert!(
-        obj.remove("timing").is_some(),
-        "summary has a timing object"
-    );
+    assert!(obj.contains_key("timing"), "summary has a timing object");
+    strip_timing(&mut v);
     v
+}
+
+/// Remove every `timing` object (wall-clock seconds: top level and e.g. `stress.timing`).
+fn strip_timing(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(m) => {
+            m.remove("timing");
+            m.values_mut().for_each(strip_timing);
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(strip_timing),
+        _ => {}
+    }
 }
 
 fn check_case(name: &str) {
