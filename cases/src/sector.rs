@@ -170,35 +170,21 @@ impl Default for Compare {
     }
 }
 
-impl StripInputs for SectorCase {
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn disc(&self) -> &Disc {
-        &self.disc
-    }
-    fn convection(&self) -> &ConvectionSpec {
-        &self.convection
-    }
-    fn time(&self) -> &TimeSpec {
-        &self.time
-    }
-    fn probes(&self) -> &[ProbeSpec] {
-        // the strip of a sector comparison uses its default probes (r_e at x = 0, h/2, h)
-        &[]
-    }
-    fn seed_check(&self) -> &SeedCheck {
-        &self.seed_check
-    }
-    fn initial_temperature(&self) -> f64 {
-        self.initial_temperature
-    }
-    fn stress(&self) -> Option<&toml::Value> {
-        // the comparison strips are thermal only
-        None
-    }
-    fn solver(&self) -> &schema::SolverSpec {
-        &self.solver
+impl SectorCase {
+    /// The inputs of the 2D comparison strips: the case's own, thermal only, with the
+    /// strip's default probes (r_e at x = 0, h/2, h).
+    fn strip_inputs(&self) -> StripInputs<'_> {
+        StripInputs {
+            name: &self.name,
+            disc: &self.disc,
+            convection: &self.convection,
+            time: &self.time,
+            probes: &[],
+            seed_check: &self.seed_check,
+            initial_temperature: self.initial_temperature,
+            stress: None,
+            solver: &self.solver,
+        }
     }
 }
 
@@ -366,7 +352,7 @@ pub fn run(ctx: &CaseContext, text: &str) -> Result<crate::CaseOutcome, CaseErro
                 &case.convection,
                 case.initial_temperature,
             )?;
-            let s2 = crate::strip::build(ctx, &case, r, geometry, gname, &mesh2d)?;
+            let s2 = crate::strip::build(ctx, &case.strip_inputs(), r, geometry, gname, &mesh2d)?;
             let r2 = crate::thermal::run_thermal(ctx, &s2)?;
             let two = compare_row(&s2, &r2);
             let mut diff = serde_json::Map::new();

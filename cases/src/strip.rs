@@ -155,14 +155,14 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<(ThermalSetup, StripCase),
             return Err(ctx.input_error(format!("probe[{i}].theta_deg"), "only for sector3d cases"));
         }
     }
-    let setup = build(ctx, &c, r, geometry, &c.geometry, &c.mesh)?;
+    let setup = build(ctx, &c.inputs(), r, geometry, &c.geometry, &c.mesh)?;
     Ok((setup, c))
 }
 
 /// The strip setup of resolved inputs (also used for the sector's 2D comparison).
 pub fn build(
     ctx: &CaseContext,
-    c: &impl StripInputs,
+    c: &StripInputs,
     r: schema::Resolved,
     geometry: Geometry,
     geometry_name: &str,
@@ -171,7 +171,7 @@ pub fn build(
     check_range(ctx, "mesh.axial_grading", m.axial_grading, 1e-3, 1e3, "")?;
     check_points(ctx, "mesh.cell_points", m.cell_points)?;
     check_points(ctx, "mesh.face_points", m.face_points)?;
-    let disc = c.disc();
+    let disc = c.disc;
     let clock = Instant::now();
     let spec = StripSpec {
         r_inner: disc.inner_radius,
@@ -187,16 +187,16 @@ pub fn build(
     let mesh_seconds = clock.elapsed().as_secs_f64();
     let sets = schema::convection_sets(
         ctx,
-        c.convection(),
+        c.convection,
         &mesh,
         &["friction_face_free", "inner_rim", "outer_rim"],
     )?;
     let h = disc.half_thickness;
     let re = r.band.effective_radius;
     let (probes, surface_probe) =
-        crate::thermal::place_probes(ctx, &mesh, c.probes(), re, h, |r, x, _| [r, x, 0.0])?;
+        crate::thermal::place_probes(ctx, &mesh, c.probes, re, h, |r, x, _| [r, x, 0.0])?;
     Ok(ThermalSetup {
-        name: c.name().to_string(),
+        name: c.name.to_string(),
         model: "strip2d".into(),
         geometry,
         geometry_name: geometry_name.to_string(),
@@ -205,69 +205,56 @@ pub fn build(
         band: r.band,
         load: r.load,
         convection_sets: sets,
-        film_coefficient: c.convection().film_coefficient,
-        ambient: c.convection().ambient,
-        initial_temperature: c.initial_temperature(),
+        film_coefficient: c.convection.film_coefficient,
+        ambient: c.convection.ambient,
+        initial_temperature: c.initial_temperature,
         end_time: r.end_time,
-        steps: c.time().steps,
+        steps: c.time.steps,
         scheme: r.scheme,
-        output_every: c.time().output_every,
+        output_every: c.time.output_every,
         probes,
         surface_probe,
-        seed_check: c.seed_check().clone(),
+        seed_check: c.seed_check.clone(),
         cell_points: m.cell_points,
         face_points: m.face_points,
         mesh_info: json!({ "radial_elements": spec_count(&mesh, true), "axial_elements": spec_count(&mesh, false), "quality": quality }),
         mesh_seconds,
         location: |x| json!({ "r": x[0], "x": x[1] }),
         radius_of: |x| x[0],
-        stress: crate::stress::parse_section(ctx, c.stress())?,
-        linear: c.solver().resolve(ctx, mesh.num_nodes())?,
+        stress: crate::stress::parse_section(ctx, c.stress)?,
+        linear: c.solver.resolve(ctx, mesh.num_nodes())?,
         mesh,
     })
 }
 
-/// What a strip setup needs from a case document (strip or sector).
-pub trait StripInputs {
-    fn name(&self) -> &str;
-    fn disc(&self) -> &Disc;
-    fn convection(&self) -> &ConvectionSpec;
-    fn time(&self) -> &TimeSpec;
-    fn probes(&self) -> &[ProbeSpec];
-    fn seed_check(&self) -> &SeedCheck;
-    fn initial_temperature(&self) -> f64;
+/// What a strip setup needs from a case document (a strip case, or a sector case for
+/// its 2D comparison strips), borrowed.
+pub struct StripInputs<'a> {
+    pub name: &'a str,
+    pub disc: &'a Disc,
+    pub convection: &'a ConvectionSpec,
+    pub time: &'a TimeSpec,
+    pub probes: &'a [ProbeSpec],
+    pub seed_check: &'a SeedCheck,
+    pub initial_temperature: f64,
     /// The raw `[stress]` table, if any.
-    fn stress(&self) -> Option<&toml::Value>;
-    fn solver(&self) -> &schema::SolverSpec;
+    pub stress: Option<&'a toml::Value>,
+    pub solver: &'a schema::SolverSpec,
 }
 
-impl StripInputs for StripCase {
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn disc(&self) -> &Disc {
-        &self.disc
-    }
-    fn convection(&self) -> &ConvectionSpec {
-        &self.convection
-    }
-    fn time(&self) -> &TimeSpec {
-        &self.time
-    }
-    fn probes(&self) -> &[ProbeSpec] {
-        &self.probe
-    }
-    fn seed_check(&self) -> &SeedCheck {
-        &self.seed_check
-    }
-    fn initial_temperature(&self) -> f64 {
-        self.initial_temperature
-    }
-    fn stress(&self) -> Option<&toml::Value> {
-        self.stress.as_ref()
-    }
-    fn solver(&self) -> &schema::SolverSpec {
-        &self.solver
+impl StripCase {
+    fn inputs(&self) -> StripInputs<'_> {
+        StripInputs {
+            name: &self.name,
+            disc: &self.disc,
+            convection: &self.convection,
+            time: &self.time,
+            probes: &self.probe,
+            seed_check: &self.seed_check,
+            initial_temperature: self.initial_temperature,
+            stress: self.stress.as_ref(),
+            solver: &self.solver,
+        }
     }
 }
 
