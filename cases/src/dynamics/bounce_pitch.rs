@@ -399,27 +399,11 @@ pub fn run_bounce_pitch(ctx: &CaseContext, text: &str) -> Result<CaseOutcome, Ca
     if let Some(d) = &case.description {
         summary.insert("description".into(), json!(d));
     }
-    if let Some(b) = &model.braking {
-        let mut m = serde_json::Map::new();
-        m.insert("pitch_moment".into(), json!(b.pitch_moment));
-        for (k, v) in &b.details {
-            m.insert(k.clone(), json!(v));
-        }
-        summary.insert("braking".into(), Value::Object(m));
-    }
-    if !model.derived.values.is_empty() {
-        summary.insert(
-            "derived_inputs".into(),
-            Value::Object(
-                model
-                    .derived
-                    .values
-                    .iter()
-                    .map(|(k, v)| (k.clone(), json!(v)))
-                    .collect(),
-            ),
-        );
-    }
+    crate::dynamics::common::insert_derived_inputs(
+        &mut summary,
+        model.braking.as_ref(),
+        &model.derived,
+    );
     summary.insert(
         "transient".into(),
         json!({

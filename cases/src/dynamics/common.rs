@@ -281,3 +281,28 @@ pub struct CurbSpec {
     pub height: f64,
     pub elements: Option<Vec<usize>>,
 }
+
+/// Put the braking derivation (pitch moment and its inputs) and the named derived inputs
+/// into a summary object, under `braking` and `derived_inputs`.
+pub fn insert_derived_inputs(
+    summary: &mut serde_json::Map<String, Value>,
+    braking: Option<&super::vehicle::BrakingResult>,
+    derived: &Derived,
+) {
+    if let Some(b) = braking {
+        let mut m = serde_json::Map::new();
+        m.insert("pitch_moment".into(), json!(b.pitch_moment));
+        for (k, v) in &b.details {
+            m.insert(k.clone(), json!(v));
+        }
+        summary.insert("braking".into(), Value::Object(m));
+    }
+    if !derived.values.is_empty() {
+        let values = derived
+            .values
+            .iter()
+            .map(|(k, v)| (k.clone(), json!(v)))
+            .collect();
+        summary.insert("derived_inputs".into(), Value::Object(values));
+    }
+}

@@ -69,27 +69,11 @@ pub fn run_frame2d(ctx: &CaseContext, text: &str) -> Result<CaseOutcome, CaseErr
         "dofs".into(),
         json!({"total": model.frame.ndof(), "free": model.frame.dofmap().nfree()}),
     );
-    if let Some(b) = &model.braking {
-        let mut m = serde_json::Map::new();
-        m.insert("pitch_moment".into(), json!(b.pitch_moment));
-        for (k, v) in &b.details {
-            m.insert(k.clone(), json!(v));
-        }
-        summary.insert("braking".into(), Value::Object(m));
-    }
-    if !model.derived.values.is_empty() {
-        summary.insert(
-            "derived_inputs".into(),
-            Value::Object(
-                model
-                    .derived
-                    .values
-                    .iter()
-                    .map(|(k, v)| (k.clone(), json!(v)))
-                    .collect(),
-            ),
-        );
-    }
+    crate::dynamics::common::insert_derived_inputs(
+        &mut summary,
+        model.braking.as_ref(),
+        &model.derived,
+    );
     if let Some(t) = &case.transient {
         let nm = newmark_from(ctx, t.integrator, t.amplitude_decay, t.gamma, t.beta)?;
         let mut tr = serde_json::Map::new();
