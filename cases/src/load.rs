@@ -94,6 +94,26 @@ impl TimeShape {
                 .sum(),
         }
     }
+    /// ∫₀^end g dt, exact.
+    pub fn integral_to(&self, end: f64) -> f64 {
+        match self {
+            TimeShape::LinearDecay { stop } => {
+                let t = end.clamp(0.0, *stop);
+                t - t * t / (2.0 * stop)
+            }
+            TimeShape::Table(pts) => pts
+                .windows(2)
+                .map(|w| {
+                    let (a, b) = (w[0].0.min(end), w[1].0.min(end));
+                    if b <= a {
+                        0.0
+                    } else {
+                        0.5 * (table_eval(pts, a) + table_eval(pts, b)) * (b - a)
+                    }
+                })
+                .sum(),
+        }
+    }
     /// The time at which the flux ends.
     pub fn end(&self) -> f64 {
         match self {
@@ -129,6 +149,14 @@ pub enum SpaceShape {
 }
 
 impl SpaceShape {
+    /// ∫ q̂ over the annular band [r1, r2] of a sector of `angle` radians, exact:
+    /// uniform q₀·(angle/2)(r2² − r1²), radial slope·(angle/3)(r2³ − r1³).
+    pub fn band_integral(&self, r1: f64, r2: f64, angle: f64) -> f64 {
+        match self {
+            SpaceShape::Uniform { q0 } => q0 * 0.5 * angle * (r2 * r2 - r1 * r1),
+            SpaceShape::Radial { slope } => slope * angle * (r2.powi(3) - r1.powi(3)) / 3.0,
+        }
+    }
     /// q̂ at radius r.
     pub fn eval(&self, r: f64) -> f64 {
         match self {
@@ -287,5 +315,10 @@ mod tests {
         assert_eq!(t.eval(2.0), 10.0);
         assert_eq!(t.eval(3.5), 0.0);
         assert_eq!(t.integral(), 15.0 + 20.0);
+        assert_eq!(t.integral_to(1.0), 15.0);
+        assert_eq!(t.integral_to(2.0), 15.0 + 15.0);
+        assert_eq!(t.integral_to(9.0), t.integral());
+        assert_eq!(d.integral_to(2.0), 2.0 - 0.5);
+        assert_eq!(d.integral_to(10.0), d.integral());
     }
 }

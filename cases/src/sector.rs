@@ -3,6 +3,7 @@
 //! the strip, and a 2D-vs-3D comparison against the planar and axisymmetric strips of
 //! the same section (seed Table 6.10).
 
+use crate::load::SpaceShape;
 use crate::parse::{check_range, parse_case};
 use crate::schema::{self, ConvectionSpec, Disc, LoadSpec, Pad, ProbeSpec, SeedCheck, TimeSpec};
 use crate::strip::{StripInputs, StripMesh};
@@ -251,6 +252,13 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<(ThermalSetup, SectorCase)
             at(r, x, theta.unwrap_or(half_angle))
         })?;
     let mesh_seconds = report.mesh_seconds;
+    let flux_exact = band_flux_integral(
+        &r.load.space,
+        r.band.r1,
+        r.band.r2,
+        c.sector.angle_deg,
+        &spec.holes,
+    );
     let setup = ThermalSetup {
         name: c.name.clone(),
         model: "sector3d".into(),
@@ -279,9 +287,53 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<(ThermalSetup, SectorCase)
         radius_of: |x| x[0].hypot(x[1]),
         stress: crate::stress::parse_section(ctx, c.stress.as_ref())?,
         linear: c.solver.resolve(ctx, mesh.num_nodes())?,
+        flux_integral_exact: flux_exact,
         mesh,
     };
     Ok((setup, c))
+}
+
+/// ∫ q̂ dA over the pad band of the sector minus the hole openings, exact: the band
+/// sector's integral less, for each hole, the area of the hole disc inside the annulus
+/// [r1, r2] (two circle–circle lens areas). Holes lie inside the sector (the mesher keeps
+/// them clear of the cuts). For the radial (pressure) flux the holes have no short closed
+/// form: None when a hole meets the band.
+fn band_flux_integral(
+    space: &SpaceShape,
+    r1: f64,
+    r2: f64,
+    angle_deg: f64,
+    holes: &[Hole],
+) -> Option<f64> {
+    let band = space.band_integral(r1, r2, angle_deg.to_radians());
+    let cut: f64 = holes
+        .iter()
+        .map(|h| lens(r2, h.r, 0.5 * h.diameter) - lens(r1, h.r, 0.5 * h.diameter))
+        .sum();
+    match space {
+        SpaceShape::Uniform { q0 } => Some(band - q0 * cut),
+        SpaceShape::Radial { .. } if cut == 0.0 => Some(band),
+        SpaceShape::Radial { .. } => None,
+    }
+}
+
+/// Area of the intersection of the disc of radius `big` about the origin with the disc of
+/// radius `a` about a point at distance `d` (the classic two-circle lens).
+fn lens(big: f64, d: f64, a: f64) -> f64 {
+    if d >= big + a {
+        return 0.0;
+    }
+    if d <= (big - a).abs() {
+        return std::f64::consts::PI * big.min(a).powi(2);
+    }
+    let alpha = ((d * d + big * big - a * a) / (2.0 * d * big))
+        .clamp(-1.0, 1.0)
+        .acos();
+    let beta = ((d * d + a * a - big * big) / (2.0 * d * a))
+        .clamp(-1.0, 1.0)
+        .acos();
+    let k = (-d + big + a) * (d + big - a) * (d - big + a) * (d + big + a);
+    big * big * alpha + a * a * beta - 0.5 * k.max(0.0).sqrt()
 }
 
 /// The comparison row of one model: peak temperature, surface temperature at the probe
@@ -391,4 +443,35 @@ pub fn run(ctx: &CaseContext, text: &str) -> Result<crate::CaseOutcome, CaseErro
 pub fn mesh_only(ctx: &CaseContext, text: &str) -> Result<std::path::PathBuf, CaseError> {
     let (setup, _) = setup(ctx, text)?;
     crate::write::write_mesh_only(ctx, &setup.mesh, &setup.name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// Lens areas: disjoint, contained, and the symmetric half-overlap of two unit circles
+    /// at distance 1 (2π/3 − √3/2).
+    #[test]
+    fn lens_area() {
+        assert_eq!(lens(1.0, 3.0, 1.0), 0.0);
+        assert!((lens(5.0, 1.0, 1.0) - PI).abs() < 1e-15);
+        assert!((lens(1.0, 1.0, 1.0) - (2.0 * PI / 3.0 - 3f64.sqrt() / 2.0)).abs() < 1e-14);
+        // a hole straddling a band edge, against a midpoint-grid quadrature of the
+        // indicator of (inside the hole) ∧ (inside r = 60 mm)
+        let (big, d, a) = (0.060, 0.0605, 0.003);
+        let n = 2000;
+        let h = 2.0 * a / n as f64;
+        let mut area = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                let (x, y) = (d - a + (i as f64 + 0.5) * h, -a + (j as f64 + 0.5) * h);
+                if (x - d).powi(2) + y * y <= a * a && x * x + y * y <= big * big {
+                    area += h * h;
+                }
+            }
+        }
+        let exact = lens(big, d, a);
+        assert!((exact - area).abs() / exact < 1e-3, "{exact} vs {area}");
+    }
 }

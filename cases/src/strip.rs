@@ -1,6 +1,7 @@
 //! `model = "strip2d"`: the radial–axial strip of the disc (SPEC §3), planar as in the
 //! seed's ANSYS study (unit depth) or axisymmetric (2πr), 8-node quads.
 
+use crate::load::SpaceShape;
 use crate::parse::{check_range, parse_case};
 
 use crate::schema::{self, ConvectionSpec, Disc, LoadSpec, Pad, ProbeSpec, SeedCheck, TimeSpec};
@@ -195,6 +196,19 @@ pub fn build(
     let re = r.band.effective_radius;
     let (probes, surface_probe) =
         crate::thermal::place_probes(ctx, &mesh, c.probes, re, h, |r, x, _| [r, x, 0.0])?;
+    let flux_exact = match geometry {
+        // planar: ∫ q̂ dr over the band times the depth
+        Geometry::Planar { thickness } => match r.load.space {
+            SpaceShape::Uniform { q0 } => q0 * (r.band.r2 - r.band.r1) * thickness,
+            SpaceShape::Radial { slope } => {
+                slope * 0.5 * (r.band.r2.powi(2) - r.band.r1.powi(2)) * thickness
+            }
+        },
+        _ => r
+            .load
+            .space
+            .band_integral(r.band.r1, r.band.r2, 2.0 * std::f64::consts::PI),
+    };
     Ok(ThermalSetup {
         name: c.name.to_string(),
         model: "strip2d".into(),
@@ -223,6 +237,7 @@ pub fn build(
         radius_of: |x| x[0],
         stress: crate::stress::parse_section(ctx, c.stress)?,
         linear: c.solver.resolve(ctx, mesh.num_nodes())?,
+        flux_integral_exact: Some(flux_exact),
         mesh,
     })
 }

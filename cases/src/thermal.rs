@@ -143,6 +143,9 @@ pub struct ThermalSetup {
     pub stress: crate::stress::StressSection,
     /// The linear solver of the time steps.
     pub linear: crate::schema::LinearChoice,
+    /// ∫ q̂ dΓ over the pad band, exact from the geometry (W at g = 1), for the summary's
+    /// `heat_in_exact`; None where no closed form is used.
+    pub flux_integral_exact: Option<f64>,
 }
 
 /// The temperature history of a run, kept in memory for the writers.
@@ -291,19 +294,10 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         )
     });
     // Exact heat of the load model over [0, end] on the modelled face, in the units of
-    // the geometry (planar: per metre of depth, over the band width).
-    let heat_exact = match s.geometry {
-        Geometry::Planar { thickness } => {
-            let w = s.band.r2 - s.band.r1;
-            let qbar = match s.load.space {
-                crate::load::SpaceShape::Uniform { q0 } => q0,
-                crate::load::SpaceShape::Radial { slope } => slope * s.band.effective_radius,
-            };
-            Some(qbar * w * thickness * s.load.time.integral())
-        }
-        Geometry::Axisymmetric => Some(lsum.total_heat_face),
-        Geometry::Solid => None,
-    };
+    // the geometry (planar: per metre of depth).
+    let heat_exact = s
+        .flux_integral_exact
+        .map(|q| q * s.load.time.integral_to(s.end_time));
     let n = s.mesh.num_nodes();
     let summary = json!({
         "case": s.name,
