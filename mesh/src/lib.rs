@@ -146,6 +146,23 @@ pub enum MeshError {
     Failed(String),
 }
 
+/// Check a pad band [r1, r2] against the disc [r_inner, r_outer] (key `pad`).
+pub fn check_pad_band(r_inner: f64, r_outer: f64, r1: f64, r2: f64) -> Result<(), MeshError> {
+    if !(r1.is_finite() && r2.is_finite() && r1 < r2) {
+        return Err(MeshError::input(
+            "pad",
+            format!("pad band [{r1}, {r2}] must have r1 < r2"),
+        ));
+    }
+    if r1 < r_inner || r2 > r_outer {
+        return Err(MeshError::input(
+            "pad",
+            format!("pad band [{r1}, {r2}] lies outside the disc [{r_inner}, {r_outer}]"),
+        ));
+    }
+    Ok(())
+}
+
 impl MeshError {
     pub fn input(key: impl Into<String>, reason: impl Into<String>) -> Self {
         MeshError::Input {

@@ -199,21 +199,7 @@ fn validate(s: &StripSpec) -> Result<(), MeshError> {
         ));
     }
     if let Some((r1, r2)) = s.pad_band {
-        if !(r1.is_finite() && r2.is_finite() && r1 < r2) {
-            return Err(MeshError::input(
-                "pad",
-                format!("pad band [{r1}, {r2}] must have r1 < r2"),
-            ));
-        }
-        if r1 < s.r_inner || r2 > s.r_outer {
-            return Err(MeshError::input(
-                "pad",
-                format!(
-                    "pad band [{r1}, {r2}] lies outside the disc [{}, {}]",
-                    s.r_inner, s.r_outer
-                ),
-            ));
-        }
+        crate::check_pad_band(s.r_inner, s.r_outer, r1, r2)?;
     }
     Ok(())
 }
