@@ -2,6 +2,7 @@
 //!
 //! Vehicle model (`[load] model = "vehicle"`):
 //!
+//! ```text
 //!     a    = g c μ / (1 + d μ)            rear-wheel-only deceleration (or given)
 //!            c = static rear load fraction, d = h / l (CG height / wheelbase)
 //!     t_s  = V₁ / a                       stopping time
@@ -9,13 +10,16 @@
 //!     P(t) = K1 m a (V₁ − a t)            braking power, 0 ≤ t ≤ t_s
 //!     q(t) = σ P(t) / (n_f A_p)           flux into ONE friction face, n_f = 2 faces
 //!     A_p  = 2π r_e w                     swept (pad-band) area of one face
+//! ```
 //!
 //! Flux model (`model = "flux"`): q(t) = q₀ (1 − t/t_d) for t ≤ t_d, or a piecewise-linear
 //! time table; uniform over the pad band.
 //!
 //! Pressure model (`model = "pressure"`, uniform contact pressure):
 //!
+//! ```text
 //!     q(r, t) = σ f p ω(t) r (θ_p / 360°),   ω(t) = ω₀ (1 − t/t_s)
+//! ```
 //!
 //! The flux is separable, q(x, t) = q̂(x) g(t); the solver takes q̂ on the pad band and g.
 

@@ -1,6 +1,8 @@
 //! Heat conduction: element kernels and the semi-discrete system
 //!
+//! ```text
 //!     C · dT/dt + K · T = f(t),   K = K_cond + H,   f(t) = Σ_l g_l(t) f_l
+//! ```
 //!
 //! from the weak form of ρc ∂T/∂t = ∇·(k∇T) with boundary conditions given as data on
 //! named face sets: convection −k∂T/∂n = h (T − T∞) (boundary mass H plus load h T∞) and

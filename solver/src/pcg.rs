@@ -7,9 +7,11 @@
 //!
 //! Algorithm (Saad, *Iterative Methods for Sparse Linear Systems*, alg. 9.1):
 //!
+//! ```text
 //!     r = b − A x₀,  z = M⁻¹ r,  p = z
 //!     repeat: α = (r·z)/(p·Ap);  x += α p;  r −= α Ap
 //!             z = M⁻¹ r;  β = (r·z)_new/(r·z)_old;  p = z + β p
+//! ```
 //!
 //! When the recursive residual meets the tolerance, the true residual b − A x is computed;
 //! if it does not (recursive and true residuals drift apart in floating point) the

@@ -27,7 +27,9 @@ pub fn stiffness_kernel(law: &Law, table: &ShapeTable, m: &Mapped, ke: &mut [f64
 
 /// `Kᵉ_ab = ∫ B_aᵀ D B_b dΩ` for isotropic 3D D, multiplied out (g = ∇N):
 ///
+/// ```text
 ///     (K_ab)_ij = ∫ λ g_a,i g_b,j + μ g_a,j g_b,i + μ δ_ij (g_a · g_b) dΩ,
+/// ```
 ///
 /// about 5× fewer operations than the generic product (Hex20: 210 blocks × 27 points).
 pub fn stiffness_kernel_isotropic_solid(law: &Law, table: &ShapeTable, m: &Mapped, ke: &mut [f64]) {

@@ -1,6 +1,8 @@
 //! Linear thermo-elastic statics, one-way coupled to a temperature field:
 //!
+//! ```text
 //!     K u = f_th,   K = Σ_e ∫ Bᵀ D B dΩ,   f_th = Σ_e ∫ Bᵀ D ε_th dΩ,   ε_th = α (T − T_ref) m
+//! ```
 //!
 //! from ∇·σ = 0, σ = D (ε(u) − ε_th), traction-free boundaries by default and
 //! displacement constraints as data on named node sets ([`Constraint`]). T is
