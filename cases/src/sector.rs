@@ -6,8 +6,8 @@
 use crate::load::SpaceShape;
 use crate::parse::{check_range, parse_case};
 use crate::schema::{self, ConvectionSpec, Disc, LoadSpec, Pad, ProbeSpec, SeedCheck, TimeSpec};
-use crate::strip::{StripInputs, StripMesh};
-use crate::thermal::{ThermalResult, ThermalSetup};
+use crate::strip::StripMesh;
+use crate::thermal::{CaseInputs, Meshed, ThermalResult, ThermalSetup};
 use crate::{CaseContext, CaseError};
 use mesh::sector::{Hole, SectorSpec};
 use serde::Deserialize;
@@ -172,19 +172,26 @@ impl Default for Compare {
 }
 
 impl SectorCase {
-    /// The inputs of the 2D comparison strips: the case's own, thermal only, with the
-    /// strip's default probes (r_e at x = 0, h/2, h).
-    fn strip_inputs(&self) -> StripInputs<'_> {
-        StripInputs {
+    fn inputs(&self) -> CaseInputs<'_> {
+        CaseInputs {
             name: &self.name,
             disc: &self.disc,
             convection: &self.convection,
             time: &self.time,
-            probes: &[],
+            probes: &self.probe,
             seed_check: &self.seed_check,
             initial_temperature: self.initial_temperature,
-            stress: None,
+            stress: self.stress.as_ref(),
             solver: &self.solver,
+        }
+    }
+    /// The inputs of the 2D comparison strips: the case's own, thermal only, with the
+    /// strip's default probes (r_e at x = 0, h/2, h).
+    fn strip_inputs(&self) -> CaseInputs<'_> {
+        CaseInputs {
+            probes: &[],
+            stress: None,
+            ..self.inputs()
         }
     }
 }
@@ -259,37 +266,23 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<(ThermalSetup, SectorCase)
         c.sector.angle_deg,
         &spec.holes,
     );
-    let setup = ThermalSetup {
-        name: c.name.clone(),
-        model: "sector3d".into(),
+    let meshed = Meshed {
+        model: "sector3d",
         geometry: Geometry::Solid,
         geometry_name: "solid".into(),
-        disc: r.disc,
-        pad: r.pad,
-        band: r.band,
-        load: r.load,
         convection_sets: sets,
-        film_coefficient: c.convection.film_coefficient,
-        ambient: c.convection.ambient,
-        initial_temperature: c.initial_temperature,
-        end_time: r.end_time,
-        steps: c.time.steps,
-        scheme: r.scheme,
-        output_every: c.time.output_every,
         probes,
         surface_probe,
-        seed_check: c.seed_check.clone(),
         cell_points: c.mesh.cell_points,
         face_points: c.mesh.face_points,
         mesh_info: json!({ "spec": spec, "report": report }),
         mesh_seconds,
         location: |x| json!({ "x": x[0], "y": x[1], "z": x[2], "r": x[0].hypot(x[1]), "theta_deg": x[1].atan2(x[0]).to_degrees() }),
         radius_of: |x| x[0].hypot(x[1]),
-        stress: crate::stress::parse_section(ctx, c.stress.as_ref())?,
-        linear: c.solver.resolve(ctx, mesh.num_nodes())?,
         flux_integral_exact: flux_exact,
         mesh,
     };
+    let setup = ThermalSetup::new(ctx, &c.inputs(), r, meshed)?;
     Ok((setup, c))
 }
 

@@ -5,7 +5,7 @@ use crate::load::SpaceShape;
 use crate::parse::{check_range, parse_case};
 
 use crate::schema::{self, ConvectionSpec, Disc, LoadSpec, Pad, ProbeSpec, SeedCheck, TimeSpec};
-use crate::thermal::ThermalSetup;
+use crate::thermal::{CaseInputs, Meshed, ThermalSetup};
 use crate::{CaseContext, CaseError};
 use mesh::strip::{Divisions, StripSpec};
 use serde::Deserialize;
@@ -163,7 +163,7 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<(ThermalSetup, StripCase),
 /// The strip setup of resolved inputs (also used for the sector's 2D comparison).
 pub fn build(
     ctx: &CaseContext,
-    c: &StripInputs,
+    c: &CaseInputs,
     r: schema::Resolved,
     geometry: Geometry,
     geometry_name: &str,
@@ -209,57 +209,28 @@ pub fn build(
             .space
             .band_integral(r.band.r1, r.band.r2, 2.0 * std::f64::consts::PI),
     };
-    Ok(ThermalSetup {
-        name: c.name.to_string(),
-        model: "strip2d".into(),
+    let meshed = Meshed {
+        model: "strip2d",
         geometry,
         geometry_name: geometry_name.to_string(),
-        disc: r.disc,
-        pad: r.pad,
-        band: r.band,
-        load: r.load,
         convection_sets: sets,
-        film_coefficient: c.convection.film_coefficient,
-        ambient: c.convection.ambient,
-        initial_temperature: c.initial_temperature,
-        end_time: r.end_time,
-        steps: c.time.steps,
-        scheme: r.scheme,
-        output_every: c.time.output_every,
         probes,
         surface_probe,
-        seed_check: c.seed_check.clone(),
         cell_points: m.cell_points,
         face_points: m.face_points,
         mesh_info: json!({ "radial_elements": spec_count(&mesh, true), "axial_elements": spec_count(&mesh, false), "quality": quality }),
         mesh_seconds,
         location: |x| json!({ "r": x[0], "x": x[1] }),
         radius_of: |x| x[0],
-        stress: crate::stress::parse_section(ctx, c.stress)?,
-        linear: c.solver.resolve(ctx, mesh.num_nodes())?,
         flux_integral_exact: Some(flux_exact),
         mesh,
-    })
-}
-
-/// What a strip setup needs from a case document (a strip case, or a sector case for
-/// its 2D comparison strips), borrowed.
-pub struct StripInputs<'a> {
-    pub name: &'a str,
-    pub disc: &'a Disc,
-    pub convection: &'a ConvectionSpec,
-    pub time: &'a TimeSpec,
-    pub probes: &'a [ProbeSpec],
-    pub seed_check: &'a SeedCheck,
-    pub initial_temperature: f64,
-    /// The raw `[stress]` table, if any.
-    pub stress: Option<&'a toml::Value>,
-    pub solver: &'a schema::SolverSpec,
+    };
+    ThermalSetup::new(ctx, c, r, meshed)
 }
 
 impl StripCase {
-    fn inputs(&self) -> StripInputs<'_> {
-        StripInputs {
+    fn inputs(&self) -> CaseInputs<'_> {
+        CaseInputs {
             name: &self.name,
             disc: &self.disc,
             convection: &self.convection,

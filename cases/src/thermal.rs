@@ -148,6 +148,82 @@ pub struct ThermalSetup {
     pub flux_integral_exact: Option<f64>,
 }
 
+/// What every thermal setup takes from its case document, borrowed (a strip case, a
+/// sector case, or a sector case's 2D comparison strips).
+pub struct CaseInputs<'a> {
+    pub name: &'a str,
+    pub disc: &'a crate::schema::Disc,
+    pub convection: &'a crate::schema::ConvectionSpec,
+    pub time: &'a crate::schema::TimeSpec,
+    pub probes: &'a [crate::schema::ProbeSpec],
+    pub seed_check: &'a SeedCheck,
+    pub initial_temperature: f64,
+    /// The raw `[stress]` table, if any.
+    pub stress: Option<&'a toml::Value>,
+    pub solver: &'a crate::schema::SolverSpec,
+}
+
+/// The model-specific part of a setup: the mesh and what depends on it.
+pub struct Meshed {
+    pub model: &'static str,
+    pub mesh: Mesh,
+    pub geometry: Geometry,
+    pub geometry_name: String,
+    pub convection_sets: Vec<String>,
+    pub probes: Vec<Probe>,
+    pub surface_probe: Probe,
+    pub cell_points: usize,
+    pub face_points: usize,
+    pub mesh_info: Value,
+    pub mesh_seconds: f64,
+    pub location: fn(&[f64; 3]) -> Value,
+    pub radius_of: fn(&[f64; 3]) -> f64,
+    pub flux_integral_exact: Option<f64>,
+}
+
+impl ThermalSetup {
+    /// Join the case inputs, the resolved load/time/materials and the meshed model;
+    /// parses `[stress]` and picks the linear solver.
+    pub fn new(
+        ctx: &CaseContext,
+        c: &CaseInputs,
+        r: crate::schema::Resolved,
+        m: Meshed,
+    ) -> Result<Self, CaseError> {
+        Ok(ThermalSetup {
+            name: c.name.to_string(),
+            model: m.model.to_string(),
+            geometry: m.geometry,
+            geometry_name: m.geometry_name,
+            disc: r.disc,
+            pad: r.pad,
+            band: r.band,
+            load: r.load,
+            convection_sets: m.convection_sets,
+            film_coefficient: c.convection.film_coefficient,
+            ambient: c.convection.ambient,
+            initial_temperature: c.initial_temperature,
+            end_time: r.end_time,
+            steps: c.time.steps,
+            scheme: r.scheme,
+            output_every: c.time.output_every,
+            probes: m.probes,
+            surface_probe: m.surface_probe,
+            seed_check: c.seed_check.clone(),
+            cell_points: m.cell_points,
+            face_points: m.face_points,
+            mesh_info: m.mesh_info,
+            mesh_seconds: m.mesh_seconds,
+            location: m.location,
+            radius_of: m.radius_of,
+            stress: crate::stress::parse_section(ctx, c.stress)?,
+            linear: c.solver.resolve(ctx, m.mesh.num_nodes())?,
+            flux_integral_exact: m.flux_integral_exact,
+            mesh: m.mesh,
+        })
+    }
+}
+
 /// The temperature history of a run, kept in memory for the writers.
 pub struct ThermalResult {
     pub times: Vec<f64>,
