@@ -8,8 +8,7 @@
 //! returns for its connectivity entries equal the coordinates of brakefe's nodes, which
 //! catches a reader or writer permuting Quad8 (VTK 23 → meshio `quad8`) or Hex20
 //! (VTK 25 → `hexahedron20`) nodes.
-
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

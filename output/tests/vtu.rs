@@ -1,7 +1,6 @@
 //! `write_vtu` read back with vtkio's own XML parser: cell types, counts, connectivity,
 //! offsets (cell ends), and every array value, for Quad8 and Hex20.
-
-mod common;
+use crate::common;
 
 use std::path::Path;
 

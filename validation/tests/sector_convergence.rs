@@ -40,7 +40,7 @@
 //!   convergence in the weaker sense that every level is within 0.01 K of the finest and
 //!   prints the (undefined) order;
 //! - full (`#[ignore]`, 8/1, 4/2, 2/4; ≈ 22 s in release, run it with `cargo test --release
-//!   -p validation --test sector_convergence -- --ignored`): the differences shrink,
+//!   -p validation --test main sector_convergence -- --ignored`): the differences shrink,
 //!   |T₂ − T₃| < |T₁ − T₂| (−6.8e-3, +1.4e-3 K: oscillatory, observed order from the
 //!   magnitudes p ≈ 2.2, T∞ ≈ 429.2732 K); the surface probe converges monotonically
 //!   (−3.9e-3, −1.4e-3 K, p ≈ 1.5, T∞ ≈ 422.2402 K).

@@ -6,13 +6,11 @@
 //! against the Timoshenko–Goodier thin disc (sector of a 2 mm disc, no holes, tolerance
 //! 1 % of max|σ_θ| on a coarse unstructured mesh of 6 mm cells; measured 0.59 %).
 
-mod stress_common;
-
+use crate::stress_common::*;
 use cases::stress::{prepare, StressArrays, StressSection, TimeSpec};
 use cases::{CaseContext, CaseError};
 use mesh::sector::{sector, SectorSpec};
 use solver::mapping::Geometry;
-use stress_common::*;
 use validation::analytic::ThinDiscThermalStress;
 
 fn ctx() -> CaseContext {

@@ -10,10 +10,8 @@
 //! Tolerance: the exact solution lies in the FE space, so only round-off remains:
 //! stress below 1e-6·EαΔT, displacement within 1e-9·αΔT·L, reactions below 1e-6·EαΔT·L².
 
-mod stress_common;
-
+use crate::stress_common::*;
 use solver::elastic::{Constraint, ElasticSolver, Idealisation};
-use stress_common::*;
 use validation::analytic::restrained::{
     free_expansion_displacement, free_expansion_linear_rise, free_expansion_plane_strain,
 };

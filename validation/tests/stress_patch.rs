@@ -11,10 +11,8 @@
 //! straight edges in 3D). Axisymmetric uses u_r = c r, u_x = d x (a constant-strain
 //! field that satisfies equilibrium there). Tolerance 1e-9 relative (round-off only).
 
-mod stress_common;
-
+use crate::stress_common::*;
 use solver::elastic::{Constraint, ElasticSolver, Idealisation, Law};
-use stress_common::*;
 
 const DT: f64 = 50.0;
 

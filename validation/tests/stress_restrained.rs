@@ -8,10 +8,8 @@
 //! Tolerance 1e-9 relative: the exact fields are constant, in the FE space. The reactions
 //! of opposite supports cancel: the sum is checked against 1e-9 of one face's force.
 
-mod stress_common;
-
+use crate::stress_common::*;
 use solver::elastic::{Constraint, ElasticSolver, Idealisation, StressField};
-use stress_common::*;
 use validation::analytic::restrained::{
     restrained_stress_biaxial, restrained_stress_triaxial, restrained_stress_uniaxial,
 };

@@ -19,10 +19,8 @@
 //! of ±0.4488 αEΔT₀ from 16 elements. u_r within 1e-4: it levels off at 2.5e-5, the
 //! O(h²) difference between the 1 mm axisymmetric disc and plane stress (6.3e-6 at h/2).
 
-mod stress_common;
-
+use crate::stress_common::*;
 use solver::elastic::{Constraint, ElasticSolver, Idealisation};
-use stress_common::*;
 use validation::analytic::ThinDiscThermalStress;
 
 const A: f64 = 0.040;

@@ -1,0 +1,7 @@
+//! All integration tests of this crate in one binary (one link instead of one per file).
+
+mod atomic;
+mod common;
+mod python_check;
+mod tables;
+mod vtu;
