@@ -49,12 +49,18 @@ impl CaseContext {
     }
 }
 
+/// A case document parsed as a TOML table.
+fn parse_table(file: &Path, text: &str) -> Result<toml::Table, CaseError> {
+    text.parse::<toml::Table>()
+        .map_err(|e: toml::de::Error| CaseError::File {
+            file: file.to_path_buf(),
+            reason: format!("not valid TOML: {}", e.message()),
+        })
+}
+
 /// The `model` key of a case document, read leniently (the model's own schema checks the rest).
 fn model_of(file: &Path, text: &str) -> Result<String, CaseError> {
-    let doc: toml::Table = text.parse().map_err(|e: toml::de::Error| CaseError::File {
-        file: file.to_path_buf(),
-        reason: format!("not valid TOML: {}", e.message()),
-    })?;
+    let doc = parse_table(file, text)?;
     match doc.get("model") {
         Some(toml::Value::String(m)) => Ok(m.clone()),
         Some(_) => Err(CaseError::input(file, "model", "must be a string")),
@@ -83,8 +89,8 @@ pub fn run_case(file: &Path, out_dir: &Path) -> Result<CaseOutcome, CaseError> {
     match model_of(file, &text)?.as_str() {
         "strip2d" => strip::run(&ctx, &text),
         "sector3d" => sector::run(&ctx, &text),
-        "frame2d" => dynamics::run_frame2d(&ctx, &text),
-        "bounce_pitch" => dynamics::run_bounce_pitch(&ctx, &text),
+        "frame2d" => dynamics::run_frame2d(&ctx, parse_table(file, &text)?),
+        "bounce_pitch" => dynamics::run_bounce_pitch(&ctx, parse_table(file, &text)?),
         other => Err(ctx.input_error(
             "model",
             format!("`{other}`: expected one of strip2d, sector3d, frame2d, bounce_pitch"),

@@ -7,14 +7,12 @@
 //! - [`heat`]: heat-conduction kernels and assembly of the semi-discrete system
 //!   C·dT/dt + K·T = f(t); [`transient`]: θ-method, BDF2 and steady solves with an
 //!   energy ledger and an observer;
-//! - [`dynamics`]: frames, Newmark, Guyan reduction and modal analysis.
 //! - [`elastic`]: thermo-elastic statics K u = f_th (factorised once); [`recovery`]: stresses to nodes.
 
 // Index loops mirror the index notation of the formulas (Σ_a Σ_b J⁻¹_ba ∂N/∂ξ_b …);
 // iterator chains would hide it.
 #![allow(clippy::needless_range_loop)]
 
-pub mod dynamics;
 pub mod elastic;
 pub mod heat;
 pub mod linsolve;

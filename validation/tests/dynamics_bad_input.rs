@@ -50,7 +50,7 @@ pitch_moment = 10.0
 
 fn frame_err(text: &str) -> String {
     let dir = tempfile::tempdir().unwrap();
-    match run_frame2d(&ctx(dir.path(), "bad"), text) {
+    match run_frame2d(&ctx(dir.path(), "bad"), text.parse().unwrap()) {
         Ok(_) => panic!("accepted:\n{text}"),
         Err(e) => e.to_string(),
     }
@@ -58,7 +58,7 @@ fn frame_err(text: &str) -> String {
 
 fn bp_err(text: &str) -> String {
     let dir = tempfile::tempdir().unwrap();
-    match run_bounce_pitch(&ctx(dir.path(), "bad"), text) {
+    match run_bounce_pitch(&ctx(dir.path(), "bad"), text.parse().unwrap()) {
         Ok(_) => panic!("accepted:\n{text}"),
         Err(e) => e.to_string(),
     }
@@ -75,8 +75,8 @@ fn expect(msg: &str, parts: &[&str]) {
 #[test]
 fn good_cases_run() {
     let dir = tempfile::tempdir().unwrap();
-    run_frame2d(&ctx(dir.path(), "f"), GOOD).unwrap();
-    run_bounce_pitch(&ctx(dir.path(), "b"), BP).unwrap();
+    run_frame2d(&ctx(dir.path(), "f"), GOOD.parse().unwrap()).unwrap();
+    run_bounce_pitch(&ctx(dir.path(), "b"), BP.parse().unwrap()).unwrap();
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! The seed's two paths for the motorcycle bounce–pitch response must agree (SPEC §6):
+//! The seed's two paths for the motorcycle bounce–pitch response must agree (docs/physics.md#dynamics):
 //! the ANSYS-style frame (COMBIN14 + BEAM3 + MASS21, `frame2d`) and the MATLAB/Simulink
 //! 2-DOF ODEs (`bounce_pitch`), on the seed's load steps (Mz from 3 s, curb force from
 //! 7 s, end 10 s, Δt 0.01 s), with gravity and a static start.
@@ -149,7 +149,8 @@ vertical_force = 1534.2
 fn frame(p: &P, beam_i: f64, method: &str) -> FrameResults {
     let dir = tempfile::tempdir().unwrap();
     let cx = ctx(dir.path(), "moto_frame");
-    let c = parse_frame2d(&cx, &frame_case(p, beam_i, method)).unwrap_or_else(|e| panic!("{e}"));
+    let c = parse_frame2d(&cx, frame_case(p, beam_i, method).parse().unwrap())
+        .unwrap_or_else(|e| panic!("{e}"));
     let m = build_frame_model(&cx, &c).unwrap_or_else(|e| panic!("{e}"));
     analyse_frame(&cx, &c, &m).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -157,7 +158,7 @@ fn frame(p: &P, beam_i: f64, method: &str) -> FrameResults {
 fn ode(p: &P) -> cases::dynamics::bounce_pitch::BpResults {
     let dir = tempfile::tempdir().unwrap();
     let cx = ctx(dir.path(), "moto_ode");
-    let c = parse_bounce_pitch(&cx, &ode_case(p)).unwrap_or_else(|e| panic!("{e}"));
+    let c = parse_bounce_pitch(&cx, ode_case(p).parse().unwrap()).unwrap_or_else(|e| panic!("{e}"));
     let m = build_bp_model(&cx, &c).unwrap_or_else(|e| panic!("{e}"));
     analyse_bp(&cx, &c, &m).unwrap_or_else(|e| panic!("{e}"))
 }

@@ -1,4 +1,4 @@
-//! The lab manual's half-car demo (seed 000 Exp. 6 / SPEC §6), shipped as
+//! The lab manual's half-car demo (seed 000 Exp. 6 / docs/physics.md#dynamics), shipped as
 //! `cases/seeds/dynamics/halfcar_matlab_demo.toml`, against an independent integration.
 //!
 //! Reference: the demo's equations written out here directly (not through the solver):
@@ -13,7 +13,7 @@
 //! Checks: the case's Newmark history of z and θ matches RK4 to 1e-5 of the peak motion at
 //! Δt = 1e-3 (measured 4.5e-6 / 3.5e-6), and the observed order over Δt = 1e-3, 5e-4,
 //! 2.5e-4 is 2 ± 0.05 (stepped inputs included: see the restart in
-//! `solver::dynamics::newmark`); the mode frequencies equal
+//! `dynamics::newmark`); the mode frequencies equal
 //! the analytic 2×2 roots to 1e-12.
 
 use cases::dynamics::bounce_pitch::{analyse_bp, build_bp_model, parse_bounce_pitch, BpResults};
@@ -38,7 +38,7 @@ fn seed_text() -> String {
 fn run(text: &str) -> BpResults {
     let dir = tempfile::tempdir().unwrap();
     let cx = ctx(dir.path(), "halfcar");
-    let c = parse_bounce_pitch(&cx, text).unwrap_or_else(|e| panic!("{e}"));
+    let c = parse_bounce_pitch(&cx, text.parse().unwrap()).unwrap_or_else(|e| panic!("{e}"));
     let m = build_bp_model(&cx, &c).unwrap_or_else(|e| panic!("{e}"));
     analyse_bp(&cx, &c, &m).unwrap_or_else(|e| panic!("{e}"))
 }

@@ -49,7 +49,7 @@ time_step = 0.01
     );
     let dir = tempfile::tempdir().unwrap();
     let cx = ctx(dir.path(), "bp");
-    let c = parse_bounce_pitch(&cx, &text).unwrap();
+    let c = parse_bounce_pitch(&cx, text.parse().unwrap()).unwrap();
     let m = build_bp_model(&cx, &c).unwrap();
     (analyse_bp(&cx, &c, &m).unwrap(), m)
 }
@@ -77,7 +77,7 @@ fn two_dof_modes_match_analytic() {
     for &(fnat, z, _) in &res.damped {
         let w = fnat * std::f64::consts::TAU;
         let (re, im) = (-z * w, w * (1.0 - z * z).sqrt());
-        let (dr, di) = solver::dynamics::modal::det2_quadratic(&mm, &cc, &kk, re, im);
+        let (dr, di) = dynamics::modal::det2_quadratic(&mm, &cc, &kk, re, im);
         let scale = m * i * w.powi(4);
         let r = dr.hypot(di) / scale;
         eprintln!("damped mode f_n = {fnat:.6} Hz, ζ = {z:.6}: |det(λ²M+λC+K)|/scale = {r:.2e}");
@@ -126,7 +126,7 @@ modes = 1
     );
     let dir = tempfile::tempdir().unwrap();
     let cx = ctx(dir.path(), "ssb");
-    let c = parse_frame2d(&cx, &text).unwrap();
+    let c = parse_frame2d(&cx, text.parse().unwrap()).unwrap();
     let m = build_frame_model(&cx, &c).unwrap();
     analyse_frame(&cx, &c, &m).unwrap().frequencies_hz[0] * std::f64::consts::TAU
 }
@@ -163,17 +163,14 @@ fn lab_manual_cases() {
         let text = std::fs::read_to_string(dir.join(format!("{name}.toml"))).unwrap();
         let tmp = tempfile::tempdir().unwrap();
         let cx = ctx(tmp.path(), name);
-        let c = parse_frame2d(&cx, &text).unwrap();
+        let c = parse_frame2d(&cx, text.parse().unwrap()).unwrap();
         let m = build_frame_model(&cx, &c).unwrap();
         let r = analyse_frame(&cx, &c, &m).unwrap();
         let lab = r.lab.unwrap();
-        let (dl, dt) = (
-            lab["fe_vs_lab_rel_diff"].as_f64().unwrap(),
-            lab["fe_vs_beam_theory_rel_diff"].as_f64().unwrap(),
-        );
+        let (dl, dt) = (lab.fe_vs_lab_rel_diff, lab.fe_vs_beam_theory_rel_diff);
         eprintln!(
             "{name}: FE {:.6} Hz, lab {:.6} Hz ({dl:+.3e}), beam theory {:.6} Hz ({dt:+.3e})",
-            lab["fe_mode1_hz"], lab["lab_hz"], lab["beam_theory_hz"]
+            lab.fe_mode1_hz, lab.lab_hz, lab.beam_theory_hz
         );
         assert!(dl.abs() < lab_tol, "{dl}");
         assert!(dt.abs() < 1e-5, "{dt}");

@@ -67,7 +67,7 @@ fn run(c: f64, dt: f64, end: f64, integrator: &str) -> Vec<(f64, f64)> {
     let dir = tempfile::tempdir().unwrap();
     let cx = ctx(dir.path(), "sdof");
     let text = case(c, dt, end, integrator);
-    let case = parse_frame2d(&cx, &text).unwrap();
+    let case = parse_frame2d(&cx, text.parse().unwrap()).unwrap();
     let model = build_frame_model(&cx, &case).unwrap();
     let res = analyse_frame(&cx, &case, &model).unwrap();
     res.full

@@ -2,9 +2,8 @@
 
 use crate::parse::check_range;
 use crate::{CaseContext, CaseError};
-use serde::Deserialize;
-use serde_json::{json, Value};
-use solver::dynamics::{Application, DynError, Newmark};
+use dynamics::{Application, DynError, LoadHistory, LoadStep, Newmark};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// A load value: a number, or the name of a derived input (`"pitch_moment"` from
@@ -87,7 +86,7 @@ pub enum IntegratorKind {
 }
 
 /// Initial state (`transient.initial`).
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum InitialKind {
     /// Static equilibrium under gravity (the seed's initial sag), at rest (default).
@@ -143,45 +142,6 @@ pub struct History {
 impl History {
     pub fn column(&self, j: usize) -> impl Iterator<Item = f64> + '_ {
         self.rows.iter().map(move |r| r[j])
-    }
-
-    /// Per column (except time): max and min with their times, the final value, and the
-    /// value at the end of each load step (`step_ends`), i.e. the settled values when each
-    /// step is long enough for the transient to decay.
-    pub fn statistics(&self, step_ends: &[f64]) -> Value {
-        let mut out = serde_json::Map::new();
-        for j in 1..self.names.len() {
-            let (mut imax, mut imin) = (0, 0);
-            for (i, r) in self.rows.iter().enumerate() {
-                if r[j] > self.rows[imax][j] {
-                    imax = i;
-                }
-                if r[j] < self.rows[imin][j] {
-                    imin = i;
-                }
-            }
-            let ends: Vec<Value> = step_ends
-                .iter()
-                .map(|&te| {
-                    let i = self
-                        .rows
-                        .iter()
-                        .position(|r| (r[0] - te).abs() <= 1e-9 * te.max(1.0))
-                        .unwrap_or(self.rows.len() - 1);
-                    json!({"time": self.rows[i][0], "value": self.rows[i][j]})
-                })
-                .collect();
-            out.insert(
-                self.names[j].clone(),
-                json!({
-                    "max": self.rows[imax][j], "time_of_max": self.rows[imax][0],
-                    "min": self.rows[imin][j], "time_of_min": self.rows[imin][0],
-                    "final": self.rows.last().map_or(0.0, |r| r[j]),
-                    "at_load_step_ends": ends,
-                }),
-            );
-        }
-        Value::Object(out)
     }
 
     /// Largest |a − b| per column and the largest over all columns relative to the
@@ -282,27 +242,34 @@ pub struct CurbSpec {
     pub elements: Option<Vec<usize>>,
 }
 
-/// Put the braking derivation (pitch moment and its inputs) and the named derived inputs
-/// into a summary object, under `braking` and `derived_inputs`.
-pub fn insert_derived_inputs(
-    summary: &mut serde_json::Map<String, Value>,
-    braking: Option<&super::vehicle::BrakingResult>,
-    derived: &Derived,
-) {
-    if let Some(b) = braking {
-        let mut m = serde_json::Map::new();
-        m.insert("pitch_moment".into(), json!(b.pitch_moment));
-        for (k, v) in &b.details {
-            m.insert(k.clone(), json!(v));
+/// Evaluate `[braking]` (if given) and make its pitch moment the derived input
+/// `"pitch_moment"`.
+pub fn derive_braking(
+    ctx: &CaseContext,
+    braking: Option<&super::vehicle::BrakingSpec>,
+    derived: &mut Derived,
+) -> Result<Option<super::vehicle::BrakingResult>, CaseError> {
+    let Some(b) = braking else {
+        return Ok(None);
+    };
+    let r = b.evaluate(ctx)?;
+    derived.values.push(("pitch_moment".into(), r.pitch_moment));
+    Ok(Some(r))
+}
+
+/// Build the load history of `[[load_steps]]`, naming the offending step by its array
+/// index (`load_steps[i]`; the solver counts steps from 1).
+pub fn load_history(
+    ctx: &CaseContext,
+    nchannels: usize,
+    steps: Vec<LoadStep>,
+) -> Result<LoadHistory, CaseError> {
+    let history = LoadHistory::new(nchannels, steps).map_err(|e| match e {
+        DynError::BadLoadStep { step, reason } => {
+            ctx.input_error(format!("load_steps[{}]", step.saturating_sub(1)), reason)
         }
-        summary.insert("braking".into(), Value::Object(m));
-    }
-    if !derived.values.is_empty() {
-        let values = derived
-            .values
-            .iter()
-            .map(|(k, v)| (k.clone(), json!(v)))
-            .collect();
-        summary.insert("derived_inputs".into(), Value::Object(values));
-    }
+        other => dyn_err(ctx, "load_steps", other),
+    })?;
+    check_grid_len(ctx, history.grid().len())?;
+    Ok(history)
 }

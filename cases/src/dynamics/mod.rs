@@ -1,16 +1,24 @@
-//! Runners for `frame2d` and `bounce_pitch` cases (issue 5: the seed's 2-DOF
-//! spring–beam–mass transient, the bounce–pitch ODE model, modal analysis), plus the
-//! motorcycle derivations of their inputs ([`vehicle`]).
+//! Runners for `frame2d` and `bounce_pitch` cases (the seed's 2-DOF spring–beam–mass
+//! transient, the bounce–pitch ODE model, modal analysis), plus the motorcycle
+//! derivations of their inputs ([`vehicle`]). The physics: `docs/physics.md#dynamics`.
+//! The numerical machinery is the `dynamics` crate; this folder holds the case schemas,
+//! the input checks with their dotted keys, and the output files.
+//!
+//! Each runner takes the already-parsed case document (`toml::Table`):
 //!
 //! - [`frame2d`]: planar frame (beam, spring_damper, mass), load steps, Newmark on the full
 //!   model and/or Guyan-reduced, modal analysis, `history.csv`, `summary.json`,
 //!   `frame.pvd` + `frame_NNNN.vtu`, `mode_N.vtu`.
 //! - [`bounce_pitch`]: the 2-DOF ODE model, same time grid and integrator.
-//! - [`common`]: load values, integrator choice, history statistics.
+//! - [`common`]: load values, integrator choice, history bookkeeping, shared checks.
+//! - [`summary`]: the typed pieces of `summary.json` shared by both.
+//! - [`table`]: typed reading of the parsed document with dotted keys in errors.
 
 pub mod bounce_pitch;
 pub mod common;
 pub mod frame2d;
+pub mod summary;
+pub mod table;
 pub mod vehicle;
 
 pub use bounce_pitch::run_bounce_pitch;
@@ -37,16 +45,16 @@ mod tests {
             .iter()
             .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         {
-            let text = std::fs::read_to_string(f).unwrap();
+            let doc: toml::Table = std::fs::read_to_string(f).unwrap().parse().unwrap();
             let stem = f.file_stem().unwrap().to_string_lossy().to_string();
             let ctx = CaseContext {
                 file: f.clone(),
                 out_dir: keep.as_deref().unwrap_or(tmp.path()).join(&stem),
             };
-            let doc: toml::Table = text.parse().unwrap();
-            let out = match doc["model"].as_str().unwrap() {
-                "frame2d" => super::run_frame2d(&ctx, &text),
-                "bounce_pitch" => super::run_bounce_pitch(&ctx, &text),
+            let model = doc["model"].as_str().unwrap().to_string();
+            let out = match model.as_str() {
+                "frame2d" => super::run_frame2d(&ctx, doc),
+                "bounce_pitch" => super::run_bounce_pitch(&ctx, doc),
                 m => panic!("{m}"),
             }
             .unwrap_or_else(|e| panic!("{e}"));

@@ -1,5 +1,5 @@
 //! Motorcycle braking → pitch-moment and curb-force inputs of the dynamics cases
-//! (SPEC §6; seed eqs. 6.5, 6.12–6.14).
+//! (docs/physics.md#dynamics; seed eqs. 6.5, 6.12–6.14).
 //!
 //! Glossary: m total mass (kg), g gravity (m/s²), h CG height (m), l wheelbase (m),
 //! c = L_f/l static rear-load fraction, d = h/l, μ tyre–road friction, a deceleration
@@ -242,7 +242,7 @@ mod tests {
         }
     }
 
-    /// SPEC §6 table: 386.2 / 600.2 / 774 N m and radii 54.9 / 85.3 mm.
+    /// docs/physics.md#dynamics (table of the seed values): 386.2 / 600.2 / 774 N m and radii 54.9 / 85.3 mm.
     #[test]
     fn seed_pitch_moments() {
         let d = 0.62218 / 1.33;

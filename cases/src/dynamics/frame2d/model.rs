@@ -1,16 +1,22 @@
 //! Building the solver model of a `frame2d` case: nodes and elements (incl. generated
 //! beam lines), constraints, assembled matrices, derived inputs, load steps, and the
 //! output (history column) definitions with their evaluation.
+//!
+//! [`build_frame_model`] runs the steps in order: `frame_of` (nodes, elements,
+//! constraints → a validated [`Frame`]), the assembly and its free-DOF restriction,
+//! `derived_inputs` (`pitch_moment`, `curb_force`), `load_steps_of` (load steps on
+//! channels = loaded global DOFs) and `output_defs` (history columns).
 
 use super::super::common::*;
 use super::super::vehicle::BrakingResult;
 use super::schema::*;
 use crate::parse::check_range;
 use crate::{CaseContext, CaseError};
-use solver::dynamics::frame::{DofMap, Matrices, Node};
-use solver::dynamics::loads::GridPoint;
-use solver::dynamics::{
-    Dof, Element, ElementKind, Frame, LoadHistory, LoadStep, Mat, SpringAction, State, Vector,
+use dynamics::frame::{DofMap, Matrices, Node};
+use dynamics::loads::GridPoint;
+use dynamics::{
+    Dof, DynError, Element, ElementKind, Frame, LoadHistory, LoadStep, Mat, SpringAction, State,
+    Vector,
 };
 
 #[derive(Clone, Copy, Debug)]
@@ -52,6 +58,40 @@ pub struct FrameModel {
 /// Validate and assemble a frame case.
 pub fn build_frame_model(ctx: &CaseContext, case: &Frame2dCase) -> Result<FrameModel, CaseError> {
     check_range(ctx, "gravity", case.gravity, 0.0, 100.0, "m/s²")?;
+    let frame = frame_of(ctx, case)?;
+    let global = frame.assemble();
+    let dm: &DofMap = frame.dofmap();
+    let (k, m, c) = (
+        dm.restrict(&global.k),
+        dm.restrict(&global.m),
+        dm.restrict(&global.c),
+    );
+    frame
+        .factor_stiffness(&k)
+        .map_err(|e| dyn_err(ctx, "constraints", e))?;
+    let f_gravity = frame.gravity_load(&global.m, case.gravity);
+    let (braking, derived) = derived_inputs(ctx, case, &frame)?;
+    let (history, channels) = load_steps_of(ctx, case, &frame, &derived)?;
+    let outputs = output_defs(ctx, case, &frame)?;
+    Ok(FrameModel {
+        frame,
+        global,
+        k,
+        m,
+        c,
+        gravity: case.gravity,
+        f_gravity,
+        history,
+        channels,
+        outputs,
+        braking,
+        derived,
+    })
+}
+
+/// Nodes, elements and constraints of a case as a validated [`Frame`] with at least one
+/// free DOF; solver errors are reported under the key of the offending entry.
+fn frame_of(ctx: &CaseContext, case: &Frame2dCase) -> Result<Frame, CaseError> {
     let mut nodes: Vec<Node> = case
         .nodes
         .iter()
@@ -63,99 +103,126 @@ pub fn build_frame_model(ctx: &CaseContext, case: &Frame2dCase) -> Result<FrameM
         .collect();
     let mut elements = Vec::new();
     for (i, bl) in case.beam_lines.iter().enumerate() {
-        let key = format!("beam_lines[{i}]");
-        if bl.divisions == 0 || bl.divisions > 10_000 {
-            return Err(ctx.input_error(
-                format!("{key}.divisions"),
-                format!("{} is outside the allowed range [1, 10000]", bl.divisions),
-            ));
-        }
-        let (a, inertia) = section(ctx, &key, bl.area, bl.inertia, bl.diameter)?;
-        for k in 0..=bl.divisions {
-            let w = k as f64 / bl.divisions as f64;
-            nodes.push(Node {
-                id: bl.first_node + k,
-                x: bl.start[0] + w * (bl.end[0] - bl.start[0]),
-                y: bl.start[1] + w * (bl.end[1] - bl.start[1]),
-            });
-        }
-        for k in 0..bl.divisions {
-            elements.push(Element {
-                id: bl.first_element + k,
-                kind: ElementKind::Beam {
-                    nodes: [bl.first_node + k, bl.first_node + k + 1],
-                    youngs_modulus: bl.youngs_modulus,
-                    area: a,
-                    inertia,
-                    density: bl.density,
-                },
-            });
-        }
+        beam_line(
+            ctx,
+            &format!("beam_lines[{i}]"),
+            bl,
+            &mut nodes,
+            &mut elements,
+        )?;
     }
     for (i, e) in case.elements.iter().enumerate() {
-        let key = format!("elements[{i}]");
-        let el = match e {
-            ElementSpec::Beam {
-                id,
-                nodes,
-                youngs_modulus,
+        elements.push(element_of(ctx, &format!("elements[{i}]"), e)?);
+    }
+    let constraints = constraints_of(ctx, case)?;
+    if nodes.is_empty() {
+        return Err(ctx.input_error("nodes", "the frame has no nodes"));
+    }
+    if 3 * nodes.len() > 6000 {
+        return Err(ctx.input_error(
+            "nodes",
+            format!(
+                "{} nodes: at most 2000 are supported (dense matrices)",
+                nodes.len()
+            ),
+        ));
+    }
+    let frame = Frame::new(nodes, elements, &constraints)
+        .map_err(|e| dyn_err(ctx, &frame_error_key(case, &e), e))?;
+    if frame.dofmap().nfree() == 0 {
+        return Err(ctx.input_error("constraints", "every DOF is constrained: nothing to solve"));
+    }
+    Ok(frame)
+}
+
+/// The nodes and beams of one `[[beam_lines]]` entry (at `key`), appended.
+fn beam_line(
+    ctx: &CaseContext,
+    key: &str,
+    bl: &BeamLineSpec,
+    nodes: &mut Vec<Node>,
+    elements: &mut Vec<Element>,
+) -> Result<(), CaseError> {
+    if bl.divisions == 0 || bl.divisions > 10_000 {
+        return Err(ctx.input_error(
+            format!("{key}.divisions"),
+            format!("{} is outside the allowed range [1, 10000]", bl.divisions),
+        ));
+    }
+    let (a, inertia) = section(ctx, key, bl.area, bl.inertia, bl.diameter)?;
+    for k in 0..=bl.divisions {
+        let w = k as f64 / bl.divisions as f64;
+        nodes.push(Node {
+            id: bl.first_node + k,
+            x: bl.start[0] + w * (bl.end[0] - bl.start[0]),
+            y: bl.start[1] + w * (bl.end[1] - bl.start[1]),
+        });
+    }
+    for k in 0..bl.divisions {
+        elements.push(Element {
+            id: bl.first_element + k,
+            kind: ElementKind::Beam {
+                nodes: [bl.first_node + k, bl.first_node + k + 1],
+                youngs_modulus: bl.youngs_modulus,
+                area: a,
+                inertia,
+                density: bl.density,
+            },
+        });
+    }
+    Ok(())
+}
+
+/// The solver element of one `[[elements]]` entry (at `key`).
+fn element_of(ctx: &CaseContext, key: &str, e: &ElementSpec) -> Result<Element, CaseError> {
+    let (id, kind) = match e {
+        ElementSpec::Beam(b) => {
+            let (area, inertia) = section(ctx, key, b.area, b.inertia, b.diameter)?;
+            let kind = ElementKind::Beam {
+                nodes: b.nodes,
+                youngs_modulus: b.youngs_modulus,
                 area,
                 inertia,
-                diameter,
-                density,
-            } => {
-                let (a, inertia) = section(ctx, &key, *area, *inertia, *diameter)?;
-                Element {
-                    id: *id,
-                    kind: ElementKind::Beam {
-                        nodes: *nodes,
-                        youngs_modulus: *youngs_modulus,
-                        area: a,
-                        inertia,
-                        density: *density,
-                    },
-                }
-            }
-            ElementSpec::SpringDamper {
-                id,
-                nodes,
-                stiffness,
-                damping,
+                density: b.density,
+            };
+            (b.id, kind)
+        }
+        ElementSpec::SpringDamper(s) => {
+            let action = if s.action.eq_ignore_ascii_case("axial") {
+                SpringAction::Axial
+            } else {
+                SpringAction::OnDof(Dof::parse(&s.action).ok_or_else(|| {
+                    ctx.input_error(
+                        format!("{key}.action"),
+                        format!(
+                            "\"{}\" is not allowed; use \"axial\", \"UX\", \"UY\" or \"ROTZ\"",
+                            s.action
+                        ),
+                    )
+                })?)
+            };
+            let kind = ElementKind::SpringDamper {
+                nodes: s.nodes,
+                stiffness: s.stiffness,
+                damping: s.damping,
                 action,
-            } => {
-                let action = if action.eq_ignore_ascii_case("axial") {
-                    SpringAction::Axial
-                } else {
-                    SpringAction::OnDof(Dof::parse(action).ok_or_else(|| {
-                        ctx.input_error(format!("{key}.action"), format!("\"{action}\" is not allowed; use \"axial\", \"UX\", \"UY\" or \"ROTZ\""))
-                    })?)
-                };
-                Element {
-                    id: *id,
-                    kind: ElementKind::SpringDamper {
-                        nodes: *nodes,
-                        stiffness: *stiffness,
-                        damping: *damping,
-                        action,
-                    },
-                }
-            }
-            ElementSpec::Mass {
-                id,
-                node,
-                mass,
-                rotary_inertia,
-            } => Element {
-                id: *id,
-                kind: ElementKind::Mass {
-                    node: *node,
-                    mass: *mass,
-                    rotary_inertia: *rotary_inertia,
-                },
-            },
-        };
-        elements.push(el);
-    }
+            };
+            (s.id, kind)
+        }
+        ElementSpec::Mass(m) => {
+            let kind = ElementKind::Mass {
+                node: m.node,
+                mass: m.mass,
+                rotary_inertia: m.rotary_inertia,
+            };
+            (m.id, kind)
+        }
+    };
+    Ok(Element { id, kind })
+}
+
+/// `[[constraints]]` as (node id, DOF) pairs; `"ALL"` expands to the three DOFs.
+fn constraints_of(ctx: &CaseContext, case: &Frame2dCase) -> Result<Vec<(usize, Dof)>, CaseError> {
     let mut constraints = Vec::new();
     for (i, c) in case.constraints.iter().enumerate() {
         for (j, d) in c.dofs.iter().enumerate() {
@@ -169,66 +236,42 @@ pub fn build_frame_model(ctx: &CaseContext, case: &Frame2dCase) -> Result<FrameM
             }
         }
     }
-    if nodes.is_empty() {
-        return Err(ctx.input_error("nodes", "the frame has no nodes"));
-    }
-    if 3 * nodes.len() > 6000 {
-        return Err(ctx.input_error(
-            "nodes",
-            format!(
-                "{} nodes: at most 2000 are supported (dense matrices)",
-                nodes.len()
-            ),
-        ));
-    }
-    let frame = Frame::new(nodes, elements, &constraints).map_err(|e| {
-        use solver::dynamics::DynError as D;
-        let elem_key =
-            |id: usize, field: &str| match case.elements.iter().position(|x| spec_id(x) == id) {
-                Some(i) => format!("elements[{i}].{field}"),
-                None => "beam_lines".to_string(),
-            };
-        let key = match &e {
-            D::UnknownNodeRef { .. } => "constraints".to_string(),
-            D::DuplicateNode { .. } => "nodes".to_string(),
-            D::BadProperty { element, what, .. } => elem_key(*element, what),
-            D::UnknownNode { element, .. } | D::ZeroLength { element, .. } => {
-                // a point mass names its one node `node`, the two-node elements `nodes`
-                let field = match case.elements.iter().find(|x| spec_id(x) == *element) {
-                    Some(ElementSpec::Mass { .. }) => "node",
-                    _ => "nodes",
-                };
-                elem_key(*element, field)
-            }
-            _ => "elements".to_string(),
-        };
-        dyn_err(ctx, &key, e)
-    })?;
-    if frame.dofmap().nfree() == 0 {
-        return Err(ctx.input_error("constraints", "every DOF is constrained: nothing to solve"));
-    }
-    let global = frame.assemble();
-    let dm: &DofMap = frame.dofmap();
-    let (k, m, c) = (
-        dm.restrict(&global.k),
-        dm.restrict(&global.m),
-        dm.restrict(&global.c),
-    );
-    frame
-        .factor_stiffness(&k)
-        .map_err(|e| dyn_err(ctx, "constraints", e))?;
-    let f_gravity = frame.gravity_load(&global.m, case.gravity);
+    Ok(constraints)
+}
 
-    // derived inputs
-    let mut derived = Derived::default();
-    let braking = match &case.braking {
-        Some(b) => {
-            let r = b.evaluate(ctx)?;
-            derived.values.push(("pitch_moment".into(), r.pitch_moment));
-            Some(r)
-        }
-        None => None,
+/// The case-file key a [`Frame::new`] error belongs to: the element entry and field it
+/// names, else the table concerned.
+fn frame_error_key(case: &Frame2dCase, e: &DynError) -> String {
+    let position = |id: usize| case.elements.iter().position(|x| x.id() == id);
+    let elem_key = |id: usize, field: &str| match position(id) {
+        Some(i) => format!("elements[{i}].{field}"),
+        None => "beam_lines".to_string(),
     };
+    match e {
+        DynError::UnknownNodeRef { .. } => "constraints".to_string(),
+        DynError::DuplicateNode { .. } => "nodes".to_string(),
+        DynError::BadProperty { element, what, .. } => elem_key(*element, what),
+        DynError::UnknownNode { element, .. } | DynError::ZeroLength { element, .. } => {
+            // a point mass names its one node `node`, the two-node elements `nodes`
+            let field = match position(*element).map(|i| &case.elements[i]) {
+                Some(ElementSpec::Mass(_)) => "node",
+                _ => "nodes",
+            };
+            elem_key(*element, field)
+        }
+        _ => "elements".to_string(),
+    }
+}
+
+/// `[braking]` → `"pitch_moment"`; `[curb]` → `"curb_force"` = (Σ k of the listed
+/// spring_dampers) · height.
+fn derived_inputs(
+    ctx: &CaseContext,
+    case: &Frame2dCase,
+    frame: &Frame,
+) -> Result<(Option<BrakingResult>, Derived), CaseError> {
+    let mut derived = Derived::default();
+    let braking = derive_braking(ctx, case.braking.as_ref(), &mut derived)?;
     if let Some(curb) = &case.curb {
         check_range(ctx, "curb.height", curb.height, -1.0, 1.0, "m")?;
         let ids = curb.elements.as_ref().ok_or_else(|| {
@@ -254,31 +297,24 @@ pub fn build_frame_model(ctx: &CaseContext, case: &Frame2dCase) -> Result<FrameM
             .values
             .push(("curb_force".into(), ksum * curb.height));
     }
+    Ok((braking, derived))
+}
 
-    // load steps
+/// `[[load_steps]]` as a load history on channels, one per loaded global DOF (in order of
+/// first mention); `None` without load steps (allowed only without `[transient]`).
+fn load_steps_of(
+    ctx: &CaseContext,
+    case: &Frame2dCase,
+    frame: &Frame,
+    derived: &Derived,
+) -> Result<(Option<LoadHistory>, Vec<usize>), CaseError> {
     let mut channels: Vec<usize> = Vec::new();
     let mut steps = Vec::new();
     for (i, ls) in case.load_steps.iter().enumerate() {
         let mut values = Vec::new();
         for (j, l) in ls.loads.iter().enumerate() {
             let key = format!("load_steps[{i}].loads[{j}]");
-            let dof = parse_dof(ctx, &format!("{key}.dof"), &l.dof)?;
-            let g = frame.global_dof(l.node, dof).ok_or_else(|| {
-                ctx.input_error(
-                    format!("{key}.node"),
-                    format!("node {} does not exist", l.node),
-                )
-            })?;
-            if frame.dofmap().to_free[g].is_none() {
-                return Err(ctx.input_error(
-                    key,
-                    format!(
-                        "{} of node {} is constrained; a load there has no effect",
-                        dof.name(),
-                        l.node
-                    ),
-                ));
-            }
+            let g = loaded_dof(ctx, &key, frame, l)?;
             let ch = match channels.iter().position(|&x| x == g) {
                 Some(p) => p,
                 None => {
@@ -295,161 +331,170 @@ pub fn build_frame_model(ctx: &CaseContext, case: &Frame2dCase) -> Result<FrameM
             values,
         });
     }
-    let history = if steps.is_empty() {
+    if steps.is_empty() {
         if case.transient.is_some() {
             return Err(ctx.input_error(
                 "load_steps",
                 "a [transient] analysis needs at least one [[load_steps]] (end time and time step)",
             ));
         }
-        None
-    } else {
-        let h = LoadHistory::new(channels.len(), steps).map_err(|e| match e {
-            solver::dynamics::DynError::BadLoadStep { step, reason } => {
-                ctx.input_error(format!("load_steps[{}]", step.saturating_sub(1)), reason)
-            }
-            other => dyn_err(ctx, "load_steps", other),
-        })?;
-        check_grid_len(ctx, h.grid().len())?;
-        Some(h)
-    };
+        return Ok((None, channels));
+    }
+    let history = super::super::common::load_history(ctx, channels.len(), steps)?;
+    Ok((Some(history), channels))
+}
 
-    // outputs
-    let mut outputs = Vec::new();
+/// The global DOF of a nodal load (at `key`); it must exist and be free.
+fn loaded_dof(
+    ctx: &CaseContext,
+    key: &str,
+    frame: &Frame,
+    l: &NodalLoadSpec,
+) -> Result<usize, CaseError> {
+    let dof = parse_dof(ctx, &format!("{key}.dof"), &l.dof)?;
+    let g = frame.global_dof(l.node, dof).ok_or_else(|| {
+        ctx.input_error(
+            format!("{key}.node"),
+            format!("node {} does not exist", l.node),
+        )
+    })?;
+    if frame.dofmap().to_free[g].is_none() {
+        return Err(ctx.input_error(
+            key,
+            format!(
+                "{} of node {} is constrained; a load there has no effect",
+                dof.name(),
+                l.node
+            ),
+        ));
+    }
+    Ok(g)
+}
+
+/// `[[outputs]]` resolved against the frame, with unique, CSV-safe names.
+fn output_defs(
+    ctx: &CaseContext,
+    case: &Frame2dCase,
+    frame: &Frame,
+) -> Result<Vec<OutputDef>, CaseError> {
+    let mut outputs: Vec<OutputDef> = Vec::new();
     for (i, o) in case.outputs.iter().enumerate() {
         let key = format!("outputs[{i}]");
-        let node_dof = |node: usize, dof: &str| -> Result<usize, CaseError> {
-            let d = parse_dof(ctx, &format!("{key}.dof"), dof)?;
-            frame.global_dof(node, d).ok_or_else(|| {
-                ctx.input_error(format!("{key}.node"), format!("node {node} does not exist"))
-            })
-        };
-        let (name, eval, response, scale) = match o {
-            OutputSpec::Dof {
-                name,
-                node,
-                dof,
-                quantity,
-                response,
-                scale,
-            } => {
-                let g = node_dof(*node, dof)?;
-                if *response == ResponseSpec::QuasiStatic && *quantity != Quantity::Displacement {
-                    return Err(ctx.input_error(
-                        format!("{key}.quantity"),
-                        "a quasi-static response has no velocity or acceleration",
-                    ));
-                }
-                (
-                    name,
-                    Eval::Dof {
-                        global: g,
-                        quantity: *quantity,
-                    },
-                    *response,
-                    *scale,
-                )
-            }
-            OutputSpec::Element {
-                name,
-                element,
-                component,
-                response,
-                scale,
-            } => {
-                let index = frame.element_position(*element).ok_or_else(|| {
-                    ctx.input_error(
-                        format!("{key}.element"),
-                        format!("element {element} does not exist"),
-                    )
-                })?;
-                let names = frame.force_component_names(index);
-                let comp = names.iter().position(|c| c.eq_ignore_ascii_case(component)).ok_or_else(|| {
-                    ctx.input_error(
-                        format!("{key}.component"),
-                        if names.is_empty() {
-                            format!("element {element} is a point mass and has no force components")
-                        } else {
-                            format!("\"{component}\" is not a component of element {element}; allowed: {}", names.join(", "))
-                        },
-                    )
-                })?;
-                (
-                    name,
-                    Eval::Element {
-                        index,
-                        component: comp,
-                    },
-                    *response,
-                    *scale,
-                )
-            }
-            OutputSpec::Reaction {
-                name,
-                node,
-                dof,
-                response,
-                scale,
-            } => {
-                let g = node_dof(*node, dof)?;
-                if frame.dofmap().to_free[g].is_some() {
-                    return Err(ctx.input_error(
-                        format!("{key}.dof"),
-                        format!(
-                            "{} is not constrained, so it has no reaction",
-                            frame.dof_label(g)
-                        ),
-                    ));
-                }
-                (name, Eval::Reaction { global: g }, *response, *scale)
-            }
-            OutputSpec::Load {
-                name,
-                node,
-                dof,
-                scale,
-            } => (
-                name,
-                Eval::Load {
-                    global: node_dof(*node, dof)?,
-                },
-                ResponseSpec::Dynamic,
-                *scale,
-            ),
-        };
+        let def = output_def(ctx, &key, frame, o)?;
+        let name = &def.name;
         if name.is_empty() || name.contains(',') || name.contains('"') || name == "time" {
             return Err(ctx.input_error(format!("{key}.name"), format!("\"{name}\": output names must be non-empty, not \"time\", without commas or quotes")));
         }
-        if outputs.iter().any(|x: &OutputDef| &x.name == name) {
+        if outputs.iter().any(|x| &x.name == name) {
             return Err(ctx.input_error(
                 format!("{key}.name"),
                 format!("output name \"{name}\" is used twice"),
             ));
         }
-        if !scale.is_finite() {
+        if !def.scale.is_finite() {
             return Err(ctx.input_error(format!("{key}.scale"), "must be a finite number"));
         }
-        outputs.push(OutputDef {
-            name: name.clone(),
-            eval,
-            response,
-            scale,
-        });
+        outputs.push(def);
     }
-    Ok(FrameModel {
-        frame,
-        global,
-        k,
-        m,
-        c,
-        gravity: case.gravity,
-        f_gravity,
-        history,
-        channels,
-        outputs,
-        braking,
-        derived,
+    Ok(outputs)
+}
+
+/// One `[[outputs]]` entry (at `key`) resolved to what it evaluates.
+fn output_def(
+    ctx: &CaseContext,
+    key: &str,
+    frame: &Frame,
+    o: &OutputSpec,
+) -> Result<OutputDef, CaseError> {
+    let node_dof = |node: usize, dof: &str| -> Result<usize, CaseError> {
+        let d = parse_dof(ctx, &format!("{key}.dof"), dof)?;
+        frame.global_dof(node, d).ok_or_else(|| {
+            ctx.input_error(format!("{key}.node"), format!("node {node} does not exist"))
+        })
+    };
+    let def = |name: &String, eval, response, scale| OutputDef {
+        name: name.clone(),
+        eval,
+        response,
+        scale,
+    };
+    Ok(match o {
+        OutputSpec::Dof(d) => {
+            let global = node_dof(d.node, &d.dof)?;
+            if d.response == ResponseSpec::QuasiStatic && d.quantity != Quantity::Displacement {
+                return Err(ctx.input_error(
+                    format!("{key}.quantity"),
+                    "a quasi-static response has no velocity or acceleration",
+                ));
+            }
+            let eval = Eval::Dof {
+                global,
+                quantity: d.quantity,
+            };
+            def(&d.name, eval, d.response, d.scale)
+        }
+        OutputSpec::Element(e) => {
+            let (index, component) = element_component(ctx, key, frame, e)?;
+            let eval = Eval::Element { index, component };
+            def(&e.name, eval, e.response, e.scale)
+        }
+        OutputSpec::Reaction(r) => {
+            let global = node_dof(r.node, &r.dof)?;
+            if frame.dofmap().to_free[global].is_some() {
+                return Err(ctx.input_error(
+                    format!("{key}.dof"),
+                    format!(
+                        "{} is not constrained, so it has no reaction",
+                        frame.dof_label(global)
+                    ),
+                ));
+            }
+            def(&r.name, Eval::Reaction { global }, r.response, r.scale)
+        }
+        OutputSpec::Load(l) => {
+            let global = node_dof(l.node, &l.dof)?;
+            def(
+                &l.name,
+                Eval::Load { global },
+                ResponseSpec::Dynamic,
+                l.scale,
+            )
+        }
     })
+}
+
+/// (element index, force component index) of an element output (at `key`).
+fn element_component(
+    ctx: &CaseContext,
+    key: &str,
+    frame: &Frame,
+    e: &ElementOutputSpec,
+) -> Result<(usize, usize), CaseError> {
+    let (element, component) = (e.element, &e.component);
+    let index = frame.element_position(element).ok_or_else(|| {
+        ctx.input_error(
+            format!("{key}.element"),
+            format!("element {element} does not exist"),
+        )
+    })?;
+    let names = frame.force_component_names(index);
+    let comp = names
+        .iter()
+        .position(|c| c.eq_ignore_ascii_case(component))
+        .ok_or_else(|| {
+            ctx.input_error(
+                format!("{key}.component"),
+                if names.is_empty() {
+                    format!("element {element} is a point mass and has no force components")
+                } else {
+                    format!(
+                        "\"{component}\" is not a component of element {element}; allowed: {}",
+                        names.join(", ")
+                    )
+                },
+            )
+        })?;
+    Ok((index, comp))
 }
 
 impl FrameModel {
@@ -533,7 +578,7 @@ mod tests {
              nodes = [{{ id = 1, x = 0.0, y = 0.0 }}, {{ id = 2, x = 0.0, y = 1.0 }}]\n\
              elements = [{elements}]\nconstraints = [{{ node = 1, dofs = [\"ALL\"] }}]\n"
         );
-        let case = parse_frame2d(&ctx, &text).unwrap();
+        let case = parse_frame2d(&ctx, text.parse().unwrap()).unwrap();
         match build_frame_model(&ctx, &case) {
             Ok(_) => panic!("accepted: {elements}"),
             Err(e) => e.to_string(),

@@ -3,11 +3,11 @@
 //! builder and the analyses (DOF names, beam sections).
 
 use super::super::common::*;
+use super::super::table::{deserialize_at, take_tagged};
 use super::super::vehicle::BrakingSpec;
-use crate::parse::parse_case;
 use crate::{CaseContext, CaseError};
-use serde::Deserialize;
-use solver::dynamics::Dof;
+use dynamics::Dof;
+use serde::{Deserialize, Serialize};
 
 /// A `frame2d` case file.
 ///
@@ -40,7 +40,8 @@ pub struct Frame2dCase {
     pub nodes: Vec<NodeSpec>,
     #[serde(default)]
     pub beam_lines: Vec<BeamLineSpec>,
-    #[serde(default)]
+    /// Read by hand before the rest of the document (see [`parse_frame2d`]).
+    #[serde(skip)]
     pub elements: Vec<ElementSpec>,
     #[serde(default)]
     pub constraints: Vec<ConstraintSpec>,
@@ -50,7 +51,8 @@ pub struct Frame2dCase {
     pub load_steps: Vec<FrameLoadStepSpec>,
     pub transient: Option<FrameTransientSpec>,
     pub modal: Option<ModalSpec>,
-    #[serde(default)]
+    /// Read by hand before the rest of the document (see [`parse_frame2d`]).
+    #[serde(skip)]
     pub outputs: Vec<OutputSpec>,
     pub lab_reference: Option<LabReferenceSpec>,
 }
@@ -86,49 +88,88 @@ pub struct BeamLineSpec {
     pub density: f64,
 }
 
-/// `[[elements]]`, chosen by `type`:
+/// `[[elements]]`, chosen by `type` (read by hand, see [`parse_frame2d`]):
 ///
 /// | type | keys |
 /// |---|---|
-/// | `"beam"` | `id`, `nodes = [i, j]`, `youngs_modulus` (Pa, > 0), `diameter` (m) or `area` (m²) + `inertia` (m⁴), `density` (kg/m³, ≥ 0, default 0: massless; > 0: consistent mass) |
-/// | `"spring_damper"` | `id`, `nodes = [i, j]`, `stiffness` (N/m or N m/rad, > 0), `damping` (N s/m or N m s/rad, ≥ 0, default 0), `action` = `"axial"` (default, along i→j, nodes distinct) / `"UX"` / `"UY"` / `"ROTZ"` (torsional) |
-/// | `"mass"` | `id`, `node`, `mass` (kg, > 0), `rotary_inertia` (kg m², ≥ 0, default 0) |
-#[derive(Clone, Debug, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+/// | `"beam"` | see [`BeamSpec`] |
+/// | `"spring_damper"` | see [`SpringDamperSpec`] |
+/// | `"mass"` | see [`MassSpec`] |
+#[derive(Clone, Debug)]
 pub enum ElementSpec {
-    Beam {
-        id: usize,
-        nodes: [usize; 2],
-        youngs_modulus: f64,
-        area: Option<f64>,
-        inertia: Option<f64>,
-        diameter: Option<f64>,
-        #[serde(default)]
-        density: f64,
-    },
-    SpringDamper {
-        id: usize,
-        nodes: [usize; 2],
-        stiffness: f64,
-        #[serde(default)]
-        damping: f64,
-        #[serde(default = "axial")]
-        action: String,
-    },
-    Mass {
-        id: usize,
-        node: usize,
-        mass: f64,
-        #[serde(default)]
-        rotary_inertia: f64,
-    },
+    Beam(BeamSpec),
+    SpringDamper(SpringDamperSpec),
+    Mass(MassSpec),
 }
 
-pub(super) fn spec_id(e: &ElementSpec) -> usize {
-    match e {
-        ElementSpec::Beam { id, .. }
-        | ElementSpec::SpringDamper { id, .. }
-        | ElementSpec::Mass { id, .. } => *id,
+/// `type = "beam"`: `id`, `nodes = [i, j]`, `youngs_modulus` (Pa, > 0), `diameter` (m) or
+/// `area` (m²) + `inertia` (m⁴), `density` (kg/m³, ≥ 0, default 0: massless; > 0:
+/// consistent mass).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BeamSpec {
+    pub id: usize,
+    pub nodes: [usize; 2],
+    pub youngs_modulus: f64,
+    pub area: Option<f64>,
+    pub inertia: Option<f64>,
+    pub diameter: Option<f64>,
+    #[serde(default)]
+    pub density: f64,
+}
+
+/// `type = "spring_damper"`: `id`, `nodes = [i, j]`, `stiffness` (N/m or N m/rad, > 0),
+/// `damping` (N s/m or N m s/rad, ≥ 0, default 0), `action` = `"axial"` (default, along
+/// i→j, nodes distinct) / `"UX"` / `"UY"` / `"ROTZ"` (torsional).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringDamperSpec {
+    pub id: usize,
+    pub nodes: [usize; 2],
+    pub stiffness: f64,
+    #[serde(default)]
+    pub damping: f64,
+    #[serde(default = "axial")]
+    pub action: String,
+}
+
+/// `type = "mass"`: `id`, `node`, `mass` (kg, > 0), `rotary_inertia` (kg m², ≥ 0,
+/// default 0).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassSpec {
+    pub id: usize,
+    pub node: usize,
+    pub mass: f64,
+    #[serde(default)]
+    pub rotary_inertia: f64,
+}
+
+impl ElementSpec {
+    /// The `type` values, in the order of the variants.
+    pub const TYPES: [&'static str; 3] = ["beam", "spring_damper", "mass"];
+
+    /// The element `id`.
+    pub fn id(&self) -> usize {
+        match self {
+            ElementSpec::Beam(b) => b.id,
+            ElementSpec::SpringDamper(s) => s.id,
+            ElementSpec::Mass(m) => m.id,
+        }
+    }
+
+    /// The element of `type = tag` from the rest of its table (at key `at`).
+    fn from_tagged(
+        ctx: &CaseContext,
+        at: &str,
+        tag: &str,
+        rest: toml::Value,
+    ) -> Result<Self, CaseError> {
+        Ok(match tag {
+            "beam" => ElementSpec::Beam(deserialize_at(ctx, at, rest)?),
+            "spring_damper" => ElementSpec::SpringDamper(deserialize_at(ctx, at, rest)?),
+            _ => ElementSpec::Mass(deserialize_at(ctx, at, rest)?),
+        })
     }
 }
 
@@ -180,7 +221,7 @@ pub struct DofRef {
     pub dof: String,
 }
 
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
     /// Newmark on all free DOFs (default).
@@ -265,9 +306,9 @@ pub enum Quantity {
     Acceleration,
 }
 
-/// `[[outputs]]`: one column of `history.csv` each, chosen by `kind`. Every kind takes
-/// `name` (column header, unique, no commas) and `scale` (default 1; e.g. −1 to report
-/// compression positive).
+/// `[[outputs]]`: one column of `history.csv` each, chosen by `kind` (read by hand, see
+/// [`parse_frame2d`]). Every kind takes `name` (column header, unique, no commas) and
+/// `scale` (default 1; e.g. −1 to report compression positive).
 ///
 /// | kind | keys | value |
 /// |---|---|---|
@@ -277,45 +318,84 @@ pub enum Quantity {
 /// | `"load"` | `node`, `dof` | the applied nodal load (N or N m) |
 ///
 /// `response` = `"dynamic"` (default) or `"quasi_static"` (see [`ResponseSpec`]).
-#[derive(Clone, Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Debug)]
 pub enum OutputSpec {
-    Dof {
-        name: String,
-        node: usize,
-        dof: String,
-        #[serde(default)]
-        quantity: Quantity,
-        #[serde(default)]
-        response: ResponseSpec,
-        #[serde(default = "one")]
-        scale: f64,
-    },
-    Element {
-        name: String,
-        element: usize,
-        component: String,
-        #[serde(default)]
-        response: ResponseSpec,
-        #[serde(default = "one")]
-        scale: f64,
-    },
-    Reaction {
-        name: String,
-        node: usize,
-        dof: String,
-        #[serde(default)]
-        response: ResponseSpec,
-        #[serde(default = "one")]
-        scale: f64,
-    },
-    Load {
-        name: String,
-        node: usize,
-        dof: String,
-        #[serde(default = "one")]
-        scale: f64,
-    },
+    Dof(DofOutputSpec),
+    Element(ElementOutputSpec),
+    Reaction(ReactionOutputSpec),
+    Load(LoadOutputSpec),
+}
+
+/// `kind = "dof"`: a node DOF's displacement, velocity or acceleration.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DofOutputSpec {
+    pub name: String,
+    pub node: usize,
+    pub dof: String,
+    #[serde(default)]
+    pub quantity: Quantity,
+    #[serde(default)]
+    pub response: ResponseSpec,
+    #[serde(default = "one")]
+    pub scale: f64,
+}
+
+/// `kind = "element"`: an element force component.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ElementOutputSpec {
+    pub name: String,
+    pub element: usize,
+    pub component: String,
+    #[serde(default)]
+    pub response: ResponseSpec,
+    #[serde(default = "one")]
+    pub scale: f64,
+}
+
+/// `kind = "reaction"`: the reaction at a constrained DOF.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReactionOutputSpec {
+    pub name: String,
+    pub node: usize,
+    pub dof: String,
+    #[serde(default)]
+    pub response: ResponseSpec,
+    #[serde(default = "one")]
+    pub scale: f64,
+}
+
+/// `kind = "load"`: the applied nodal load.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadOutputSpec {
+    pub name: String,
+    pub node: usize,
+    pub dof: String,
+    #[serde(default = "one")]
+    pub scale: f64,
+}
+
+impl OutputSpec {
+    /// The `kind` values, in the order of the variants.
+    pub const KINDS: [&'static str; 4] = ["dof", "element", "reaction", "load"];
+
+    /// The output of `kind = tag` from the rest of its table (at key `at`).
+    fn from_tagged(
+        ctx: &CaseContext,
+        at: &str,
+        tag: &str,
+        rest: toml::Value,
+    ) -> Result<Self, CaseError> {
+        Ok(match tag {
+            "dof" => OutputSpec::Dof(deserialize_at(ctx, at, rest)?),
+            "element" => OutputSpec::Element(deserialize_at(ctx, at, rest)?),
+            "reaction" => OutputSpec::Reaction(deserialize_at(ctx, at, rest)?),
+            _ => OutputSpec::Load(deserialize_at(ctx, at, rest)?),
+        })
+    }
 }
 
 /// `[lab_reference]`: compare the first mode with a lab-manual formula, evaluated from the
@@ -376,9 +456,30 @@ pub(super) fn section(
     }
 }
 
-/// Parse a case document into the typed schema (no analysis).
-pub fn parse_frame2d(ctx: &CaseContext, text: &str) -> Result<Frame2dCase, CaseError> {
-    let case: Frame2dCase = parse_case(ctx, text)?;
+/// Deserialize a case document into the typed schema (no analysis). The tagged arrays
+/// `[[elements]]` and `[[outputs]]` are taken out and read first, entry by entry, so that
+/// an error inside one names its full key (`elements[1].mass`); see
+/// [`take_tagged`](super::super::table::take_tagged).
+pub fn parse_frame2d(ctx: &CaseContext, mut doc: toml::Table) -> Result<Frame2dCase, CaseError> {
+    let elements = take_tagged(
+        ctx,
+        &mut doc,
+        "elements",
+        "type",
+        &ElementSpec::TYPES,
+        ElementSpec::from_tagged,
+    )?;
+    let outputs = take_tagged(
+        ctx,
+        &mut doc,
+        "outputs",
+        "kind",
+        &OutputSpec::KINDS,
+        OutputSpec::from_tagged,
+    )?;
+    let mut case: Frame2dCase = deserialize_at(ctx, "", toml::Value::Table(doc))?;
     check_model(ctx, &case.model, "frame2d")?;
+    case.elements = elements;
+    case.outputs = outputs;
     Ok(case)
 }

@@ -1,7 +1,7 @@
 //! VTK output of a frame: beams and spring–dampers as line cells, nodal displacement and
 //! rotation as point fields.
 
-use solver::dynamics::{ElementKind, Frame, Vector};
+use dynamics::{ElementKind, Frame, Vector};
 
 fn frame_cells(frame: &Frame) -> (Vec<[f64; 3]>, Vec<usize>, Vec<f64>, Vec<f64>) {
     let points = frame.nodes().iter().map(|n| [n.x, n.y, 0.0]).collect();

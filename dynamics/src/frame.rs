@@ -415,43 +415,86 @@ impl Frame {
     }
 }
 
+/// Property checks of one element: failures are [`DynError::BadProperty`] naming it.
+struct Properties {
+    element: usize,
+}
+
+impl Properties {
+    fn positive(&self, value: f64, what: &'static str) -> Result<(), DynError> {
+        self.check(
+            value.is_finite() && value > 0.0,
+            value,
+            what,
+            "finite and > 0",
+        )
+    }
+
+    fn non_negative(&self, value: f64, what: &'static str) -> Result<(), DynError> {
+        self.check(
+            value.is_finite() && value >= 0.0,
+            value,
+            what,
+            "finite and >= 0",
+        )
+    }
+
+    fn check(
+        &self,
+        ok: bool,
+        value: f64,
+        what: &'static str,
+        rule: &'static str,
+    ) -> Result<(), DynError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(DynError::BadProperty {
+                element: self.element,
+                what,
+                value,
+                rule,
+            })
+        }
+    }
+}
+
+/// The node `id` of element `element`, or [`DynError::UnknownNode`].
+fn element_node(
+    element: usize,
+    id: usize,
+    nodes: &[Node],
+    node_index: &HashMap<usize, usize>,
+) -> Result<Node, DynError> {
+    node_index
+        .get(&id)
+        .map(|&i| nodes[i])
+        .ok_or(DynError::UnknownNode { element, node: id })
+}
+
+/// Distance between the two nodes `ids` of element `element`.
+fn element_length(
+    element: usize,
+    ids: &[usize; 2],
+    nodes: &[Node],
+    node_index: &HashMap<usize, usize>,
+) -> Result<f64, DynError> {
+    let a = element_node(element, ids[0], nodes, node_index)?;
+    let b = element_node(element, ids[1], nodes, node_index)?;
+    Ok((b.x - a.x).hypot(b.y - a.y))
+}
+
+/// Check an element's node references, length (> 1e-9 of the model size where the
+/// element needs a direction) and properties.
 fn check_element(
     e: &Element,
     nodes: &[Node],
     node_index: &HashMap<usize, usize>,
 ) -> Result<(), DynError> {
-    let bad = |what: &'static str, value: f64, rule: &'static str| DynError::BadProperty {
+    let props = Properties { element: e.id };
+    let zero_length = |length: f64| DynError::ZeroLength {
         element: e.id,
-        what,
-        value,
-        rule,
-    };
-    let pos = |v: f64, what: &'static str| {
-        if v.is_finite() && v > 0.0 {
-            Ok(())
-        } else {
-            Err(bad(what, v, "finite and > 0"))
-        }
-    };
-    let nonneg = |v: f64, what: &'static str| {
-        if v.is_finite() && v >= 0.0 {
-            Ok(())
-        } else {
-            Err(bad(what, v, "finite and >= 0"))
-        }
-    };
-    let lookup = |id: usize| {
-        node_index
-            .get(&id)
-            .map(|&i| nodes[i])
-            .ok_or(DynError::UnknownNode {
-                element: e.id,
-                node: id,
-            })
-    };
-    let length = |ids: &[usize; 2]| -> Result<f64, DynError> {
-        let (a, b) = (lookup(ids[0])?, lookup(ids[1])?);
-        Ok((b.x - a.x).hypot(b.y - a.y))
+        length,
     };
     let scale = nodes
         .iter()
@@ -465,17 +508,14 @@ fn check_element(
             inertia,
             density,
         } => {
-            let l = length(ids)?;
+            let l = element_length(e.id, ids, nodes, node_index)?;
             if l <= 1e-9 * scale {
-                return Err(DynError::ZeroLength {
-                    element: e.id,
-                    length: l,
-                });
+                return Err(zero_length(l));
             }
-            pos(*youngs_modulus, "youngs_modulus")?;
-            pos(*area, "area")?;
-            pos(*inertia, "inertia")?;
-            nonneg(*density, "density")?;
+            props.positive(*youngs_modulus, "youngs_modulus")?;
+            props.positive(*area, "area")?;
+            props.positive(*inertia, "inertia")?;
+            props.non_negative(*density, "density")?;
         }
         ElementKind::SpringDamper {
             nodes: ids,
@@ -483,30 +523,24 @@ fn check_element(
             damping,
             action,
         } => {
-            let l = length(ids)?;
+            let l = element_length(e.id, ids, nodes, node_index)?;
             if *action == SpringAction::Axial && l <= 1e-9 * scale {
-                return Err(DynError::ZeroLength {
-                    element: e.id,
-                    length: l,
-                });
+                return Err(zero_length(l));
             }
             if ids[0] == ids[1] {
-                return Err(DynError::ZeroLength {
-                    element: e.id,
-                    length: 0.0,
-                });
+                return Err(zero_length(0.0));
             }
-            pos(*stiffness, "stiffness")?;
-            nonneg(*damping, "damping")?;
+            props.positive(*stiffness, "stiffness")?;
+            props.non_negative(*damping, "damping")?;
         }
         ElementKind::Mass {
             node,
             mass,
             rotary_inertia,
         } => {
-            lookup(*node)?;
-            pos(*mass, "mass")?;
-            nonneg(*rotary_inertia, "rotary_inertia")?;
+            element_node(e.id, *node, nodes, node_index)?;
+            props.positive(*mass, "mass")?;
+            props.non_negative(*rotary_inertia, "rotary_inertia")?;
         }
     }
     Ok(())

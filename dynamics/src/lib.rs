@@ -22,7 +22,13 @@
 //! validation, assembly, element forces), [`loads`] (load steps → time grid and load
 //! values), [`newmark`], [`guyan`], [`modal`], [`rigid`] (the bounce–pitch model of a
 //! rigid body on point supports), [`dense`] (the SPD factorisation everything uses).
-//! Nothing here knows about vehicles; the `cases` crate supplies the numbers.
+//! Nothing here knows about vehicles or brake discs (and nothing depends on the disc
+//! finite-element crates); the `cases` crate supplies the numbers. The physics and the
+//! seed models are described in `docs/physics.md#dynamics`.
+
+// Index loops mirror the index notation of the matrices (K_ij u_j, T_ik …); iterator
+// chains would hide it.
+#![allow(clippy::needless_range_loop)]
 
 pub mod dense;
 pub mod elements;
