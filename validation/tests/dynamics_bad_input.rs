@@ -224,3 +224,37 @@ fn bounce_pitch_errors() {
         &["braking.wheelbase", "required"],
     );
 }
+
+/// Type errors inside a tagged entry (`[[elements]]` by `type`, `[[outputs]]` by `kind`)
+/// name the entry's own key, not just the entry.
+#[test]
+fn tagged_entries_keep_the_key() {
+    expect(
+        &frame_err(&GOOD.replace("mass = 1.0", "mass = \"heavy\"")),
+        &["`elements[1].mass`", "invalid type"],
+    );
+    expect(
+        &frame_err(&GOOD.replace("type = \"mass\"", "type = \"rod\"")),
+        &["`elements[1].type`", "rod", "\"spring_damper\""],
+    );
+    expect(
+        &frame_err(&GOOD.replace("type = \"mass\", ", "")),
+        &["`elements[1]`", "missing field `type`"],
+    );
+    expect(
+        &frame_err(&GOOD.replace("damping = 1.0", "damping = 1.0, dashpot = 2.0")),
+        &["`elements[0].dashpot`", "unknown field"],
+    );
+    expect(
+        &frame_err(&format!(
+            "{GOOD}\n[[outputs]]\nname = \"u\"\nkind = \"dof\"\nnode = 2\ndof = \"UY\"\nscale = \"big\"\n"
+        )),
+        &["`outputs[0].scale`", "invalid type"],
+    );
+    expect(
+        &frame_err(&format!(
+            "{GOOD}\n[[outputs]]\nname = \"u\"\nkind = \"stress\"\n"
+        )),
+        &["`outputs[0].kind`", "stress", "\"reaction\""],
+    );
+}

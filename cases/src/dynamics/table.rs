@@ -157,7 +157,7 @@ mod tests {
         let msg = masses("[[e]]\ntype = 'mass'\nmass = 1.0\nmas = 2.0\n")
             .unwrap_err()
             .to_string();
-        assert!(msg.contains("`e[0]`") && msg.contains("mas"), "{msg}");
+        assert!(msg.contains("`e[0].mas`"), "{msg}");
         let msg = deserialize_at::<Mass>(&ctx(), "", toml::Value::Table(toml::Table::new()))
             .unwrap_err()
             .to_string();
