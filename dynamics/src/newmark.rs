@@ -181,7 +181,7 @@ impl Newmark {
     ) -> Result<State, DynError> {
         self.validate()?;
         let n = sys.dim();
-        let (g, b) = (self.gamma, self.beta);
+        let g = self.gamma;
         let mut s = initial;
         if grid.is_empty() {
             return Ok(s);
@@ -201,12 +201,7 @@ impl Newmark {
                 Some((d, _)) if (d - raw).abs() <= 1e-9 * raw => *d,
                 _ => raw,
             };
-            let a0 = 1.0 / (b * dt * dt);
-            let a1 = 1.0 / (b * dt);
-            let a2 = 1.0 / (2.0 * b) - 1.0;
-            let a3 = g / (b * dt);
-            let a4 = g / b - 1.0;
-            let a5 = dt * (g / (2.0 * b) - 1.0);
+            let [a0, a1, a2, a3, a4, a5] = self.coefficients(dt);
             let refactor = match &cache {
                 Some((d, _)) => (d - dt).abs() > 1e-12 * dt,
                 None => true,
@@ -220,22 +215,11 @@ impl Newmark {
             }
             let fac = &cache.as_ref().expect("factor cached above").1;
             if grid[k].step != grid[k - 1].step {
-                // a new load step: restart with the load just after t_n, so that a stepped
-                // load acts from t_n⁺ exactly (the trapezoidal rule would otherwise spread
-                // the jump over the first substep, an O(Δt) error)
-                let mut fp = Vector::zeros(n);
-                load(
-                    GridPoint {
-                        time: grid[k - 1].time,
-                        step: grid[k].step,
-                    },
-                    &mut fp,
-                );
-                if (&fp - &f).amax() > 0.0 {
-                    if let Ok(a) = sys.initial_acceleration(&s.u, &s.v, &fp) {
-                        s.a = a;
-                    }
-                }
+                let t_n = GridPoint {
+                    time: grid[k - 1].time,
+                    step: grid[k].step,
+                };
+                restart(&sys, &mut s, &f, t_n, load);
             }
             load(grid[k], &mut f);
             let pm = &s.u * a0 + &s.v * a1 + &s.a * a2;
@@ -254,6 +238,47 @@ impl Newmark {
             observe(k, grid[k], &s);
         }
         Ok(s)
+    }
+}
+
+impl Newmark {
+    /// The Newmark coefficients for step Δt:
+    ///
+    /// ```text
+    /// a0 = 1/(βΔt²)   a1 = 1/(βΔt)   a2 = 1/(2β) − 1
+    /// a3 = γ/(βΔt)    a4 = γ/β − 1   a5 = Δt (γ/(2β) − 1)
+    /// ```
+    fn coefficients(&self, dt: f64) -> [f64; 6] {
+        let (g, b) = (self.gamma, self.beta);
+        [
+            1.0 / (b * dt * dt),
+            1.0 / (b * dt),
+            1.0 / (2.0 * b) - 1.0,
+            g / (b * dt),
+            g / b - 1.0,
+            dt * (g / (2.0 * b) - 1.0),
+        ]
+    }
+}
+
+/// A new load step starts at t_n: re-equilibrate the acceleration with the load just
+/// after t_n, `M a_n⁺ = f(t_n⁺) − C v_n − K u_n`, so that a stepped load acts from t_n⁺
+/// exactly (the trapezoidal rule would otherwise spread the jump over the first substep,
+/// an O(Δt) error). `f` is the load at t_n⁻; nothing changes if the load does not jump or
+/// the jump lands on a massless DOF.
+fn restart(
+    sys: &SecondOrderSystem<'_>,
+    s: &mut State,
+    f: &Vector,
+    t_n: GridPoint,
+    load: &mut dyn FnMut(GridPoint, &mut Vector),
+) {
+    let mut fp = Vector::zeros(sys.dim());
+    load(t_n, &mut fp);
+    if (&fp - f).amax() > 0.0 {
+        if let Ok(a) = sys.initial_acceleration(&s.u, &s.v, &fp) {
+            s.a = a;
+        }
     }
 }
 

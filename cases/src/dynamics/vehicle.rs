@@ -124,106 +124,94 @@ impl BrakingSpec {
     pub fn evaluate(&self, ctx: &CaseContext) -> Result<BrakingResult, CaseError> {
         check_pos_max(ctx, "braking.mass", self.mass, 1e5, "kg")?;
         check_pos_max(ctx, "braking.cg_height", self.cg_height, 10.0, "m")?;
-        let hyd = match &self.hydraulics {
-            Some(h) => {
-                check_pos_max(
-                    ctx,
-                    "braking.hydraulics.line_pressure",
-                    h.line_pressure,
-                    1e8,
-                    "Pa",
-                )?;
-                check_range(
-                    ctx,
-                    "braking.hydraulics.pushout_pressure",
-                    h.pushout_pressure,
-                    0.0,
-                    h.line_pressure * (1.0 - 1e-12),
-                    "Pa",
-                )?;
-                check_pos_max(
-                    ctx,
-                    "braking.hydraulics.caliper_area",
-                    h.caliper_area,
-                    0.1,
-                    "m²",
-                )?;
-                check_pos_max(
-                    ctx,
-                    "braking.hydraulics.cylinder_efficiency",
-                    h.cylinder_efficiency,
-                    1.0,
-                    "",
-                )?;
-                check_pos_max(
-                    ctx,
-                    "braking.hydraulics.brake_factor",
-                    h.brake_factor,
-                    10.0,
-                    "",
-                )?;
-                check_pos_max(
-                    ctx,
-                    "braking.hydraulics.tyre_radius",
-                    h.tyre_radius,
-                    2.0,
-                    "m",
-                )?;
-                Some(h)
-            }
-            None => None,
-        };
+        if let Some(h) = &self.hydraulics {
+            h.check(ctx)?;
+        }
         let mut details = Vec::new();
         let pitch_moment = match self.system {
-            BrakingSystem::Vbf => {
-                let l = self.wheelbase.ok_or_else(|| {
-                    ctx.input_error(
-                        "braking.wheelbase",
-                        "required for system = \"vbf\" (m, range (0, 20])",
-                    )
-                })?;
-                check_pos_max(ctx, "braking.wheelbase", l, 20.0, "m")?;
-                let c = self.rear_load_fraction.ok_or_else(|| {
-                    ctx.input_error(
-                        "braking.rear_load_fraction",
-                        "required for system = \"vbf\" (range (0, 1))",
-                    )
-                })?;
-                check_pos_max(ctx, "braking.rear_load_fraction", c, 1.0 - 1e-9, "")?;
-                check_pos_max(ctx, "braking.friction", self.friction, 2.0, "")?;
-                check_pos_max(ctx, "braking.gravity", self.gravity, 100.0, "m/s²")?;
-                let a = rear_only_deceleration(self.gravity, c, self.cg_height / l, self.friction);
-                details.push(("deceleration".into(), a));
-                if let Some(h) = hyd {
-                    details.push(("vbf_effective_radius".into(), vbf_radius(h, self.mass, a)));
-                }
-                vbf_pitch_moment(self.mass, a, self.cg_height)
-            }
-            BrakingSystem::Conventional => {
-                let r = self.effective_radius.ok_or_else(|| {
-                    ctx.input_error(
-                        "braking.effective_radius",
-                        "required for system = \"conventional\" (m, range (0, 1])",
-                    )
-                })?;
-                check_pos_max(ctx, "braking.effective_radius", r, 1.0, "m")?;
-                let h = hyd.ok_or_else(|| {
-                    ctx.input_error(
-                        "braking.hydraulics",
-                        "required for system = \"conventional\"",
-                    )
-                })?;
-                let fr = hardware_force_per_radius(h);
-                details.push(("brake_force".into(), r * fr));
-                details.push(("deceleration".into(), r * fr / self.mass));
-                conventional_pitch_moment(h, r, self.cg_height)
-            }
+            BrakingSystem::Vbf => self.vbf(ctx, &mut details)?,
+            BrakingSystem::Conventional => self.conventional(ctx, &mut details)?,
         };
         check_positive(ctx, "braking", pitch_moment, "N m")?;
         Ok(BrakingResult {
             pitch_moment,
             details,
         })
+    }
+
+    /// VBF: `M_z = m a h` at the rear-wheel friction limit; records the deceleration and,
+    /// with hydraulics, the disc radius that gives it.
+    fn vbf(&self, ctx: &CaseContext, details: &mut Vec<(String, f64)>) -> Result<f64, CaseError> {
+        let l = self.wheelbase.ok_or_else(|| {
+            ctx.input_error(
+                "braking.wheelbase",
+                "required for system = \"vbf\" (m, range (0, 20])",
+            )
+        })?;
+        check_pos_max(ctx, "braking.wheelbase", l, 20.0, "m")?;
+        let c = self.rear_load_fraction.ok_or_else(|| {
+            ctx.input_error(
+                "braking.rear_load_fraction",
+                "required for system = \"vbf\" (range (0, 1))",
+            )
+        })?;
+        check_pos_max(ctx, "braking.rear_load_fraction", c, 1.0 - 1e-9, "")?;
+        check_pos_max(ctx, "braking.friction", self.friction, 2.0, "")?;
+        check_pos_max(ctx, "braking.gravity", self.gravity, 100.0, "m/s²")?;
+        let a = rear_only_deceleration(self.gravity, c, self.cg_height / l, self.friction);
+        details.push(("deceleration".into(), a));
+        if let Some(h) = &self.hydraulics {
+            details.push(("vbf_effective_radius".into(), vbf_radius(h, self.mass, a)));
+        }
+        Ok(vbf_pitch_moment(self.mass, a, self.cg_height))
+    }
+
+    /// Conventional: `M_z = r (P_L − P_o) A_wc c1 BF · h / R` from the fixed hardware;
+    /// records the brake force and the deceleration it gives.
+    fn conventional(
+        &self,
+        ctx: &CaseContext,
+        details: &mut Vec<(String, f64)>,
+    ) -> Result<f64, CaseError> {
+        let r = self.effective_radius.ok_or_else(|| {
+            ctx.input_error(
+                "braking.effective_radius",
+                "required for system = \"conventional\" (m, range (0, 1])",
+            )
+        })?;
+        check_pos_max(ctx, "braking.effective_radius", r, 1.0, "m")?;
+        let h = self.hydraulics.as_ref().ok_or_else(|| {
+            ctx.input_error(
+                "braking.hydraulics",
+                "required for system = \"conventional\"",
+            )
+        })?;
+        let fr = hardware_force_per_radius(h);
+        details.push(("brake_force".into(), r * fr));
+        details.push(("deceleration".into(), r * fr / self.mass));
+        Ok(conventional_pitch_moment(h, r, self.cg_height))
+    }
+}
+
+impl HydraulicSpec {
+    /// Check every value against its documented range (keys `braking.hydraulics.*`).
+    fn check(&self, ctx: &CaseContext) -> Result<(), CaseError> {
+        let key = |k: &str| format!("braking.hydraulics.{k}");
+        check_pos_max(ctx, &key("line_pressure"), self.line_pressure, 1e8, "Pa")?;
+        check_range(
+            ctx,
+            &key("pushout_pressure"),
+            self.pushout_pressure,
+            0.0,
+            self.line_pressure * (1.0 - 1e-12),
+            "Pa",
+        )?;
+        check_pos_max(ctx, &key("caliper_area"), self.caliper_area, 0.1, "m²")?;
+        let c1 = self.cylinder_efficiency;
+        check_pos_max(ctx, &key("cylinder_efficiency"), c1, 1.0, "")?;
+        check_pos_max(ctx, &key("brake_factor"), self.brake_factor, 10.0, "")?;
+        check_pos_max(ctx, &key("tyre_radius"), self.tyre_radius, 2.0, "m")?;
+        Ok(())
     }
 }
 
