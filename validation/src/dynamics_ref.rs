@@ -1,7 +1,7 @@
 //! Independent references for the dynamics validation tests (`tests/dynamics_*.rs`):
 //! closed-form single-DOF responses, a classical RK4 integrator, the analytic 2 × 2
 //! eigenvalues, and a least-squares observed convergence order. Nothing here calls the
-//! solver's dynamics code.
+//! `dynamics` crate.
 
 use cases::CaseContext;
 
