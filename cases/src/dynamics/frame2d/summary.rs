@@ -202,3 +202,56 @@ pub fn frame_metrics(res: &FrameResults) -> Vec<(String, f64)> {
     }
     metrics
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{analyse_frame, build_frame_model, parse_frame2d};
+    use super::*;
+    use crate::CaseContext;
+
+    /// A NaN in a frame summary (a frequency, the Guyan difference) is refused by the JSON
+    /// writer, which names its location.
+    #[test]
+    fn nan_in_frame_summary_is_refused() {
+        let tmp = tempfile::tempdir().unwrap();
+        let ctx = CaseContext {
+            file: "nan.toml".into(),
+            out_dir: tmp.path().join("nan"),
+        };
+        let doc: toml::Table = "name = 'nan'\nmodel = 'frame2d'\n\
+            nodes = [{ id = 1, x = 0.0, y = 0.0 }, { id = 2, x = 0.0, y = 1.0 }]\n\
+            elements = [\n\
+              { id = 1, type = 'spring_damper', nodes = [1, 2], action = 'UY', stiffness = 100.0, damping = 1.0 },\n\
+              { id = 2, type = 'mass', node = 2, mass = 1.0 },\n]\n\
+            constraints = [{ node = 1, dofs = ['ALL'] }, { node = 2, dofs = ['UX', 'ROTZ'] }]\n\
+            [[load_steps]]\nend_time = 0.1\ntime_step = 0.01\nloads = [{ node = 2, dof = 'UY', value = 1.0 }]\n\
+            [transient]\nmethod = 'both'\nmasters = [{ node = 2, dof = 'UY' }]\nframe_every = 0\n\
+            [modal]\nmodes = 1\n"
+            .parse()
+            .unwrap();
+        let case = parse_frame2d(&ctx, doc).unwrap();
+        let model = build_frame_model(&ctx, &case).unwrap();
+        let mut res = analyse_frame(&ctx, &case, &model).unwrap();
+        let nm = Some(Newmark::average_acceleration());
+        let path = tmp.path().join("summary.json");
+        output::write_json(&path, &frame_summary(&case, &model, &res, nm, 0.0)).unwrap();
+
+        res.guyan_rel_diff = Some(f64::NAN);
+        let msg = output::write_json(&path, &frame_summary(&case, &model, &res, nm, 0.0))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("transient.guyan_vs_full.max_rel_displacement_difference"),
+            "{msg}"
+        );
+        res.guyan_rel_diff = Some(0.0);
+        res.frequencies_hz[0] = f64::NAN;
+        let msg = output::write_json(&path, &frame_summary(&case, &model, &res, nm, 0.0))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("modal.frequencies_hz[0]") && msg.contains("NaN"),
+            "{msg}"
+        );
+    }
+}
