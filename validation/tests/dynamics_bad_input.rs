@@ -50,7 +50,7 @@ pitch_moment = 10.0
 
 fn frame_err(text: &str) -> String {
     let dir = tempfile::tempdir().unwrap();
-    match run_frame2d(&ctx(dir.path(), "bad"), text) {
+    match run_frame2d(&ctx(dir.path(), "bad"), text.parse().unwrap()) {
         Ok(_) => panic!("accepted:\n{text}"),
         Err(e) => e.to_string(),
     }
@@ -58,7 +58,7 @@ fn frame_err(text: &str) -> String {
 
 fn bp_err(text: &str) -> String {
     let dir = tempfile::tempdir().unwrap();
-    match run_bounce_pitch(&ctx(dir.path(), "bad"), text) {
+    match run_bounce_pitch(&ctx(dir.path(), "bad"), text.parse().unwrap()) {
         Ok(_) => panic!("accepted:\n{text}"),
         Err(e) => e.to_string(),
     }
@@ -75,8 +75,8 @@ fn expect(msg: &str, parts: &[&str]) {
 #[test]
 fn good_cases_run() {
     let dir = tempfile::tempdir().unwrap();
-    run_frame2d(&ctx(dir.path(), "f"), GOOD).unwrap();
-    run_bounce_pitch(&ctx(dir.path(), "b"), BP).unwrap();
+    run_frame2d(&ctx(dir.path(), "f"), GOOD.parse().unwrap()).unwrap();
+    run_bounce_pitch(&ctx(dir.path(), "b"), BP.parse().unwrap()).unwrap();
 }
 
 #[test]
@@ -222,5 +222,39 @@ fn bounce_pitch_errors() {
             "{BP}\n[braking]\nsystem = \"vbf\"\nmass = 100.0\ncg_height = 0.6\n"
         )),
         &["braking.wheelbase", "required"],
+    );
+}
+
+/// Type errors inside a tagged entry (`[[elements]]` by `type`, `[[outputs]]` by `kind`)
+/// name the entry's own key, not just the entry.
+#[test]
+fn tagged_entries_keep_the_key() {
+    expect(
+        &frame_err(&GOOD.replace("mass = 1.0", "mass = \"heavy\"")),
+        &["`elements[1].mass`", "invalid type"],
+    );
+    expect(
+        &frame_err(&GOOD.replace("type = \"mass\"", "type = \"rod\"")),
+        &["`elements[1].type`", "rod", "\"spring_damper\""],
+    );
+    expect(
+        &frame_err(&GOOD.replace("type = \"mass\", ", "")),
+        &["`elements[1]`", "missing field `type`"],
+    );
+    expect(
+        &frame_err(&GOOD.replace("damping = 1.0", "damping = 1.0, dashpot = 2.0")),
+        &["`elements[0].dashpot`", "unknown field"],
+    );
+    expect(
+        &frame_err(&format!(
+            "{GOOD}\n[[outputs]]\nname = \"u\"\nkind = \"dof\"\nnode = 2\ndof = \"UY\"\nscale = \"big\"\n"
+        )),
+        &["`outputs[0].scale`", "invalid type"],
+    );
+    expect(
+        &frame_err(&format!(
+            "{GOOD}\n[[outputs]]\nname = \"u\"\nkind = \"stress\"\n"
+        )),
+        &["`outputs[0].kind`", "stress", "\"reaction\""],
     );
 }
