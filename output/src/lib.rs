@@ -2,7 +2,7 @@
 //!
 //! | writer              | file                         | for                            |
 //! |---------------------|------------------------------|--------------------------------|
-//! | [`write_vtu`]       | XML `UnstructuredGrid` `.vtu` | fields on the mesh, one step  |
+//! | [`write_vtu_with`]  | XML `UnstructuredGrid` `.vtu` | fields on the mesh, one step  |
 //! | [`write_pvd`]       | ParaView collection `.pvd`   | the time series of `.vtu`s     |
 //! | [`write_csv`]       | numeric CSV                  | histories (t, T_max, σ_max, …) |
 //! | [`write_csv_table`] | string CSV                   | batch summaries                |
@@ -13,18 +13,27 @@
 //! output set is published at once with [`StagedDir`]. Nothing here writes NaN or ±∞:
 //! non-finite numbers are an [`OutputError::NonFinite`] naming the column or field.
 //!
-//! vtkio stays behind this API: no vtkio type appears in a public signature.
+//! [`check_series_consistent`] reads a written `.pvd` back and asserts that every file has
+//! the same arrays and a `TimeValue` equal to its timestep.
 
 mod atomic;
 mod csv;
 mod error;
 mod json;
 mod pvd;
+mod series;
 mod vtu;
+mod vtu_xml;
 
 pub use atomic::{atomic_write, StagedDir};
 pub use csv::{read_csv, read_csv_table, write_csv, write_csv_table};
 pub use error::OutputError;
 pub use json::write_json;
 pub use pvd::write_pvd;
-pub use vtu::{write_vtu, CellType, Cells, Field};
+pub use series::{
+    check_series_consistent, read_pvd, read_vtu_info, ArrayInfo, PvdEntry, SeriesReport, VtuInfo,
+};
+pub use vtu::{
+    write_vtu, write_vtu_with, CellType, Cells, Compression, DataFormat, Field, FieldData, VtuData,
+    VtuOptions, BLOCK_SIZE, TENSOR_COMPONENTS,
+};

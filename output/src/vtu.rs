@@ -1,30 +1,47 @@
-//! VTK XML `UnstructuredGrid` (`.vtu`) files through vtkio.
+//! VTK XML `UnstructuredGrid` (`.vtu`) files.
 //!
-//! Glossary: `npoint` points, `ncell` cells of one [`CellType`] with `nnode` nodes each;
-//! `connectivity` is the flat `ncell·nnode` node list, `offsets[e] = (e+1)·nnode` the
-//! *end* of cell `e` in it (VTK XML has no leading 0).
+//! Glossary: `npoint` points; the cells come in one or more [`Cells`] blocks, each of one
+//! [`CellType`] with `nnode` nodes per cell; cell data runs over the blocks in order.
+//! `connectivity` is the flat node list, `offsets[e]` the *end* of cell `e` in it (VTK XML
+//! has no leading 0).
 //!
-//! Encoding: binary inline (base64), little-endian, `UInt64` headers, `Float64` values,
-//! uncompressed. Read back by vtkio, meshio 5.3 and VTK 9.7.
+//! What a file holds (see [`write_vtu_with`]):
+//! - points `Float64`, topology `Int64` (`connectivity`, `offsets`), `UInt8` `types`;
+//! - point and cell arrays ([`Field`]): `Float64` scalars, 3-vectors and symmetric
+//!   tensors (6 components stored with `ComponentName0..5` = `XX YY ZZ XY YZ XZ`, the
+//!   order ParaView uses for 6-component tensors), and `Int32` scalars;
+//! - field data: `TimeValue` (seconds; VTK's readers take the time of a file group from
+//!   it when no `.pvd` is opened) and any other `Float64` tuples ([`FieldData`]), written
+//!   as ASCII so they are exact and readable in the file;
+//! - units: each array named in [`VtuData::units`] carries VTK's own per-array string
+//!   key, `<InformationKey name="UNITS_LABEL" location="vtkDataArray">Pa</InformationKey>`,
+//!   which VTK 9 (ParaView 5.11) reads into `vtkDataArray::UNITS_LABEL()`; meshio ignores
+//!   it. A `String` field-data array would be the alternative, but meshio cannot read
+//!   `String` arrays at all, so units are not stored that way.
 //!
-//! Why not zlib: vtkio 0.7.0-rc2 builds a new deflate state for every 32 KiB block and
-//! spends most of its time zeroing it; on the default 37k-node sector, zlib output took
-//! 6 s for 21 files (longer than the 200-step solve) against 1 s uncompressed, for a 2×
-//! smaller file. Files are read by ParaView either way.
+//! Encoding ([`VtuOptions`]): binary, little-endian, `UInt64` headers, appended raw
+//! (default) or inline base64, uncompressed or zlib (`vtkZLibDataCompressor`, blocks of
+//! [`BLOCK_SIZE`] bytes compressed in parallel).
+//!
+//! Why a hand-written writer and not vtkio (0.7.0-rc2, the only maintained Rust VTK
+//! crate): it cannot store component names, field data, units or mixed cell types, and
+//! its zlib path builds a fresh deflate state per 32 KiB block (6 s for 21 default-sector
+//! files, longer than the solve). The XML format is small and documented in VTK's
+//! "VTK File Formats"; vtkio's parser is kept as an independent reader in the tests.
 
 use std::path::Path;
 
-use vtkio::model::{
-    self, Attribute, Attributes, ByteOrder, DataArray, DataSet, ElementType, UnstructuredGridPiece,
-    Version, VertexNumbers, Vtk,
-};
-use vtkio::xml::{Compressor, VTKFile};
+use crate::{atomic_write, vtu_xml, OutputError};
 
-use crate::{atomic_write, OutputError};
+/// Zlib block size in bytes (uncompressed). VTK's own default is 32 KiB; larger blocks
+/// compress slightly better and cost less per-block setup, readers accept any size.
+pub const BLOCK_SIZE: usize = 1 << 18;
 
 /// Element kinds brakefe writes; brakefe's node order equals VTK's for all of them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CellType {
+    /// 1-node point cell (a lumped mass), `VTK_VERTEX` = 1.
+    Vertex,
     /// 2-node line, `VTK_LINE` = 3.
     Line2,
     /// 3-node line (ends, then midpoint), `VTK_QUADRATIC_EDGE` = 21.
@@ -36,9 +53,10 @@ pub enum CellType {
 }
 
 impl CellType {
-    /// The VTK cell type id (3, 21, 23, 25).
+    /// The VTK cell type id (1, 3, 21, 23, 25).
     pub const fn vtk_id(self) -> u8 {
         match self {
+            CellType::Vertex => 1,
             CellType::Line2 => 3,
             CellType::Line3 => 21,
             CellType::Quad8 => 23,
@@ -46,31 +64,23 @@ impl CellType {
         }
     }
 
-    /// Number of nodes per cell (2, 3, 8, 20).
+    /// Number of nodes per cell (1, 2, 3, 8, 20).
     pub const fn nodes_per_cell(self) -> usize {
         match self {
+            CellType::Vertex => 1,
             CellType::Line2 => 2,
             CellType::Line3 => 3,
             CellType::Quad8 => 8,
             CellType::Hex20 => 20,
         }
     }
-
-    fn to_vtkio(self) -> model::CellType {
-        match self {
-            CellType::Line2 => model::CellType::Line,
-            CellType::Line3 => model::CellType::QuadraticEdge,
-            CellType::Quad8 => model::CellType::QuadraticQuad,
-            CellType::Hex20 => model::CellType::QuadraticHexahedron,
-        }
-    }
 }
 
-/// All cells of a mesh: one cell type and the flat connectivity (`nnode` point indices
-/// per cell, brakefe node order = VTK node order).
+/// A block of cells of one type and its flat connectivity (`nnode` point indices per
+/// cell, brakefe node order = VTK node order).
 #[derive(Clone, Copy, Debug)]
 pub struct Cells<'a> {
-    /// The type shared by every cell.
+    /// The type shared by every cell of the block.
     pub cell_type: CellType,
     /// Point indices, `nodes_per_cell()` consecutive entries per cell.
     pub connectivity: &'a [usize],
@@ -83,10 +93,13 @@ impl Cells<'_> {
     }
 }
 
+/// Component names of a symmetric tensor, in the order of [`Field::Tensor`] values.
+pub const TENSOR_COMPONENTS: [&str; 6] = ["XX", "YY", "ZZ", "XY", "YZ", "XZ"];
+
 /// A named array with one value per point or per cell.
 #[derive(Clone, Copy, Debug)]
 pub enum Field<'a> {
-    /// One number per point/cell (temperature, von Mises stress, …).
+    /// One number per point/cell (temperature, von Mises stress, `stress_hoop`, …).
     Scalar {
         /// Array name shown in ParaView.
         name: &'a str,
@@ -100,12 +113,20 @@ pub enum Field<'a> {
         /// One `[x, y, z]` per point/cell.
         values: &'a [[f64; 3]],
     },
-    /// symmetric tensor per point/cell, components xx, yy, zz, xy, yz, xz; written as a 9-component VTK tensor
+    /// Symmetric tensor per point/cell, written as 6 components named
+    /// [`TENSOR_COMPONENTS`] (`XX, YY, ZZ, XY, YZ, XZ`).
     Tensor {
         /// Array name shown in ParaView.
         name: &'a str,
         /// One `[xx, yy, zz, xy, yz, xz]` per point/cell.
         values: &'a [[f64; 6]],
+    },
+    /// One `Int32` per point/cell (element kind, material id, …).
+    Int {
+        /// Array name shown in ParaView.
+        name: &'a str,
+        /// One value per point/cell.
+        values: &'a [i32],
     },
 }
 
@@ -115,7 +136,8 @@ impl Field<'_> {
         match self {
             Field::Scalar { name, .. }
             | Field::Vector { name, .. }
-            | Field::Tensor { name, .. } => name,
+            | Field::Tensor { name, .. }
+            | Field::Int { name, .. } => name,
         }
     }
 
@@ -125,6 +147,7 @@ impl Field<'_> {
             Field::Scalar { values, .. } => values.len(),
             Field::Vector { values, .. } => values.len(),
             Field::Tensor { values, .. } => values.len(),
+            Field::Int { values, .. } => values.len(),
         }
     }
 
@@ -133,48 +156,113 @@ impl Field<'_> {
         self.len() == 0
     }
 
-    /// Number of VTK components written: 1, 3 or 9.
+    /// Number of VTK components written: 1, 3 or 6.
     pub fn num_components(&self) -> usize {
         match self {
-            Field::Scalar { .. } => 1,
+            Field::Scalar { .. } | Field::Int { .. } => 1,
             Field::Vector { .. } => 3,
-            Field::Tensor { .. } => 9,
+            Field::Tensor { .. } => 6,
         }
     }
 
-    /// The values as written, flattened; tensors expanded to full row-major 3×3
-    /// `[xx xy xz; xy yy yz; xz yz zz]`.
-    fn flat(&self) -> Vec<f64> {
+    /// The stored component names (tensors only).
+    pub fn component_names(&self) -> &'static [&'static str] {
         match self {
-            Field::Scalar { values, .. } => values.to_vec(),
-            Field::Vector { values, .. } => values.iter().flatten().copied().collect(),
-            Field::Tensor { values, .. } => values
-                .iter()
-                .flat_map(|&[xx, yy, zz, xy, yz, xz]| [xx, xy, xz, xy, yy, yz, xz, yz, zz])
-                .collect(),
+            Field::Tensor { .. } => &TENSOR_COMPONENTS,
+            _ => &[],
         }
     }
 
-    fn element_type(&self) -> ElementType {
+    /// The values as little-endian bytes and the VTK type name (`Float64`/`Int32`).
+    pub(crate) fn le_bytes(&self) -> (&'static str, Vec<u8>) {
+        fn f64s<'b>(it: impl Iterator<Item = &'b f64>) -> Vec<u8> {
+            it.flat_map(|v| v.to_le_bytes()).collect()
+        }
         match self {
-            Field::Scalar { .. } => ElementType::Scalars {
-                num_comp: 1,
-                lookup_table: None,
-            },
-            Field::Vector { .. } => ElementType::Vectors,
-            Field::Tensor { .. } => ElementType::Tensors,
+            Field::Scalar { values, .. } => ("Float64", f64s(values.iter())),
+            Field::Vector { values, .. } => ("Float64", f64s(values.iter().flatten())),
+            Field::Tensor { values, .. } => ("Float64", f64s(values.iter().flatten())),
+            Field::Int { values, .. } => (
+                "Int32",
+                values.iter().flat_map(|v| v.to_le_bytes()).collect(),
+            ),
         }
     }
 }
 
-/// Write an XML `UnstructuredGrid` with `Float64` points and fields, binary inline
-/// (base64, uncompressed).
+/// A `Float64` field-data array: global values of the whole file (one tuple of
+/// `values.len()` components), e.g. `frequency_hz` of a mode shape.
+#[derive(Clone, Copy, Debug)]
+pub struct FieldData<'a> {
+    /// Array name (not `TimeValue`, which [`VtuData::time`] writes).
+    pub name: &'a str,
+    /// The components of the single tuple.
+    pub values: &'a [f64],
+}
+
+/// Everything besides the grid that goes into one `.vtu`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct VtuData<'a> {
+    /// One value per point for each array.
+    pub point_data: &'a [Field<'a>],
+    /// One value per cell (over all blocks, in order) for each array.
+    pub cell_data: &'a [Field<'a>],
+    /// Extra field data besides `TimeValue`.
+    pub field_data: &'a [FieldData<'a>],
+    /// Time of this file in seconds, written as field data `TimeValue`.
+    pub time: Option<f64>,
+    /// `(array name, unit)`: the unit label stored with the point, cell or field array of
+    /// that name (e.g. `("temperature", "K")`, `("stress", "Pa")`).
+    pub units: &'a [(&'a str, &'a str)],
+}
+
+/// Compression of the binary arrays.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Compression {
+    /// Raw bytes.
+    None,
+    /// zlib (`vtkZLibDataCompressor`) at `level` 1 (fastest) … 9 (smallest).
+    Zlib {
+        /// zlib level, 1..=9.
+        level: u32,
+    },
+}
+
+/// Where the binary array bytes are stored.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DataFormat {
+    /// After the XML in one `<AppendedData encoding="raw">` block (smallest, fastest; the
+    /// file is then not well-formed XML, which VTK, ParaView and meshio accept).
+    AppendedRaw,
+    /// base64 text inside each `<DataArray>` (well-formed XML, 4/3 larger).
+    InlineBase64,
+}
+
+/// How [`write_vtu_with`] encodes arrays.
 ///
-/// Checks before anything is written: connectivity length a multiple of `nnode`, every
-/// index `< points.len()`, each point field has `points.len()` and each cell field
-/// `ncell` values, names non-empty and unique within point and within cell data, and all
-/// coordinates and values finite ([`OutputError::NonFinite`] names the field and the
-/// point/cell index). The file is written with [`atomic_write`].
+/// The default, appended raw with zlib level 1, was measured on the 37k-node Hex20
+/// sector (temperature + 6-component stress): about 40 % of the uncompressed size and
+/// faster to write than the uncompressed file is to copy; higher levels gain a few percent
+/// for several times the time (numbers in the crate's tests and the branch notes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct VtuOptions {
+    /// Array compression.
+    pub compression: Compression,
+    /// Appended or inline storage.
+    pub format: DataFormat,
+}
+
+impl Default for VtuOptions {
+    fn default() -> Self {
+        VtuOptions {
+            compression: Compression::Zlib { level: 1 },
+            format: DataFormat::AppendedRaw,
+        }
+    }
+}
+
+/// Write an XML `UnstructuredGrid` with one cell type and point/cell arrays, using the
+/// default [`VtuOptions`] (kept for callers of the first API; see [`write_vtu_with`]).
 pub fn write_vtu(
     path: &Path,
     points: &[[f64; 3]],
@@ -182,162 +270,219 @@ pub fn write_vtu(
     point_data: &[Field],
     cell_data: &[Field],
 ) -> Result<(), OutputError> {
-    let ncell = validate(path, points, cells, point_data, cell_data)?;
-    let nnode = cells.cell_type.nodes_per_cell();
-
-    let connectivity: Vec<u64> = cells.connectivity.iter().map(|&i| i as u64).collect();
-    let offsets: Vec<u64> = (1..=ncell).map(|e| (e * nnode) as u64).collect();
-    let attribute = |f: &Field| {
-        Attribute::DataArray(DataArray {
-            name: f.name().to_string(),
-            elem: f.element_type(),
-            data: f.flat().into(),
-        })
+    let data = VtuData {
+        point_data,
+        cell_data,
+        ..VtuData::default()
     };
-    let piece = UnstructuredGridPiece {
-        points: points
-            .iter()
-            .flatten()
-            .copied()
-            .collect::<Vec<f64>>()
-            .into(),
-        cells: model::Cells {
-            cell_verts: VertexNumbers::XML {
-                connectivity,
-                offsets,
-            },
-            types: vec![cells.cell_type.to_vtkio(); ncell],
-        },
-        data: Attributes {
-            point: point_data.iter().map(attribute).collect(),
-            cell: cell_data.iter().map(attribute).collect(),
-        },
-    };
-    let vtk = Vtk {
-        version: Version::new_xml(1, 0),
-        title: String::new(),
-        byte_order: ByteOrder::LittleEndian,
-        data: DataSet::inline(piece),
-        file_path: None,
-    };
-
-    let vtk_err = |reason: String| OutputError::Vtk {
-        path: path.to_path_buf(),
-        reason,
-    };
-    let file: VTKFile = vtk
-        .try_into_xml_format(Compressor::None, 0)
-        .map_err(|e| vtk_err(e.to_string()))?;
-    let mut bytes = Vec::new();
-    file.write(&mut bytes).map_err(|e| vtk_err(e.to_string()))?;
-    let mut xml = String::from_utf8(bytes).map_err(|e| vtk_err(e.to_string()))?;
-    relabel_topology_as_int64(&mut xml).map_err(vtk_err)?;
-    xml.push('\n');
-    atomic_write(path, xml.as_bytes())
+    write_vtu_with(
+        path,
+        points,
+        std::slice::from_ref(cells),
+        &data,
+        &VtuOptions::default(),
+    )
 }
 
-/// Declare `connectivity` and `offsets` as `Int64` instead of vtkio's `UInt64`.
+/// Write an XML `UnstructuredGrid`: `points`, the cell `blocks` in order (mixed types
+/// allowed), arrays, field data and units of `data`, encoded as `options` says.
 ///
-/// All values are below 2^63, so the little-endian bytes are identical. `Int64` is VTK's
-/// own `vtkIdType`; with `UInt64`, meshio adds an `int64` point offset and numpy promotes
-/// the connectivity to `float64`, which breaks indexing in post-processing scripts.
-fn relabel_topology_as_int64(xml: &mut String) -> Result<(), String> {
-    let cells_at = xml
-        .find("<Cells>")
-        .ok_or("vtkio output has no <Cells> element")?;
-    for name in ["connectivity", "offsets"] {
-        let from = format!("<DataArray type=\"UInt64\" Name=\"{name}\"");
-        let to = format!("<DataArray type=\"Int64\" Name=\"{name}\"");
-        let at = xml[cells_at..]
-            .find(&from)
-            .ok_or_else(|| format!("vtkio output has no UInt64 {name} array"))?;
-        xml.replace_range(cells_at + at..cells_at + at + from.len(), &to);
-    }
-    Ok(())
+/// Checks before anything is written: each block's connectivity length a multiple of its
+/// `nnode`, every index `< points.len()`, each point array has `points.len()` and each
+/// cell array `ncell` values, names non-empty and unique within point, cell and field
+/// data, every unit names an existing array, zlib level in 1..=9, and all coordinates,
+/// values and the time finite ([`OutputError::NonFinite`] names the array and the index).
+/// The file is written with [`atomic_write`].
+pub fn write_vtu_with(
+    path: &Path,
+    points: &[[f64; 3]],
+    blocks: &[Cells],
+    data: &VtuData,
+    options: &VtuOptions,
+) -> Result<(), OutputError> {
+    validate(path, points, blocks, data, options)?;
+    let bytes = vtu_xml::encode(points, blocks, data, options);
+    atomic_write(path, &bytes)
 }
 
-/// The checks listed on [`write_vtu`]; returns the number of cells.
+/// The checks listed on [`write_vtu_with`].
 fn validate(
     path: &Path,
     points: &[[f64; 3]],
-    cells: &Cells,
-    point_data: &[Field],
-    cell_data: &[Field],
-) -> Result<usize, OutputError> {
-    let nnode = cells.cell_type.nodes_per_cell();
-    let ncell = cells.num_cells();
-    if !cells.connectivity.len().is_multiple_of(nnode) {
-        return Err(OutputError::invalid(
-            path,
-            format!(
-                "connectivity has {} entries, not a multiple of {nnode} ({:?})",
-                cells.connectivity.len(),
-                cells.cell_type
-            ),
-        ));
+    blocks: &[Cells],
+    data: &VtuData,
+    options: &VtuOptions,
+) -> Result<(), OutputError> {
+    if let Compression::Zlib { level } = options.compression {
+        if !(1..=9).contains(&level) {
+            return Err(OutputError::invalid(
+                path,
+                format!("zlib level {level} outside 1..=9"),
+            ));
+        }
     }
-    if points.len() > u32::MAX as usize || ncell > u32::MAX as usize {
-        return Err(OutputError::invalid(path, "more than 2^32 points or cells"));
-    }
-    if let Some((k, &i)) = cells
-        .connectivity
-        .iter()
-        .enumerate()
-        .find(|(_, &i)| i >= points.len())
-    {
-        return Err(OutputError::invalid(
-            path,
-            format!(
-                "cell {} refers to point {i}, but there are {} points",
-                k / nnode,
-                points.len()
-            ),
-        ));
-    }
+    let ncell = validate_cells(path, points, blocks)?;
     check_finite(
         path,
         "point coordinates",
         points.iter().map(|p| p.as_slice()),
     )?;
     for (kind, fields, n) in [
-        ("point", point_data, points.len()),
-        ("cell", cell_data, ncell),
+        ("point", data.point_data, points.len()),
+        ("cell", data.cell_data, ncell),
     ] {
         for (k, f) in fields.iter().enumerate() {
-            let name = f.name();
-            if name.is_empty() {
-                return Err(OutputError::invalid(
-                    path,
-                    format!("{kind} field #{k} has an empty name"),
-                ));
-            }
-            if fields[..k].iter().any(|g| g.name() == name) {
-                return Err(OutputError::invalid(
-                    path,
-                    format!("duplicate {kind} field {name:?}"),
-                ));
-            }
+            check_name(
+                path,
+                kind,
+                k,
+                f.name(),
+                fields[..k].iter().map(|g| g.name()),
+            )?;
             if f.len() != n {
+                let name = f.name();
                 return Err(OutputError::invalid(
                     path,
                     format!("{kind} field {name:?} has {} values, expected {n}", f.len()),
                 ));
             }
-            let what = format!("{kind} field {name:?}");
-            match f {
-                Field::Scalar { values, .. } => {
-                    check_finite(path, &what, values.iter().map(std::slice::from_ref))?
-                }
-                Field::Vector { values, .. } => {
-                    check_finite(path, &what, values.iter().map(|v| v.as_slice()))?
-                }
-                Field::Tensor { values, .. } => {
-                    check_finite(path, &what, values.iter().map(|v| v.as_slice()))?
-                }
-            }
+            check_field_finite(path, kind, f)?;
         }
     }
+    validate_field_data(path, data)?;
+    for (name, unit) in data.units {
+        let known = data.point_data.iter().map(|f| f.name());
+        let known = known.chain(data.cell_data.iter().map(|f| f.name()));
+        let mut known = known.chain(data.field_data.iter().map(|f| f.name));
+        let is_time = data.time.is_some() && *name == "TimeValue";
+        if !is_time && !known.any(|n| n == *name) {
+            return Err(OutputError::invalid(
+                path,
+                format!("unit {unit:?} given for {name:?}, which is not an array of the file"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Block checks; returns the total number of cells.
+fn validate_cells(
+    path: &Path,
+    points: &[[f64; 3]],
+    blocks: &[Cells],
+) -> Result<usize, OutputError> {
+    let mut ncell = 0usize;
+    for (b, cells) in blocks.iter().enumerate() {
+        let nnode = cells.cell_type.nodes_per_cell();
+        if !cells.connectivity.len().is_multiple_of(nnode) {
+            return Err(OutputError::invalid(
+                path,
+                format!(
+                    "connectivity has {} entries, not a multiple of {nnode} ({:?}, block {b})",
+                    cells.connectivity.len(),
+                    cells.cell_type
+                ),
+            ));
+        }
+        if let Some((k, &i)) = cells
+            .connectivity
+            .iter()
+            .enumerate()
+            .find(|(_, &i)| i >= points.len())
+        {
+            return Err(OutputError::invalid(
+                path,
+                format!(
+                    "cell {} refers to point {i}, but there are {} points",
+                    ncell + k / nnode,
+                    points.len()
+                ),
+            ));
+        }
+        ncell += cells.num_cells();
+    }
+    if points.len() > u32::MAX as usize || ncell > u32::MAX as usize {
+        return Err(OutputError::invalid(path, "more than 2^32 points or cells"));
+    }
     Ok(ncell)
+}
+
+/// Field data: names, the reserved `TimeValue`, finite values and time.
+fn validate_field_data(path: &Path, data: &VtuData) -> Result<(), OutputError> {
+    if let Some(t) = data.time {
+        if !t.is_finite() {
+            return Err(OutputError::NonFinite {
+                path: path.to_path_buf(),
+                what: "TimeValue".to_string(),
+                index: 0,
+                value: t,
+            });
+        }
+    }
+    let fd = data.field_data;
+    for (k, f) in fd.iter().enumerate() {
+        check_name(
+            path,
+            "field-data",
+            k,
+            f.name,
+            fd[..k].iter().map(|g| g.name),
+        )?;
+        if f.name == "TimeValue" {
+            return Err(OutputError::invalid(
+                path,
+                "field data \"TimeValue\" is written from VtuData::time; do not pass it",
+            ));
+        }
+        if f.values.is_empty() {
+            return Err(OutputError::invalid(
+                path,
+                format!("field data {:?} has no values", f.name),
+            ));
+        }
+        let what = format!("field data {:?}", f.name);
+        check_finite(path, &what, f.values.iter().map(std::slice::from_ref))?;
+    }
+    Ok(())
+}
+
+/// Non-empty name, not among `earlier`.
+fn check_name<'n>(
+    path: &Path,
+    kind: &str,
+    k: usize,
+    name: &str,
+    mut earlier: impl Iterator<Item = &'n str>,
+) -> Result<(), OutputError> {
+    if name.is_empty() {
+        return Err(OutputError::invalid(
+            path,
+            format!("{kind} field #{k} has an empty name"),
+        ));
+    }
+    if earlier.any(|g| g == name) {
+        return Err(OutputError::invalid(
+            path,
+            format!("duplicate {kind} field {name:?}"),
+        ));
+    }
+    Ok(())
+}
+
+fn check_field_finite(path: &Path, kind: &str, f: &Field) -> Result<(), OutputError> {
+    let what = format!("{kind} field {:?}", f.name());
+    match f {
+        Field::Scalar { values, .. } => {
+            check_finite(path, &what, values.iter().map(std::slice::from_ref))
+        }
+        Field::Vector { values, .. } => {
+            check_finite(path, &what, values.iter().map(|v| v.as_slice()))
+        }
+        Field::Tensor { values, .. } => {
+            check_finite(path, &what, values.iter().map(|v| v.as_slice()))
+        }
+        Field::Int { .. } => Ok(()),
+    }
 }
 
 /// Fail with [`OutputError::NonFinite`] at the first item containing NaN or ±∞.

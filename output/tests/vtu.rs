@@ -4,7 +4,10 @@ use crate::common;
 
 use std::path::Path;
 
-use output::{write_vtu, CellType, Cells, Field, OutputError};
+use output::{
+    write_vtu, write_vtu_with, CellType, Cells, Compression, DataFormat, Field, OutputError,
+    VtuData, VtuOptions,
+};
 use vtkio::model::{self, Attribute, DataSet, ElementType, IOBuffer, Piece, VertexNumbers};
 
 /// Parse `path` with vtkio and return its single inline piece.
@@ -45,13 +48,41 @@ fn flat<const N: usize>(v: &[[f64; N]]) -> Vec<f64> {
     v.iter().flatten().copied().collect()
 }
 
-/// Full row-major 3×3 of a symmetric [xx, yy, zz, xy, yz, xz].
-fn full_tensor(s: &[f64; 6]) -> [f64; 9] {
-    [s[0], s[3], s[5], s[3], s[1], s[4], s[5], s[4], s[2]]
+/// All encodings the writer offers.
+const ALL_OPTIONS: [VtuOptions; 4] = [
+    VtuOptions {
+        compression: Compression::None,
+        format: DataFormat::InlineBase64,
+    },
+    VtuOptions {
+        compression: Compression::Zlib { level: 1 },
+        format: DataFormat::InlineBase64,
+    },
+    VtuOptions {
+        compression: Compression::None,
+        format: DataFormat::AppendedRaw,
+    },
+    VtuOptions {
+        compression: Compression::Zlib { level: 6 },
+        format: DataFormat::AppendedRaw,
+    },
+];
+
+/// Write a mesh with all three field kinds on points and on cells in every encoding, read
+/// it back, check.
+fn round_trip(cell_type: CellType, points: &[[f64; 3]], conn: &[usize], vtk_id: u8) {
+    for options in ALL_OPTIONS {
+        round_trip_with(cell_type, points, conn, vtk_id, &options);
+    }
 }
 
-/// Write a mesh with all three field kinds on points and on cells, read it back, check.
-fn round_trip(cell_type: CellType, points: &[[f64; 3]], conn: &[usize], vtk_id: u8) {
+fn round_trip_with(
+    cell_type: CellType,
+    points: &[[f64; 3]],
+    conn: &[usize],
+    vtk_id: u8,
+    options: &VtuOptions,
+) {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("mesh.vtu");
     let nnode = cell_type.nodes_per_cell();
@@ -64,52 +95,62 @@ fn round_trip(cell_type: CellType, points: &[[f64; 3]], conn: &[usize], vtk_id: 
     let cell_s: Vec<[f64; 6]> = (0..ncell)
         .map(|e| [1e8, -2e8, 3.5, 0.1, e as f64, -7.0])
         .collect();
-    write_vtu(
-        &path,
-        points,
-        &Cells {
-            cell_type,
-            connectivity: conn,
+    let point_data = [
+        Field::Scalar {
+            name: "T",
+            values: &t,
         },
-        &[
-            Field::Scalar {
-                name: "T",
-                values: &t,
-            },
-            Field::Vector {
-                name: "u",
-                values: &u,
-            },
-            Field::Tensor {
-                name: "sigma",
-                values: &s,
-            },
-        ],
-        &[
-            Field::Scalar {
-                name: "cell_id",
-                values: &cell_id,
-            },
-            Field::Vector {
-                name: "q",
-                values: &cell_flux,
-            },
-            Field::Tensor {
-                name: "sigma_cell",
-                values: &cell_s,
-            },
-        ],
-    )
-    .unwrap();
+        Field::Vector {
+            name: "u",
+            values: &u,
+        },
+        Field::Tensor {
+            name: "sigma",
+            values: &s,
+        },
+    ];
+    let cell_data = [
+        Field::Scalar {
+            name: "cell_id",
+            values: &cell_id,
+        },
+        Field::Vector {
+            name: "q",
+            values: &cell_flux,
+        },
+        Field::Tensor {
+            name: "sigma_cell",
+            values: &cell_s,
+        },
+    ];
+    let data = VtuData {
+        point_data: &point_data,
+        cell_data: &cell_data,
+        ..VtuData::default()
+    };
+    let cells = Cells {
+        cell_type,
+        connectivity: conn,
+    };
+    write_vtu_with(&path, points, &[cells], &data, options).unwrap();
 
-    let text = std::fs::read_to_string(&path).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let text = String::from_utf8_lossy(&bytes);
     assert!(text.contains("type=\"UnstructuredGrid\""));
-    assert!(
-        !text.contains("compressor="),
-        "arrays are written uncompressed"
+    assert_eq!(
+        text.contains("compressor=\"vtkZLibDataCompressor\""),
+        options.compression != Compression::None,
+        "{options:?}"
     );
-    assert!(text.contains("NumberOfComponents=\"9\""));
+    assert!(text.contains(
+        "NumberOfComponents=\"6\" ComponentName0=\"XX\" ComponentName1=\"YY\" \
+         ComponentName2=\"ZZ\" ComponentName3=\"XY\" ComponentName4=\"YZ\" ComponentName5=\"XZ\""
+    ));
     assert!(!text.contains("Float32"));
+    if options.format == DataFormat::AppendedRaw {
+        // vtkio cannot parse raw appended data; the python checks read those files.
+        return;
+    }
     assert!(text.contains("<DataArray type=\"Int64\" Name=\"connectivity\""));
     assert!(text.contains("<DataArray type=\"Int64\" Name=\"offsets\""));
 
@@ -131,20 +172,18 @@ fn round_trip(cell_type: CellType, points: &[[f64; 3]], conn: &[usize], vtk_id: 
     }
 
     let (elem, vals) = array(&piece.data.point, "T");
-    assert!(matches!(elem, ElementType::Scalars { num_comp: 1, .. }));
+    assert_eq!(elem.num_comp(), 1);
     assert_eq!(vals, t);
     let (elem, vals) = array(&piece.data.point, "u");
     assert_eq!(elem.num_comp(), 3);
     assert_eq!(vals, flat(&u));
     let (elem, vals) = array(&piece.data.point, "sigma");
-    assert_eq!(*elem, ElementType::Tensors);
-    let full: Vec<f64> = s.iter().flat_map(full_tensor).collect();
-    assert_eq!(vals, full);
+    assert_eq!(elem.num_comp(), 6);
+    assert_eq!(vals, flat(&s));
 
     assert_eq!(array(&piece.data.cell, "cell_id").1, cell_id);
     assert_eq!(array(&piece.data.cell, "q").1, flat(&cell_flux));
-    let full: Vec<f64> = cell_s.iter().flat_map(full_tensor).collect();
-    assert_eq!(array(&piece.data.cell, "sigma_cell").1, full);
+    assert_eq!(array(&piece.data.cell, "sigma_cell").1, flat(&cell_s));
 }
 
 fn cell_type_model(id: u8) -> model::CellType {
@@ -182,13 +221,13 @@ fn vtk_ids_and_node_counts() {
     }
 }
 
-/// 4096 Float64 values are exactly one 32 KiB vtkio compression block, the edge case of
-/// its block header (an extra empty block is written); values must still round-trip.
+/// `BLOCK_SIZE / 8` Float64 values are exactly one zlib block, the edge case of the block
+/// header (last block size = full size); values must still round-trip.
 #[test]
 fn exact_compression_block_multiple_round_trips() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("lines.vtu");
-    let n = 4096;
+    let n = output::BLOCK_SIZE / 8;
     let points: Vec<[f64; 3]> = (0..n).map(|i| [i as f64, 0.0, 0.0]).collect();
     let conn: Vec<usize> = (0..n - 1).flat_map(|i| [i, i + 1]).collect();
     let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.5).collect();
@@ -196,19 +235,21 @@ fn exact_compression_block_multiple_round_trips() {
         cell_type: CellType::Line2,
         connectivity: &conn,
     };
-    write_vtu(
-        &path,
-        &points,
-        &cells,
-        &[Field::Scalar {
-            name: "T",
-            values: &t,
-        }],
-        &[],
-    )
-    .unwrap();
+    let point_data = [Field::Scalar {
+        name: "T",
+        values: &t,
+    }];
+    let data = VtuData {
+        point_data: &point_data,
+        ..VtuData::default()
+    };
+    let options = VtuOptions {
+        compression: Compression::Zlib { level: 1 },
+        format: DataFormat::InlineBase64,
+    };
+    write_vtu_with(&path, &points, &[cells], &data, &options).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(!text.contains("compressor="));
+    assert!(text.contains("compressor=\"vtkZLibDataCompressor\""));
     let piece = read_piece(&path);
     assert_eq!(array(&piece.data.point, "T").1, t);
     assert!(piece.cells.types.iter().all(|&c| c as u8 == 3));
@@ -308,14 +349,26 @@ fn field_names_with_xml_metacharacters_survive() {
         cell_type: CellType::Quad8,
         connectivity: &conn,
     };
-    write_vtu(
-        &path,
-        &points,
-        &cells,
-        &[Field::Scalar { name, values: &t }],
-        &[],
-    )
-    .unwrap();
+    let point_data = [Field::Scalar { name, values: &t }];
+    let units = [(name, "K & <°C>")];
+    let data = VtuData {
+        point_data: &point_data,
+        units: &units,
+        ..VtuData::default()
+    };
+    let inline = VtuOptions {
+        format: DataFormat::InlineBase64,
+        ..VtuOptions::default()
+    };
+    write_vtu_with(&path, &points, &[cells], &data, &inline).unwrap();
     let piece = read_piece(&path);
     assert_eq!(array(&piece.data.point, name).1, t);
+
+    // The default (appended) file, read by the crate's own header reader.
+    write_vtu(&path, &points, &cells, &point_data, &[]).unwrap();
+    let info = output::read_vtu_info(&path).unwrap();
+    assert_eq!(info.point_arrays[0].name, name);
+    write_vtu_with(&path, &points, &[cells], &data, &VtuOptions::default()).unwrap();
+    let info = output::read_vtu_info(&path).unwrap();
+    assert_eq!(info.point_arrays[0].unit.as_deref(), Some("K & <°C>"));
 }
