@@ -2,6 +2,7 @@
 
 mod atomic;
 mod common;
+mod features;
 mod python_check;
 mod tables;
 mod vtu;

@@ -1,8 +1,8 @@
 //! Independent read-back of written `.vtu`/`.pvd` files with meshio through
 //! `validation/py/read_vtk.py`.
 //!
-//! Runs only when `BRAKEFE_PY_CHECK=1` or `CI=true`; then a missing `python3` or meshio
-//! is a failure. Otherwise the test prints a note and passes.
+//! Runs in every `cargo test`: a missing `python3`, meshio or numpy is a failure whose
+//! message is the install command (`python3 -m pip install meshio numpy`).
 //!
 //! Besides counts and ranges it checks node order: for every cell, the coordinates meshio
 //! returns for its connectivity entries equal the coordinates of brakefe's nodes, which
@@ -13,13 +13,13 @@ use crate::common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use output::{write_pvd, write_vtu, CellType, Cells, Field};
+use output::{
+    write_pvd, write_vtu, write_vtu_with, CellType, Cells, Compression, DataFormat, Field,
+    FieldData, VtuData, VtuOptions,
+};
 use serde_json::Value;
 
-fn enabled() -> bool {
-    std::env::var("BRAKEFE_PY_CHECK").is_ok_and(|v| v == "1")
-        || std::env::var("CI").is_ok_and(|v| v == "true")
-}
+const INSTALL: &str = "python3 -m pip install meshio numpy";
 
 fn script() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../validation/py/read_vtk.py")
@@ -32,8 +32,13 @@ fn run_checker(file: &Path) -> Result<Value, (Option<i32>, String)> {
         .arg(file)
         .arg("--full")
         .output()
-        .expect("python3 must be installed when BRAKEFE_PY_CHECK=1 or CI=true");
+        .unwrap_or_else(|e| panic!("cannot run python3 ({e}); install python3, then: {INSTALL}"));
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_ne!(
+        out.status.code(),
+        Some(3),
+        "meshio/numpy missing: run `{INSTALL}`\n{stderr}"
+    );
     if !out.status.success() {
         return Err((out.status.code(), stderr));
     }
@@ -116,7 +121,7 @@ fn check_summary(
     assert_eq!(as_f64(&info["point_data"]["T"]["min"]), tmin);
     assert_eq!(as_f64(&info["point_data"]["T"]["max"]), tmax);
     assert_eq!(info["point_data"]["u"]["components"].as_u64(), Some(3));
-    assert_eq!(info["point_data"]["sigma"]["components"].as_u64(), Some(9));
+    assert_eq!(info["point_data"]["sigma"]["components"].as_u64(), Some(6));
     assert_eq!(info["cell_data"]["cell_id"]["components"].as_u64(), Some(1));
 
     // Node order: coordinates of each connectivity entry, as meshio sees them.
@@ -141,10 +146,6 @@ fn check_summary(
 
 #[test]
 fn meshio_reads_quad8_and_hex20_in_brakefe_node_order() {
-    if !enabled() {
-        eprintln!("note: python meshio check skipped; set BRAKEFE_PY_CHECK=1 to run it");
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let (qp, qc) = common::quad8_mesh();
     let quad = write_mesh(dir.path(), "quad8.vtu", CellType::Quad8, &qp, &qc);
@@ -157,8 +158,8 @@ fn meshio_reads_quad8_and_hex20_in_brakefe_node_order() {
     check_summary(&info, "hexahedron20", 25, &hp, &hc);
     assert_eq!(info["bounds"]["max"], serde_json::json!([2.0, 3.0, 0.5]));
 
-    // 4096 points: every Float64 scalar array is exactly one 32 KiB zlib block.
-    let n = 4096;
+    // BLOCK_SIZE/8 points: every Float64 scalar array is exactly one zlib block.
+    let n = output::BLOCK_SIZE / 8;
     let lp: Vec<[f64; 3]> = (0..n).map(|i| [i as f64, 0.0, 0.0]).collect();
     let lc: Vec<usize> = (0..n - 1).flat_map(|i| [i, i + 1]).collect();
     let lines = write_mesh(dir.path(), "lines.vtu", CellType::Line2, &lp, &lc);
@@ -182,10 +183,6 @@ fn meshio_reads_quad8_and_hex20_in_brakefe_node_order() {
 
 #[test]
 fn checker_fails_loudly_on_unreadable_files() {
-    if !enabled() {
-        eprintln!("note: python meshio check skipped; set BRAKEFE_PY_CHECK=1 to run it");
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let garbage = dir.path().join("broken.vtu");
     std::fs::write(&garbage, b"<VTKFile type=\"UnstructuredGrid\"><oops").unwrap();
@@ -198,4 +195,66 @@ fn checker_fails_loudly_on_unreadable_files() {
     let (code, msg) = run_checker(&pvd).expect_err("missing vtu must not pass");
     assert_eq!(code, Some(2), "{msg}");
     assert!(msg.contains("missing.vtu"), "{msg}");
+}
+
+/// Every encoding, mixed line + vertex blocks, Int32 cell data and field data, as meshio
+/// reads them.
+#[test]
+fn meshio_reads_every_encoding_mixed_cells_and_field_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]];
+    let beams = [0, 1, 1, 2];
+    let masses = [2];
+    let blocks = [
+        Cells {
+            cell_type: CellType::Line2,
+            connectivity: &beams,
+        },
+        Cells {
+            cell_type: CellType::Vertex,
+            connectivity: &masses,
+        },
+    ];
+    let kind = [0, 0, 2];
+    let s = common::stress(&points);
+    let point_data = [Field::Tensor {
+        name: "stress",
+        values: &s,
+    }];
+    let cell_data = [Field::Int {
+        name: "element_type",
+        values: &kind,
+    }];
+    let field_data = [FieldData {
+        name: "frequency_hz",
+        values: &[12.5],
+    }];
+    let units = [("stress", "Pa"), ("frequency_hz", "Hz")];
+    let data = VtuData {
+        point_data: &point_data,
+        cell_data: &cell_data,
+        field_data: &field_data,
+        time: Some(0.1 + 0.2),
+        units: &units,
+    };
+    for compression in [Compression::None, Compression::Zlib { level: 6 }] {
+        for format in [DataFormat::AppendedRaw, DataFormat::InlineBase64] {
+            let path = dir.path().join("frame.vtu");
+            let options = VtuOptions {
+                compression,
+                format,
+            };
+            write_vtu_with(&path, &points, &blocks, &data, &options).unwrap();
+            let info = run_checker(&path).unwrap_or_else(|e| panic!("{options:?}: {e:?}"));
+            assert_eq!(info["cells"]["line"].as_u64(), Some(2), "{info}");
+            assert_eq!(info["cells"]["vertex"].as_u64(), Some(1), "{info}");
+            assert_eq!(info["cell_data_dtypes"]["element_type"], "int32");
+            assert_eq!(as_f64(&info["cell_data"]["element_type"]["max"]), 2.0);
+            assert_eq!(as_f64(&info["field_data"]["TimeValue"][0]), 0.1 + 0.2);
+            assert_eq!(as_f64(&info["field_data"]["frequency_hz"][0]), 12.5);
+            assert_eq!(info["point_data"]["stress"]["components"].as_u64(), Some(6));
+            let smax = s.iter().flatten().copied().fold(f64::MIN, f64::max);
+            assert_eq!(as_f64(&info["point_data"]["stress"]["max"]), smax);
+        }
+    }
 }

@@ -9,7 +9,11 @@ For a .vtu prints
     {"points": n, "bounds": {"min": [..], "max": [..]},
      "cells": {meshio-type: count}, "cell_vtk_ids": {meshio-type: vtk-id},
      "point_data": {name: {"components": c, "min": .., "max": ..}},
-     "cell_data":  {name: {"components": c, "min": .., "max": ..}}}
+     "cell_data":  {name: {"components": c, "min": .., "max": ..}},
+     "cell_data_dtypes": {name: numpy dtype},
+     "field_data": {name: [values]}}
+brakefe writes binary appended raw data with zlib compression by default; meshio reads
+that and every other variant brakefe offers (inline base64, uncompressed).
 With --full it adds "coordinates" (list of [x, y, z]), "connectivity"
 ({meshio-type: [[i, ...], ...]}) and "connectivity_dtypes" ({meshio-type: numpy dtype})
 so callers can check node order and that indices stay integers.
@@ -18,7 +22,7 @@ For a .pvd prints {"entries": [{"timestep": t, "part": p, "file": f, "vtu": {...
 where each file is resolved relative to the .pvd's directory.
 
 Exit status: 0 on success, 2 if a file is missing or unreadable, 3 if meshio or
-numpy is not installed (pip install meshio numpy). Requires meshio >= 5.
+numpy is not installed (python3 -m pip install meshio numpy). Requires meshio >= 5.
 """
 
 import json
@@ -37,7 +41,7 @@ try:
     import meshio
     import numpy as np
 except ImportError as exc:  # pragma: no cover - depends on the machine
-    fail(3, f"{exc}; install with: pip install meshio numpy")
+    fail(3, f"{exc}; install with: python3 -m pip install meshio numpy")
 
 
 def finite_or_none(x):
@@ -87,6 +91,13 @@ def summarize_vtu(path, full):
         "cell_data": {
             k: array_summary(np.concatenate([np.asarray(b) for b in blocks]))
             for k, blocks in mesh.cell_data.items()
+        },
+        "cell_data_dtypes": {
+            k: str(np.asarray(blocks[0]).dtype) for k, blocks in mesh.cell_data.items()
+        },
+        "field_data": {
+            k: [finite_or_none(x) for x in np.asarray(v, dtype=float).ravel()]
+            for k, v in mesh.field_data.items()
         },
     }
     if full:
