@@ -240,10 +240,24 @@ pub enum DataFormat {
 
 /// How [`write_vtu_with`] encodes arrays.
 ///
-/// The default, appended raw with zlib level 1, was measured on the 37k-node Hex20
-/// sector (temperature + 6-component stress): about 40 % of the uncompressed size and
-/// faster to write than the uncompressed file is to copy; higher levels gain a few percent
-/// for several times the time (numbers in the crate's tests and the branch notes).
+/// The default is appended raw with zlib level 1. Measured with
+/// `cargo run -p output --example vtu_size -- 66 50 2` (37 233 nodes, 6 600 Hex20,
+/// temperature + 6-component stress, dev profile, 2 busy cores; median of 5):
+///
+/// | encoding                 | bytes     | ms/file |
+/// |--------------------------|-----------|---------|
+/// | uncompressed, appended   | 4 095 436 | 13      |
+/// | uncompressed, base64     | 5 460 164 | 15      |
+/// | zlib 1, appended (default)| 1 766 710 | 37     |
+/// | zlib 2, appended         | 1 506 245 | 61      |
+/// | zlib 3, appended         | 1 442 299 | 76      |
+/// | zlib 6, appended         | 1 422 045 | 132     |
+/// | zlib 9, appended         | 1 417 107 | 224     |
+/// | zlib 1, base64           | 2 355 199 | 64      |
+///
+/// Level 1 gives 43 % of the raw size at a few times the raw write time (still far below
+/// the solve time of a step); higher levels gain ≤ 20 % for 2–6× the time. vtkio's zlib
+/// took ~290 ms per file of this size.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct VtuOptions {
     /// Array compression.

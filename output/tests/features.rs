@@ -122,7 +122,7 @@ fn mixed_cells_int32_and_field_data_round_trip_through_vtkio() {
 fn field_data_is_exact_for_awkward_times() {
     let dir = tempfile::tempdir().unwrap();
     let f = frame();
-    for (k, t) in [0.1 + 0.2, 1e-300, 123456789.123456789, 2.5e20, 0.0]
+    for (k, t) in [0.1 + 0.2, 1e-300, 123456789.12345679, 2.5e20, 0.0]
         .into_iter()
         .enumerate()
     {

@@ -2,6 +2,7 @@
 
 mod atomic;
 mod common;
+mod failure;
 mod features;
 mod python_check;
 mod tables;
