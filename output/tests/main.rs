@@ -4,6 +4,7 @@ mod atomic;
 mod common;
 mod failure;
 mod features;
+mod paraview_check;
 mod python_check;
 mod tables;
 mod vtu;
