@@ -35,5 +35,5 @@ pub use series::{
 };
 pub use vtu::{
     write_vtu, write_vtu_with, CellType, Cells, Compression, DataFormat, Field, FieldData, VtuData,
-    VtuOptions, BLOCK_SIZE, TENSOR_COMPONENTS,
+    VtuOptions, BLOCK_SIZE, STANDARD_UNITS, TENSOR_COMPONENTS,
 };

@@ -200,6 +200,25 @@ pub struct FieldData<'a> {
     pub values: &'a [f64],
 }
 
+/// Units of the arrays brakefe writes (SI), for [`VtuData::units`].
+pub const STANDARD_UNITS: &[(&str, &str)] = &[
+    ("TimeValue", "s"),
+    ("temperature", "K"),
+    ("temperature_rise", "K"),
+    ("displacement", "m"),
+    ("stress", "Pa"),
+    ("von_mises", "Pa"),
+    ("principal_1", "Pa"),
+    ("principal_2", "Pa"),
+    ("principal_3", "Pa"),
+    ("stress_rr", "Pa"),
+    ("stress_axial", "Pa"),
+    ("stress_hoop", "Pa"),
+    ("stress_rx", "Pa"),
+    ("frequency_hz", "Hz"),
+    ("mode_shape", "1"),
+];
+
 /// Everything besides the grid that goes into one `.vtu`.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct VtuData<'a> {
@@ -212,7 +231,9 @@ pub struct VtuData<'a> {
     /// Time of this file in seconds, written as field data `TimeValue`.
     pub time: Option<f64>,
     /// `(array name, unit)`: the unit label stored with the point, cell or field array of
-    /// that name (e.g. `("temperature", "K")`, `("stress", "Pa")`).
+    /// that name (e.g. `("temperature", "K")`, `("stress", "Pa")`); the first entry of a
+    /// name wins, entries naming no array of the file are ignored, so one table such as
+    /// [`STANDARD_UNITS`] serves every file.
     pub units: &'a [(&'a str, &'a str)],
 }
 
@@ -304,7 +325,7 @@ pub fn write_vtu(
 /// Checks before anything is written: each block's connectivity length a multiple of its
 /// `nnode`, every index `< points.len()`, each point array has `points.len()` and each
 /// cell array `ncell` values, names non-empty and unique within point, cell and field
-/// data, every unit names an existing array, zlib level in 1..=9, and all coordinates,
+/// data, unit entries non-empty, zlib level in 1..=9, and all coordinates,
 /// values and the time finite ([`OutputError::NonFinite`] names the array and the index).
 /// The file is written with [`atomic_write`].
 pub fn write_vtu_with(
@@ -365,14 +386,10 @@ fn validate(
     }
     validate_field_data(path, data)?;
     for (name, unit) in data.units {
-        let known = data.point_data.iter().map(|f| f.name());
-        let known = known.chain(data.cell_data.iter().map(|f| f.name()));
-        let mut known = known.chain(data.field_data.iter().map(|f| f.name));
-        let is_time = data.time.is_some() && *name == "TimeValue";
-        if !is_time && !known.any(|n| n == *name) {
+        if name.is_empty() || unit.is_empty() {
             return Err(OutputError::invalid(
                 path,
-                format!("unit {unit:?} given for {name:?}, which is not an array of the file"),
+                format!("unit entry ({name:?}, {unit:?}) has an empty name or unit"),
             ));
         }
     }

@@ -210,10 +210,10 @@ fn bad_field_data_and_units_are_rejected() {
     let cases: [(VtuData, &str); 4] = [
         (
             VtuData {
-                units: &[("nope", "K")],
+                units: &[("T", "")],
                 ..VtuData::default()
             },
-            "not an array of the file",
+            "empty name or unit",
         ),
         (
             VtuData {
@@ -269,4 +269,30 @@ fn bad_field_data_and_units_are_rejected() {
     let r = write_vtu_with(&path, &f.points, &blocks, &VtuData::default(), &zero);
     assert!(matches!(r, Err(OutputError::Invalid { .. })), "{r:?}");
     assert!(!path.exists());
+}
+
+#[test]
+fn standard_units_table_serves_any_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("t.vtu");
+    let f = frame();
+    let t = [300.0, 310.0, 320.0];
+    let point_data = [Field::Scalar {
+        name: "temperature",
+        values: &t,
+    }];
+    let data = VtuData {
+        point_data: &point_data,
+        time: Some(2.0),
+        units: output::STANDARD_UNITS,
+        ..VtuData::default()
+    };
+    let blocks = [Cells {
+        cell_type: CellType::Line2,
+        connectivity: &f.beams,
+    }];
+    write_vtu_with(&path, &f.points, &blocks, &data, &VtuOptions::default()).unwrap();
+    let info = read_vtu_info(&path).unwrap();
+    assert_eq!(info.point_arrays[0].unit.as_deref(), Some("K"));
+    assert_eq!(info.field_arrays[0].0.unit.as_deref(), Some("s"));
 }
