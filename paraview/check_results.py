@@ -10,8 +10,8 @@ For every RESULT_DIR it runs these checks and prints one line per check,
   arrays     every file of each .pvd has the same point and cell array names
              (ParaView shows an array missing at some times as zeros / grey and
              drops it in filters);
-  time       each .vtu's `TimeValue` field data equals its .pvd timestep (a file
-             group opened without the .pvd then still has times in seconds);
+  time       each .vtu's `TimeValue` field data equals its .pvd timestep, and the
+             files opened as a group without the .pvd get the same times;
   tensor     a `stress` array has 6 components named XX YY ZZ XY YZ XZ;
   units      every point/cell array carries a UNITS_LABEL information key;
   probes     at each probe of summary.json and every time of result.pvd, the
@@ -111,10 +111,20 @@ def check_series(report, pvd):
             bad.append(f"{os.path.basename(f)}: no TimeValue")
         elif tv.GetValue(0) != t:
             bad.append(f"{os.path.basename(f)}: TimeValue {tv.GetValue(0)!r} != {t!r}")
+    # The file group opened without the .pvd (File > Open on result_*.vtu): ParaView
+    # takes the times from TimeValue.
+    group = simple.XMLUnstructuredGridReader(FileName=[f for _, f in entries])
+    group.UpdatePipelineInformation()
+    group_times = list(group.TimestepValues or [])
+    simple.Delete(group)
+    if group_times != [t for t, _ in entries]:
+        bad.append(f"file group opened without the .pvd has times {group_times[:4]}..., "
+                   f".pvd has {[t for t, _ in entries][:4]}...")
     if bad:
-        report.line("FAIL", "time", name, f"{len(bad)} of {len(datasets)} files; first: {bad[0]}")
+        report.line("FAIL", "time", name, f"{len(bad)} problems; first: {bad[0]}")
     else:
-        report.line("PASS", "time", name, f"TimeValue = .pvd timestep in all {len(datasets)} files")
+        report.line("PASS", "time", name, f"TimeValue = .pvd timestep in all {len(datasets)} files; "
+                    "the file group alone has the same times")
 
     check_tensor(report, name, datasets)
     check_units(report, name, first)

@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use output::{
-    write_csv, write_json, write_pvd, write_vtu_with, CellType, Cells, Field, FieldData, VtuData,
-    VtuOptions,
+    write_csv, write_json, write_pvd, write_vtu_with, CellType, Cells, Compression, DataFormat,
+    Field, FieldData, VtuData, VtuOptions,
 };
 
 fn pvpython_available() -> bool {
@@ -92,7 +92,7 @@ const PROBES: [(&str, [f64; 2]); 3] = [
 
 /// A strip-like result directory; `old_layout` adds `von_mises` at the middle time only
 /// and leaves out `TimeValue`, like results before the output rework.
-fn write_result(dir: &Path, old_layout: bool) -> PathBuf {
+fn write_result(dir: &Path, old_layout: bool, options: &VtuOptions) -> PathBuf {
     let (points, conn) = strip(12, 2);
     let cells = [Cells {
         cell_type: CellType::Quad8,
@@ -132,14 +132,7 @@ fn write_result(dir: &Path, old_layout: bool) -> PathBuf {
             ..VtuData::default()
         };
         let name = format!("result_{k:04}.vtu");
-        write_vtu_with(
-            &dir.join(&name),
-            &points,
-            &cells,
-            &data,
-            &VtuOptions::default(),
-        )
-        .unwrap();
+        write_vtu_with(&dir.join(&name), &points, &cells, &data, options).unwrap();
         entries.push((t, name));
     }
     write_pvd(&dir.join("result.pvd"), &entries).unwrap();
@@ -233,8 +226,20 @@ fn paraview_accepts_a_consistent_result() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
+    // The other encodings, read by ParaView too.
+    for compression in [Compression::None, Compression::Zlib { level: 9 }] {
+        for format in [DataFormat::InlineBase64, DataFormat::AppendedRaw] {
+            let options = VtuOptions {
+                compression,
+                format,
+            };
+            let sub = tempfile::tempdir().unwrap();
+            let (code, out) = check(&write_result(sub.path(), false, &options));
+            assert_eq!(code, Some(0), "{options:?}\n{out}");
+        }
+    }
     write_modes(dir.path());
-    let (code, out) = check(&write_result(dir.path(), false));
+    let (code, out) = check(&write_result(dir.path(), false, &VtuOptions::default()));
     assert_eq!(code, Some(0), "{out}");
     assert!(
         out.contains("PASS modes          modes.pvd: frequencies 12.5 Hz, 40.25 Hz"),
@@ -257,7 +262,7 @@ fn paraview_check_names_the_old_layout_defects() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let (code, out) = check(&write_result(dir.path(), true));
+    let (code, out) = check(&write_result(dir.path(), true, &VtuOptions::default()));
     assert_eq!(code, Some(1), "{out}");
     assert!(out.contains("FAIL arrays"), "{out}");
     assert!(out.contains("extra ['von_mises']"), "{out}");
