@@ -4,6 +4,7 @@
 //! |---------------------|------------------------------|--------------------------------|
 //! | [`write_vtu_with`]  | XML `UnstructuredGrid` `.vtu` | fields on the mesh, one step  |
 //! | [`write_pvd`]       | ParaView collection `.pvd`   | the time series of `.vtu`s     |
+//! | [`write_series`]    | `.pvd` + its `.vtu`s         | a series with one array set    |
 //! | [`write_csv`]       | numeric CSV                  | histories (t, T_max, σ_max, …) |
 //! | [`write_csv_table`] | string CSV                   | batch summaries                |
 //! | [`write_json`]      | pretty JSON                  | run metadata and summaries     |
@@ -22,6 +23,7 @@ mod error;
 mod json;
 mod pvd;
 mod series;
+mod series_write;
 mod vtu;
 mod vtu_xml;
 
@@ -33,6 +35,7 @@ pub use pvd::write_pvd;
 pub use series::{
     check_series_consistent, read_pvd, read_vtu_info, ArrayInfo, PvdEntry, SeriesReport, VtuInfo,
 };
+pub use series_write::{write_series, SeriesStep};
 pub use vtu::{
     write_vtu, write_vtu_with, CellType, Cells, Compression, DataFormat, Field, FieldData, VtuData,
     VtuOptions, BLOCK_SIZE, STANDARD_UNITS, TENSOR_COMPONENTS,

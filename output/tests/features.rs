@@ -296,3 +296,80 @@ fn standard_units_table_serves_any_file() {
     assert_eq!(info.point_arrays[0].unit.as_deref(), Some("K"));
     assert_eq!(info.field_arrays[0].0.unit.as_deref(), Some("s"));
 }
+
+/// `write_series`: a consistent series passes `check_series_consistent`; a step whose
+/// arrays differ, or a time going backwards, is refused before any file is written.
+#[test]
+fn write_series_enforces_one_array_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = frame();
+    let blocks = [Cells {
+        cell_type: CellType::Line2,
+        connectivity: &f.beams,
+    }];
+    let temps: Vec<Vec<f64>> = (0..3).map(|k| vec![300.0 + k as f64; 3]).collect();
+    let fields: Vec<[Field; 1]> = temps
+        .iter()
+        .map(|t| {
+            [Field::Scalar {
+                name: "temperature",
+                values: t,
+            }]
+        })
+        .collect();
+    let files = ["a_0.vtu", "a_1.vtu", "a_2.vtu"];
+    let steps: Vec<output::SeriesStep> = (0..3)
+        .map(|k| output::SeriesStep {
+            time: 0.5 * k as f64,
+            file: files[k],
+            point_data: &fields[k],
+            cell_data: &[],
+            field_data: &[],
+        })
+        .collect();
+    let pvd = dir.path().join("a.pvd");
+    let opts = VtuOptions::default();
+    output::write_series(
+        &pvd,
+        &f.points,
+        &blocks,
+        &steps,
+        output::STANDARD_UNITS,
+        &opts,
+    )
+    .unwrap();
+    let report = check_series_consistent(&pvd).unwrap();
+    assert_eq!(report.entries.len(), 3);
+    assert_eq!(report.first.point_arrays[0].unit.as_deref(), Some("K"));
+
+    let vm = [1.0; 3];
+    let more = [
+        Field::Scalar {
+            name: "temperature",
+            values: &temps[0],
+        },
+        Field::Scalar {
+            name: "von_mises",
+            values: &vm,
+        },
+    ];
+    let mut bad = steps.clone();
+    bad[1].point_data = &more;
+    let pvd_bad = dir.path().join("b.pvd");
+    let reason = match output::write_series(&pvd_bad, &f.points, &blocks, &bad, &[], &opts) {
+        Err(OutputError::Invalid { reason, .. }) => reason,
+        other => panic!("expected Invalid, got {other:?}"),
+    };
+    assert!(
+        reason.contains("step 1 (a_1.vtu, t = 0.5): point arrays differ"),
+        "{reason}"
+    );
+    let mut backwards = steps.clone();
+    backwards[2].time = 0.25;
+    let reason = match output::write_series(&pvd_bad, &f.points, &blocks, &backwards, &[], &opts) {
+        Err(OutputError::Invalid { reason, .. }) => reason,
+        other => panic!("expected Invalid, got {other:?}"),
+    };
+    assert!(reason.contains("not after"), "{reason}");
+    assert!(!pvd_bad.exists());
+}
