@@ -78,7 +78,15 @@ pub fn write_series(
         {
             return Err(OutputError::invalid(pvd, what("field-data")));
         }
-        if k > 0 && !(s.time > steps[k - 1].time) {
+        if !s.time.is_finite() {
+            return Err(OutputError::NonFinite {
+                path: pvd.to_path_buf(),
+                what: format!("time of step {k} ({})", s.file),
+                index: k,
+                value: s.time,
+            });
+        }
+        if k > 0 && s.time <= steps[k - 1].time {
             return Err(OutputError::invalid(
                 pvd,
                 format!(
