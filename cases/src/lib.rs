@@ -5,17 +5,10 @@
 //! `strip2d`, `sector3d`, `frame2d` or `bounce_pitch`.
 
 pub mod batch;
-pub mod coupled;
 pub mod dynamics;
 pub mod error;
-pub mod load;
 pub mod parse;
-pub mod schema;
-pub mod sector;
-pub mod stress;
-pub mod strip;
 pub mod thermal;
-pub mod write;
 
 pub use error::CaseError;
 
@@ -49,20 +42,36 @@ impl CaseContext {
     }
 }
 
-/// The `model` key of a case document, read leniently (the model's own schema checks the rest).
-fn model_of(file: &Path, text: &str) -> Result<String, CaseError> {
-    let doc: toml::Table = text.parse().map_err(|e: toml::de::Error| CaseError::File {
-        file: file.to_path_buf(),
-        reason: format!("not valid TOML: {}", e.message()),
-    })?;
-    match doc.get("model") {
-        Some(toml::Value::String(m)) => Ok(m.clone()),
-        Some(_) => Err(CaseError::input(file, "model", "must be a string")),
-        None => Err(CaseError::input(
-            file,
-            "model",
-            "missing; expected one of strip2d, sector3d, frame2d, bounce_pitch",
-        )),
+/// The analysis a case document asks for (its top-level `model` key).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelKind {
+    Thermal(thermal::ThermalKind),
+    Frame2d,
+    BouncePitch,
+}
+
+impl ModelKind {
+    const ALL: &'static str = "strip2d, sector3d, frame2d, bounce_pitch";
+
+    /// Read the `model` key of a document.
+    pub fn of(ctx: &CaseContext, doc: &toml::Table) -> Result<Self, CaseError> {
+        use thermal::ThermalKind;
+        match doc.get("model") {
+            Some(toml::Value::String(m)) => {
+                match m.as_str() {
+                    "strip2d" => Ok(ModelKind::Thermal(ThermalKind::Strip)),
+                    "sector3d" => Ok(ModelKind::Thermal(ThermalKind::Sector)),
+                    "frame2d" => Ok(ModelKind::Frame2d),
+                    "bounce_pitch" => Ok(ModelKind::BouncePitch),
+                    other => Err(ctx
+                        .input_error("model", format!("`{other}`: expected one of {}", Self::ALL))),
+                }
+            }
+            Some(_) => Err(ctx.input_error("model", "must be a string")),
+            None => {
+                Err(ctx.input_error("model", format!("missing; expected one of {}", Self::ALL)))
+            }
+        }
     }
 }
 
@@ -73,22 +82,21 @@ fn read(file: &Path) -> Result<String, CaseError> {
     })
 }
 
-/// Run one case file, writing its outputs to `out_dir` (replaced atomically).
+/// Run one case file, writing its outputs to `out_dir` (replaced atomically). The text
+/// is parsed to a TOML table once; the model's runner takes it from there.
 pub fn run_case(file: &Path, out_dir: &Path) -> Result<CaseOutcome, CaseError> {
+    let started = std::time::Instant::now();
     let text = read(file)?;
     let ctx = CaseContext {
         file: file.to_path_buf(),
         out_dir: out_dir.to_path_buf(),
     };
-    match model_of(file, &text)?.as_str() {
-        "strip2d" => strip::run(&ctx, &text),
-        "sector3d" => sector::run(&ctx, &text),
-        "frame2d" => dynamics::run_frame2d(&ctx, &text),
-        "bounce_pitch" => dynamics::run_bounce_pitch(&ctx, &text),
-        other => Err(ctx.input_error(
-            "model",
-            format!("`{other}`: expected one of strip2d, sector3d, frame2d, bounce_pitch"),
-        )),
+    let doc = parse::parse_toml(&ctx, &text)?;
+    match ModelKind::of(&ctx, &doc)? {
+        ModelKind::Thermal(kind) => thermal::run(&ctx, kind, doc, started),
+        // the dynamics runners still parse their own text (they move to their own crate)
+        ModelKind::Frame2d => dynamics::run_frame2d(&ctx, &text),
+        ModelKind::BouncePitch => dynamics::run_bounce_pitch(&ctx, &text),
     }
 }
 
@@ -99,12 +107,12 @@ pub fn mesh_case(file: &Path, out_dir: &Path) -> Result<PathBuf, CaseError> {
         file: file.to_path_buf(),
         out_dir: out_dir.to_path_buf(),
     };
-    match model_of(file, &text)?.as_str() {
-        "strip2d" => strip::mesh_only(&ctx, &text),
-        "sector3d" => sector::mesh_only(&ctx, &text),
-        other => Err(ctx.input_error(
+    let doc = parse::parse_toml(&ctx, &text)?;
+    match ModelKind::of(&ctx, &doc)? {
+        ModelKind::Thermal(kind) => thermal::mesh_only(&ctx, kind, doc),
+        _ => Err(ctx.input_error(
             "model",
-            format!("`{other}` has no mesh to write; expected strip2d or sector3d"),
+            "this model has no mesh to write; expected strip2d or sector3d",
         )),
     }
 }
@@ -125,15 +133,4 @@ pub fn case_name(file: &Path) -> String {
                     .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
         })
         .unwrap_or(stem)
-}
-
-/// A mesher error as a case error (input errors keep their key).
-pub(crate) fn mesh_error(ctx: &CaseContext, e: mesh::MeshError) -> CaseError {
-    match e {
-        mesh::MeshError::Input { key, reason } => ctx.input_error(key, reason),
-        other => CaseError::Analysis {
-            file: ctx.file.clone(),
-            reason: other.to_string(),
-        },
-    }
 }

@@ -4,22 +4,83 @@
 use crate::{CaseContext, CaseError};
 use serde::de::DeserializeOwned;
 
+/// The TOML text of a case as a table, parsed once.
+pub fn parse_toml(ctx: &CaseContext, text: &str) -> Result<toml::Table, CaseError> {
+    text.parse().map_err(|e: toml::de::Error| CaseError::File {
+        file: ctx.file.clone(),
+        reason: format!("not valid TOML: {}", e.message()),
+    })
+}
+
 /// Deserialize a whole case document into `T` (which should use
 /// `#[serde(deny_unknown_fields)]`), reporting the dotted path of the failing key.
 pub fn parse_case<T: DeserializeOwned>(ctx: &CaseContext, text: &str) -> Result<T, CaseError> {
-    let de = toml::Deserializer::parse(text).map_err(|e| CaseError::File {
-        file: ctx.file.clone(),
-        reason: format!("not valid TOML: {}", e.message()),
-    })?;
-    serde_path_to_error::deserialize(de).map_err(|e| {
+    from_table(ctx, "", parse_toml(ctx, text)?)
+}
+
+/// Deserialize a table found at the dotted key `prefix` ("" for the document) into `T`;
+/// errors carry `prefix.<path>`, with the key of a missing field appended.
+pub fn from_table<T: DeserializeOwned>(
+    ctx: &CaseContext,
+    prefix: &str,
+    table: toml::Table,
+) -> Result<T, CaseError> {
+    serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
         let path = e.path().to_string();
-        let key = if path == "." {
-            "(top level)".to_string()
-        } else {
-            path
+        let reason = e.into_inner().message().to_string();
+        let mut key = match (prefix, path.as_str()) {
+            (p, ".") => p.to_string(),
+            ("", q) => q.to_string(),
+            (p, q) if q.starts_with('[') => format!("{p}{q}"),
+            (p, q) => format!("{p}.{q}"),
         };
-        CaseError::input(&ctx.file, key, e.into_inner().message().to_string())
+        // serde names a missing field only in its message: put it in the key
+        if let Some(field) = reason
+            .strip_prefix("missing field `")
+            .and_then(|rest| rest.split('`').next())
+        {
+            if !key.is_empty() {
+                key.push('.');
+            }
+            key.push_str(field);
+        }
+        if key.is_empty() {
+            key = "(top level)".to_string();
+        }
+        CaseError::input(&ctx.file, key, reason)
     })
+}
+
+/// The field names serde's derive gives a struct (its `deserialize_struct` FIELDS), read
+/// by a deserializer that records them and then refuses.
+pub fn struct_fields<T: DeserializeOwned>() -> &'static [&'static str] {
+    struct Fields<'a>(&'a mut &'static [&'static str]);
+    impl<'de> serde::Deserializer<'de> for Fields<'_> {
+        type Error = serde::de::value::Error;
+        fn deserialize_any<V: serde::de::Visitor<'de>>(
+            self,
+            _: V,
+        ) -> Result<V::Value, Self::Error> {
+            Err(serde::de::Error::custom("not a struct"))
+        }
+        fn deserialize_struct<V: serde::de::Visitor<'de>>(
+            self,
+            _: &'static str,
+            fields: &'static [&'static str],
+            _: V,
+        ) -> Result<V::Value, Self::Error> {
+            *self.0 = fields;
+            Err(serde::de::Error::custom("fields recorded"))
+        }
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
+            byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map enum
+            identifier ignored_any
+        }
+    }
+    let mut fields: &'static [&'static str] = &[];
+    let _ = T::deserialize(Fields(&mut fields));
+    fields
 }
 
 /// " unit", or nothing for a dimensionless value.

@@ -45,6 +45,7 @@
 //!   magnitudes p ≈ 2.2, T∞ ≈ 429.2732 K); the surface probe converges monotonically
 //!   (−3.9e-3, −1.4e-3 K, p ≈ 1.5, T∞ ≈ 422.2402 K).
 
+use crate::fixtures::{sector_case, thermal_common, SURFACE_PROBE};
 use cases::thermal::run_thermal;
 use cases::CaseContext;
 
@@ -52,47 +53,10 @@ use cases::CaseContext;
 type Level = (f64, f64, usize);
 
 fn case_text(name: &str, (size, chord, layers): Level) -> String {
-    format!(
-        r#"name = "{name}"
-model = "sector3d"
-
-[disc]
-inner_radius = 0.040
-outer_radius = 0.125
-half_thickness = 0.003
-material = "cast_iron"
-
-[pad]
-effective_radius = 0.055
-width = 0.025
-
-[load]
-model = "vehicle"
-mass = 191.0
-speed_kmph = 60.0
-deceleration = "rear_wheel"
-rear_load_fraction = 0.6283
-
-[time]
-end = "stop"
-steps = 20
-output_every = 20
-
-[mesh]
-size = {size}
-hole_size_ratio = 0.25
-chord_tolerance = {chord}
-layers = {layers}
-
-[[probe]]
-name = "surface"
-r = 0.055
-x = 0.0
-
-[compare]
-strip = false
-"#
-    )
+    let mesh = format!(
+        "size = {size:?}\nhole_size_ratio = 0.25\nchord_tolerance = {chord:?}\nlayers = {layers}"
+    );
+    sector_case(name, &thermal_common(60.0, 20), None, &mesh, SURFACE_PROBE)
 }
 
 struct Run {
@@ -112,14 +76,12 @@ fn run(level: Level) -> Run {
         file: format!("{name}.toml").into(),
         out_dir: dir.path().join(&name),
     };
-    let (s, _) =
-        cases::sector::setup(&ctx, &case_text(&name, level)).unwrap_or_else(|e| panic!("{e}"));
+    let s = cases::thermal::setup(&ctx, &case_text(&name, level)).unwrap_or_else(|e| panic!("{e}"));
     let r = run_thermal(&ctx, &s).unwrap_or_else(|e| panic!("{e}"));
-    println!(
-        "{name}: peak at {}",
-        r.summary["max_temperature"]["location"]
-    );
-    let residual = r.summary["energy"]["balance_residual"].as_f64().unwrap();
+    let summary =
+        serde_json::to_value(cases::thermal::ThermalSummary::new(&s, &r, None, None)).unwrap();
+    println!("{name}: peak at {}", summary["max_temperature"]["location"]);
+    let residual = summary["energy"]["balance_residual"].as_f64().unwrap();
     assert!(residual < 1e-8, "{name}: residual {residual:e}");
     Run {
         peak: r.max_value,

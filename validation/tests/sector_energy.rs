@@ -26,6 +26,7 @@
 //! in is also held to 1e-6. Measured: residual 4.8e-15 / 1.1e-13, heat in 6.5e-9 /
 //! 1.5e-8 relative (default / straddling layout).
 
+use crate::fixtures::{sector_case, thermal_common};
 use cases::thermal::run_thermal;
 use cases::CaseContext;
 use std::f64::consts::PI;
@@ -53,46 +54,12 @@ fn case_text(name: &str, holes: &Holes) -> String {
         .iter()
         .map(|(r, t, d)| format!("{{ r = {r}, theta_deg = {t}, diameter = {d} }}"))
         .collect();
-    format!(
-        r#"name = "{name}"
-model = "sector3d"
-
-[disc]
-inner_radius = 0.040
-outer_radius = 0.125
-half_thickness = 0.003
-material = "cast_iron"
-
-[pad]
-effective_radius = 0.055
-width = 0.025
-
-[load]
-model = "vehicle"
-mass = 191.0
-speed_kmph = 60.0
-deceleration = "rear_wheel"
-rear_load_fraction = 0.6283
-
-[time]
-end = "stop"
-steps = 20
-output_every = 20
-
-[sector]
-angle_deg = 60.0
-holes = [{}]
-
-[mesh]
-size = 0.006
-hole_size_ratio = 0.25
-chord_tolerance = 2e-5
-layers = 2
-
-[compare]
-strip = false
-"#,
-        holes.join(", ")
+    sector_case(
+        name,
+        &thermal_common(60.0, 20),
+        Some(&holes.join(", ")),
+        "size = 0.006\nhole_size_ratio = 0.25\nchord_tolerance = 2e-5\nlayers = 2",
+        "",
     )
 }
 
@@ -102,16 +69,17 @@ fn check(name: &str, holes: &Holes) {
         file: format!("{name}.toml").into(),
         out_dir: dir.path().join(name),
     };
-    let (s, _) =
-        cases::sector::setup(&ctx, &case_text(name, holes)).unwrap_or_else(|e| panic!("{e}"));
+    let s = cases::thermal::setup(&ctx, &case_text(name, holes)).unwrap_or_else(|e| panic!("{e}"));
     let r = run_thermal(&ctx, &s).unwrap_or_else(|e| panic!("{e}"));
-    let e = &r.summary["energy"];
+    let summary =
+        serde_json::to_value(cases::thermal::ThermalSummary::new(&s, &r, None, None)).unwrap();
+    let e = &summary["energy"];
     let f = |k: &str| e[k].as_f64().unwrap_or_else(|| panic!("energy.{k}"));
     let (q0, ts) = (
-        r.summary["load"]["q0"].as_f64().unwrap(),
-        r.summary["load"]["stop_time"].as_f64().unwrap(),
+        summary["load"]["q0"].as_f64().unwrap(),
+        summary["load"]["stop_time"].as_f64().unwrap(),
     );
-    let (r1, r2, theta) = (s.band.r1, s.band.r2, 60f64.to_radians());
+    let (r1, r2, theta) = (s.inputs.band.r1, s.inputs.band.r2, 60f64.to_radians());
     let band = 0.5 * theta * (r2 * r2 - r1 * r1);
     let mut in_band = 0.0;
     let mut curved = theta * (r1 + r2);

@@ -27,44 +27,14 @@
 //! 3.2e-2 K at 47.5 mm (mostly the strip's radial error, see above), 2.9e-3 K at 80 mm;
 //! residual 1.4e-13; heat in 1.3e-10 relative.
 
+use crate::fixtures::{sector_case, thermal_common};
 use cases::thermal::{run_thermal, ThermalResult, ThermalSetup};
 use cases::CaseContext;
 use std::f64::consts::PI;
 
-const COMMON: &str = r#"
-initial_temperature = 300.0
-
-[disc]
-inner_radius = 0.040
-outer_radius = 0.125
-half_thickness = 0.003
-material = "cast_iron"
-
-[pad]
-effective_radius = 0.055
-width = 0.025
-material = "pad"
-
-[load]
-model = "vehicle"
-mass = 191.0
-speed_kmph = 40.0
-deceleration = "rear_wheel"
-rear_load_fraction = 0.6283
-k1 = "wheel"
-wheel_mass = 12.0
-rolling_radius = 0.3
-partition = "auto"
-
-[convection]
-film_coefficient = 12.0
-ambient = 300.0
-
-[time]
-end = "stop"
-steps = 40
-output_every = 40
-
+/// The five probes at r_e (surface, mid-depth, mid-plane), the inner band edge and
+/// outside the band.
+const PROBES: &str = r#"
 [[probe]]
 name = "surface"
 r = 0.055
@@ -92,34 +62,19 @@ x = 0.0
 "#;
 
 fn sector_text() -> String {
-    format!(
-        r#"name = "sector-no-holes"
-model = "sector3d"
-{COMMON}
-[sector]
-angle_deg = 60.0
-holes = []
-
-[mesh]
-size = 0.005
-layers = 2
-
-[compare]
-strip = false
-"#
+    sector_case(
+        "sector-no-holes",
+        &thermal_common(40.0, 40),
+        Some(""),
+        "size = 0.005\nlayers = 2",
+        PROBES,
     )
 }
 
 fn strip_text() -> String {
     format!(
-        r#"name = "strip-axisymmetric"
-model = "strip2d"
-geometry = "axisymmetric"
-{COMMON}
-[mesh]
-radial_elements = 34
-axial_elements = 2
-"#
+        "name = \"strip-axisymmetric\"\nmodel = \"strip2d\"\ngeometry = \"axisymmetric\"\n{}\n{PROBES}\n[mesh]\nradial_elements = 34\naxial_elements = 2\n",
+        thermal_common(40.0, 40)
     )
 }
 
@@ -131,15 +86,15 @@ fn ctx(dir: &tempfile::TempDir, name: &str) -> CaseContext {
 }
 
 fn run(setup: &ThermalSetup, ctx: &CaseContext) -> ThermalResult {
-    run_thermal(ctx, setup).unwrap_or_else(|e| panic!("{}: {e}", setup.name))
+    run_thermal(ctx, setup).unwrap_or_else(|e| panic!("{}: {e}", setup.inputs.name))
 }
 
 #[test]
 fn hole_free_sector_equals_axisymmetric_strip() {
     let dir = tempfile::tempdir().unwrap();
     let (c3, c2) = (ctx(&dir, "sector"), ctx(&dir, "strip"));
-    let (s3, _) = cases::sector::setup(&c3, &sector_text()).unwrap_or_else(|e| panic!("{e}"));
-    let (s2, _) = cases::strip::setup(&c2, &strip_text()).unwrap_or_else(|e| panic!("{e}"));
+    let s3 = cases::thermal::setup(&c3, &sector_text()).unwrap_or_else(|e| panic!("{e}"));
+    let s2 = cases::thermal::setup(&c2, &strip_text()).unwrap_or_else(|e| panic!("{e}"));
     let (r3, r2) = (run(&s3, &c3), run(&s2, &c2));
     println!(
         "sector: {} nodes, {} bricks; strip: {} nodes, {} quads",
@@ -186,15 +141,17 @@ fn hole_free_sector_equals_axisymmetric_strip() {
     }
 
     // Energy of the sector.
-    let e = &r3.summary["energy"];
-    let load = &r3.summary["load"];
+    let summary3 =
+        serde_json::to_value(cases::thermal::ThermalSummary::new(&s3, &r3, None, None)).unwrap();
+    let e = &summary3["energy"];
+    let load = &summary3["load"];
     let residual = e["balance_residual"].as_f64().unwrap();
     let heat_in = e["heat_in"].as_f64().unwrap();
     let (q0, ts) = (
         load["q0"].as_f64().unwrap(),
         load["stop_time"].as_f64().unwrap(),
     );
-    let (r1, rr2) = (s3.band.r1, s3.band.r2);
+    let (r1, rr2) = (s3.inputs.band.r1, s3.inputs.band.r2);
     let exact = q0 * (60.0 / 360.0) * PI * (rr2 * rr2 - r1 * r1) * 0.5 * ts;
     let rel = (heat_in - exact).abs() / exact;
     println!("sector energy: residual {residual:.2e}, heat in {heat_in:.9e} J, exact {exact:.9e} J, rel {rel:.2e}");

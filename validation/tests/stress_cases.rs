@@ -7,7 +7,8 @@
 //! 1 % of max|σ_θ| on a coarse unstructured mesh of 6 mm cells; measured 0.59 %).
 
 use crate::stress_common::*;
-use cases::stress::{prepare, StressArrays, StressSection, TimeSpec};
+use cases::thermal::elastic::{prepare, StressArrays};
+use cases::thermal::schema::{StressSection, StressTime as TimeSpec};
 use cases::{CaseContext, CaseError};
 use mesh::sector::{sector, SectorSpec};
 use solver::mapping::Geometry;
@@ -24,9 +25,15 @@ fn cast_iron() -> materials::Material {
     materials::library("cast_iron").unwrap()
 }
 
-/// Parse the body of a `[stress]` table through the case parser.
+/// Parse the body of a `[stress]` table through the case parser (errors keyed `stress.…`).
+fn parsed(text: &str) -> Result<StressSection, CaseError> {
+    let table = cases::parse::parse_toml(&ctx(), text)?;
+    cases::parse::from_table(&ctx(), "stress", table)
+}
+
+/// A valid `[stress]` table body.
 fn section(text: &str) -> StressSection {
-    cases::parse::parse_case(&ctx(), text).expect("valid [stress] table")
+    parsed(text).expect("valid [stress] table")
 }
 
 fn input_error(r: Result<impl Sized, CaseError>) -> (String, String) {
@@ -79,14 +86,19 @@ fn bad_input_names_the_key_and_the_allowed_values() {
         "{key}: {reason}"
     );
     // idealisation and time names
-    let s = section("enabled = true\nidealisation = 'shell'");
-    let (key, reason) = input_error(prepare(&ctx(), &s, &mesh, PLANAR, &cast_iron(), 300.0));
+    // (keywords are typed: a wrong one is refused by the parser, with the same key)
+    let (key, reason) = input_error(
+        parsed("enabled = true\nidealisation = 'shell'")
+            .and_then(|s| prepare(&ctx(), &s, &mesh, PLANAR, &cast_iron(), 300.0)),
+    );
     assert!(
         key == "stress.idealisation" && reason.contains("plane_strain"),
         "{key}: {reason}"
     );
-    let s = section("enabled = true\ntimes = ['peak', 'end']");
-    let (key, reason) = input_error(prepare(&ctx(), &s, &mesh, PLANAR, &cast_iron(), 300.0));
+    let (key, reason) = input_error(
+        parsed("enabled = true\ntimes = ['peak', 'end']")
+            .and_then(|s| prepare(&ctx(), &s, &mesh, PLANAR, &cast_iron(), 300.0)),
+    );
     assert!(
         key == "stress.times[1]" && reason.contains("\"stop\""),
         "{key}: {reason}"

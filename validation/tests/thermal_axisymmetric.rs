@@ -20,8 +20,8 @@
 //!    exact ∫₀^{t_s}∫_{r1}^{r2} q 2πr dr dt = σ f p ω₀ (θ_p/360°) 2π (r2³ − r1³)/3 · t_s/2,
 //!    evaluated here independently, to 1e-10; planar: ∫ q dr dt per metre of depth.
 
-use cases::strip::setup;
 use cases::thermal::run_thermal;
+use cases::thermal::setup;
 use cases::CaseContext;
 use mesh::strip::{strip, Divisions, StripSpec};
 use mesh::Mesh;
@@ -216,9 +216,11 @@ fn axisymmetric_transient_heat_in_equals_the_exact_flux_integral() {
             file: PathBuf::from("axi-pressure.toml"),
             out_dir: PathBuf::from("unused"),
         };
-        let (s, _) = setup(&ctx, &pressure_case(geometry)).unwrap();
+        let s = setup(&ctx, &pressure_case(geometry)).unwrap();
         let r = run_thermal(&ctx, &s).unwrap();
-        let e = &r.summary["energy"];
+        let summary =
+            serde_json::to_value(cases::thermal::ThermalSummary::new(&s, &r, None, None)).unwrap();
+        let e = &summary["energy"];
         let heat_in = e["heat_in"].as_f64().unwrap();
         let stored = e["stored"].as_f64().unwrap();
         let rel = (heat_in - exact).abs() / exact;

@@ -7,7 +7,7 @@
 //!
 //! What it checks:
 //! - every shipped `strip2d` case under `cases/seeds/` (as shipped: 2 × 57 Quad8, 200
-//!   steps) run through `cases::strip::setup` + `cases::thermal::run_thermal`: balance
+//!   steps) run through `cases::thermal::setup` + `cases::thermal::run_thermal`: balance
 //!   residual < 1e-8 (issue 2) and the trapezoidal heat in equal to the exact load integral
 //!   `heat_in_exact` to 1e-10 relative (the flux is uniform or linear in r over a band
 //!   bounded by exact mesh lines and linear in time, so both quadratures are exact);
@@ -19,8 +19,8 @@
 //! Tolerances: 1e-8 is the issue's; measured values are ~1e-14.
 
 use cases::batch::{collect, seed_dir};
-use cases::strip::setup;
 use cases::thermal::run_thermal;
+use cases::thermal::setup;
 use cases::CaseContext;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -38,9 +38,11 @@ fn run_text(file: &Path, text: &str) -> Energy {
         file: file.to_path_buf(),
         out_dir: PathBuf::from("unused"),
     };
-    let (s, _) = setup(&ctx, text).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    let s = setup(&ctx, text).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
     let r = run_thermal(&ctx, &s).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-    let e = &r.summary["energy"];
+    let summary =
+        serde_json::to_value(cases::thermal::ThermalSummary::new(&s, &r, None, None)).unwrap();
+    let e = &summary["energy"];
     let f = |k: &str| {
         e[k].as_f64()
             .unwrap_or_else(|| panic!("{}: energy.{k} missing", file.display()))

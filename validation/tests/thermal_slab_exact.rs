@@ -5,7 +5,7 @@
 //! prescribed surface flux) and ch. II (semi-infinite solid, flux ∝ tⁿ/²), as implemented
 //! and derived in `validation::analytic::slab::SlabDecayingFlux`.
 //!
-//! What it checks: the whole strip path — case TOML → `cases::strip::setup` (schema,
+//! What it checks: the whole strip path — case TOML → `cases::thermal::setup` (schema,
 //! material table, flux load, pad band, mesher, probe location by interpolation) →
 //! `cases::thermal::run_thermal` (assembly, BDF2, observer, energy ledger) — reproduces
 //! T(x, t) of the slab 0 ≤ x ≤ L heated by q(t) = q₀(1 − t/t_s) at x = 0 and adiabatic at
@@ -23,8 +23,8 @@
 //! flux over the first steps, where two quadratic elements resolve the thin heated layer
 //! poorly. Energy: heat in must equal q₀ w t_s/2 to 1e-10 (the flux is linear in time).
 
-use cases::strip::setup;
 use cases::thermal::run_thermal;
+use cases::thermal::setup;
 use cases::CaseContext;
 use std::path::PathBuf;
 use validation::analytic::SlabDecayingFlux;
@@ -130,7 +130,7 @@ fn run(steps: usize, scheme: &str) -> Run {
         file: PathBuf::from("slab-exact.toml"),
         out_dir: PathBuf::from("unused"),
     };
-    let (s, _) = setup(&ctx, &case_text(steps, scheme)).unwrap();
+    let s = setup(&ctx, &case_text(steps, scheme)).unwrap();
     let r = run_thermal(&ctx, &s).unwrap();
     let ex = exact();
     let xs = [0.0, 0.0015, 0.003, 0.0006];
@@ -152,7 +152,8 @@ fn run(steps: usize, scheme: &str) -> Run {
         max_err,
         startup_err,
         rms_err,
-        summary: r.summary,
+        summary: serde_json::to_value(cases::thermal::ThermalSummary::new(&s, &r, None, None))
+            .unwrap(),
         history: r.history,
     }
 }

@@ -13,7 +13,15 @@
 /// Full disc thickness used by the seed's check (m).
 pub const SEED_DISC_THICKNESS: f64 = 0.006;
 
-/// ΔT_avg = ½(½ K₁ m V₁²)/(ρ_d A_p t c_d) (K); SI inputs, `speed_mps` = V₁ in m/s,
+/// ΔT_avg (K) from the energy the rear disc takes per unit of heated volume: the stop
+/// frees E = ½ K₁ m V₁² (vehicle and wheel); the rear brake takes E/2 into the volume
+/// V = A_p t swept under the pad, whose heat capacity per volume is ρ_d c_d, so
+///
+/// ```text
+/// e = (E/2) / V  (J/m³),   ΔT_avg = e / (ρ_d c_d).
+/// ```
+///
+/// Written from the formula, independently of `cases`: SI inputs, `speed_mps` = V₁ in m/s,
 /// `pad_area` = A_p = 2π r_e w, `thickness_total` = t (normally [`SEED_DISC_THICKNESS`]).
 pub fn seed_average_rise(
     k1: f64,
@@ -24,8 +32,12 @@ pub fn seed_average_rise(
     pad_area: f64,
     thickness_total: f64,
 ) -> f64 {
-    let ke_avg = 0.5 * (0.5 * k1 * mass * speed_mps * speed_mps);
-    ke_avg / (rho_d * pad_area * thickness_total * c_d)
+    let stop_energy = k1 * mass * speed_mps.powi(2) / 2.0;
+    let rear_brake_energy = stop_energy / 2.0;
+    let heated_volume = pad_area * thickness_total;
+    let energy_per_volume = rear_brake_energy / heated_volume;
+    let heat_capacity_per_volume = rho_d * c_d;
+    energy_per_volume / heat_capacity_per_volume
 }
 
 #[cfg(test)]

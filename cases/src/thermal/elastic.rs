@@ -23,64 +23,17 @@
 //! Explicit `constraints` replace the defaults. Whatever the set, a left-free rigid-body
 //! mode is an input error naming the mode, raised before anything is solved or written.
 
+use super::schema::{Component, IdealisationName, StressSection, StressTime};
 use crate::parse::check_range;
 use crate::{CaseContext, CaseError};
 use materials::Material;
 use mesh::Mesh;
-use serde::Deserialize;
 use solver::elastic::{
     Constraint, Direction, ElasticMaterial, ElasticSolver, Idealisation, StressField,
 };
 use solver::mapping::Geometry;
 use solver::SolverError;
 use std::path::PathBuf;
-
-/// The `[stress]` table of a strip or sector case.
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct StressSection {
-    /// Run the stress analysis (default false).
-    #[serde(default)]
-    pub enabled: bool,
-    /// "plane_stress" | "plane_strain" | "axisymmetric" (2D); default: planar strip →
-    /// plane_stress (as in ANSYS), axisymmetric strip → axisymmetric, sector → solid.
-    #[serde(default)]
-    pub idealisation: Option<String>,
-    /// Times to solve at: seconds, or "peak" (time of the peak temperature), "stop",
-    /// "all" (every output time; the default).
-    #[serde(default)]
-    pub times: Option<Vec<TimeSpec>>,
-    /// Displacement constraints; absent → the documented defaults.
-    #[serde(default)]
-    pub constraints: Option<Vec<ConstraintSpec>>,
-    /// T_ref in K (default: the initial temperature).
-    #[serde(default)]
-    pub reference_temperature: Option<f64>,
-    /// Fix `inner_rim` radially (a rigid hub), default false.
-    #[serde(default)]
-    pub hub_constraint: bool,
-}
-
-/// A time of the thermal run: seconds or a name.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(untagged)]
-pub enum TimeSpec {
-    Seconds(f64),
-    Named(String),
-}
-
-/// `u_component = value` on a named node set.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct ConstraintSpec {
-    pub set: String,
-    /// 2D strip: "r" | "radial" | "x" | "axial"; 3D: "x" | "y" | "z" | "axial" | "r" |
-    /// "radial" (local radial direction).
-    pub component: String,
-    /// Prescribed displacement, m (default 0).
-    #[serde(default)]
-    pub value: f64,
-}
 
 /// A prepared stress analysis: the factorised stiffness and the resolved settings.
 pub struct StressPlan {
@@ -90,10 +43,8 @@ pub struct StressPlan {
     pub reference_temperature: f64,
     /// The constraints in force, one readable line each (for logs and summary.json).
     pub constraint_summary: Vec<String>,
-    times: Vec<TimeSpec>,
+    times: Vec<StressTime>,
 }
-
-const NAMED_TIMES: &str = "\"peak\", \"stop\", \"all\"";
 
 fn elastic_constants(ctx: &CaseContext, material: &Material) -> Result<ElasticMaterial, CaseError> {
     let need = |v: Option<f64>, key: &str| {
@@ -145,11 +96,14 @@ fn idealisation(
 ) -> Result<Idealisation, CaseError> {
     let key = "stress.idealisation";
     if mesh.dim() == 3 {
-        return match section.idealisation.as_deref() {
-            None | Some("solid") => Ok(Idealisation::Solid),
+        return match section.idealisation {
+            None | Some(IdealisationName::Solid) => Ok(Idealisation::Solid),
             Some(other) => Err(ctx.input_error(
                 key,
-                format!("\"{other}\" is not available for a 3D sector mesh (allowed: \"solid\")"),
+                format!(
+                    "\"{}\" is not available for a 3D sector mesh (allowed: \"solid\")",
+                    idealisation_name(other)
+                ),
             )),
         };
     }
@@ -162,35 +116,55 @@ fn idealisation(
             ctx.input_error(key, format!("\"{name}\" needs a planar thermal geometry (the strip is axisymmetric); use \"axisymmetric\""))
         })
     };
-    match section.idealisation.as_deref() {
+    match section.idealisation {
         None => Ok(match thickness {
             Some(t) => Idealisation::PlaneStress { thickness: t },
             None => Idealisation::Axisymmetric,
         }),
-        Some("plane_stress") => planar(|t| Idealisation::PlaneStress { thickness: t }, "plane_stress"),
-        Some("plane_strain") => planar(|t| Idealisation::PlaneStrain { thickness: t }, "plane_strain"),
-        Some("axisymmetric") => Ok(Idealisation::Axisymmetric),
-        Some(other) => Err(ctx.input_error(
+        Some(IdealisationName::PlaneStress) => {
+            planar(|t| Idealisation::PlaneStress { thickness: t }, "plane_stress")
+        }
+        Some(IdealisationName::PlaneStrain) => {
+            planar(|t| Idealisation::PlaneStrain { thickness: t }, "plane_strain")
+        }
+        Some(IdealisationName::Axisymmetric) => Ok(Idealisation::Axisymmetric),
+        Some(IdealisationName::Solid) => Err(ctx.input_error(
             key,
-            format!("\"{other}\" is not an idealisation (allowed: \"plane_stress\", \"plane_strain\", \"axisymmetric\")"),
+            "\"solid\" is for the 3D sector (allowed here: \"plane_stress\", \"plane_strain\", \"axisymmetric\")",
         )),
     }
 }
 
-fn component(ctx: &CaseContext, key: &str, name: &str, dim: usize) -> Result<Direction, CaseError> {
-    let d = match (dim, name) {
-        (2, "r" | "radial") => Direction::Component(0),
-        (2, "x" | "axial") => Direction::Component(1),
-        (3, "x") => Direction::Component(0),
-        (3, "y") => Direction::Component(1),
-        (3, "z" | "axial") => Direction::Component(2),
-        (3, "r" | "radial") => Direction::Radial,
+fn idealisation_name(i: IdealisationName) -> &'static str {
+    match i {
+        IdealisationName::PlaneStress => "plane_stress",
+        IdealisationName::PlaneStrain => "plane_strain",
+        IdealisationName::Axisymmetric => "axisymmetric",
+        IdealisationName::Solid => "solid",
+    }
+}
+
+fn component(
+    ctx: &CaseContext,
+    key: &str,
+    c: Component,
+    dim: usize,
+) -> Result<Direction, CaseError> {
+    use Component as C;
+    let d = match (dim, c) {
+        (2, C::R | C::Radial) => Direction::Component(0),
+        (2, C::X | C::Axial) => Direction::Component(1),
+        (3, C::X) => Direction::Component(0),
+        (3, C::Y) => Direction::Component(1),
+        (3, C::Z | C::Axial) => Direction::Component(2),
+        (3, C::R | C::Radial) => Direction::Radial,
         _ => {
             let allowed = if dim == 2 {
                 "\"r\", \"radial\", \"x\", \"axial\" (strip: coordinate 0 is the radius, 1 the axial x)"
             } else {
                 "\"x\", \"y\", \"z\", \"axial\", \"r\", \"radial\""
             };
+            let name = format!("{c:?}").to_lowercase();
             return Err(ctx.input_error(
                 key,
                 format!("\"{name}\" is not a displacement component here (allowed: {allowed})"),
@@ -273,20 +247,13 @@ pub fn prepare(
     let times = section
         .times
         .clone()
-        .unwrap_or_else(|| vec![TimeSpec::Named("all".into())]);
+        .unwrap_or_else(|| vec![StressTime::All]);
     for (i, t) in times.iter().enumerate() {
-        let key = format!("stress.times[{i}]");
-        match t {
-            TimeSpec::Named(n) if !matches!(n.as_str(), "peak" | "stop" | "all") => {
-                return Err(ctx.input_error(
-                    key,
-                    format!("\"{n}\" is not a time (give seconds or one of {NAMED_TIMES})"),
-                ))
+        if let StressTime::Seconds(s) = t {
+            if !s.is_finite() || *s < 0.0 {
+                let key = format!("stress.times[{i}]");
+                return Err(ctx.input_error(key, format!("{s} s must be a finite time >= 0 s")));
             }
-            TimeSpec::Seconds(s) if !s.is_finite() || *s < 0.0 => {
-                return Err(ctx.input_error(key, format!("{s} s must be a finite time >= 0 s")))
-            }
-            _ => {}
         }
     }
 
@@ -301,7 +268,7 @@ pub fn prepare(
                 let direction = component(
                     ctx,
                     &format!("stress.constraints[{i}].component"),
-                    &c.component,
+                    c.component,
                     dim,
                 )?;
                 if !c.value.is_finite() {
@@ -404,7 +371,7 @@ impl StressPlan {
         let mut out = Vec::new();
         for (i, t) in self.times.iter().enumerate() {
             match t {
-                TimeSpec::Seconds(s) => {
+                StressTime::Seconds(s) => {
                     if *s < lo - tol || *s > stop_time + tol {
                         return Err(ctx.input_error(
                             format!("stress.times[{i}]"),
@@ -413,11 +380,9 @@ impl StressPlan {
                     }
                     out.push(s.clamp(lo, stop_time));
                 }
-                TimeSpec::Named(n) => match n.as_str() {
-                    "peak" => out.push(peak_time),
-                    "stop" => out.push(stop_time),
-                    _ => out.extend_from_slice(output_times),
-                },
+                StressTime::Peak => out.push(peak_time),
+                StressTime::Stop => out.push(stop_time),
+                StressTime::All => out.extend_from_slice(output_times),
             }
         }
         out.sort_by(f64::total_cmp);
@@ -509,11 +474,19 @@ impl<'a> StressArrays<'a> {
     }
 }
 
-/// The owned point data of one stress solve for [`crate::write::write_thermal`]: the same
-/// arrays and names as [`StressArrays`].
-pub fn extra_fields(field: &StressField) -> crate::write::ExtraFields {
+/// Extra point data for one output time (the stress fields), owned.
+#[derive(Clone, Debug, Default)]
+pub struct ExtraFields {
+    pub scalars: Vec<(String, Vec<f64>)>,
+    pub vectors: Vec<(String, Vec<[f64; 3]>)>,
+    pub tensors: Vec<(String, Vec<[f64; 6]>)>,
+}
+
+/// The owned point data of one stress solve for the writer: the same arrays and names as
+/// [`StressArrays`].
+pub fn extra_fields(field: &StressField) -> ExtraFields {
     let principal = |k: usize| field.principal.iter().map(|p| p[k]).collect();
-    crate::write::ExtraFields {
+    ExtraFields {
         scalars: vec![
             ("von_mises".into(), field.von_mises.clone()),
             ("principal_1".into(), principal(0)),
@@ -525,70 +498,66 @@ pub fn extra_fields(field: &StressField) -> crate::write::ExtraFields {
     }
 }
 
-/// Deserialize the `[stress]` table of a case (absent → disabled defaults), with error
-/// keys `stress.<path>`.
-pub fn parse_section(
-    ctx: &CaseContext,
-    value: Option<&toml::Value>,
-) -> Result<StressSection, CaseError> {
-    let Some(v) = value else {
-        return Ok(StressSection::default());
-    };
-    serde_path_to_error::deserialize(v.clone()).map_err(|e| {
-        let path = e.path().to_string();
-        let key = if path == "." {
-            "stress".to_string()
-        } else {
-            format!("stress.{path}")
-        };
-        ctx.input_error(key, e.into_inner().to_string())
-    })
+/// `summary.json` entry of the largest unaveraged (Gauss-point) von Mises stress.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ElementMaximum {
+    pub value_pa: f64,
+    pub element: usize,
+    pub point_m: [f64; 3],
+    pub time_s: f64,
 }
 
-/// `summary.json` entry of the largest unaveraged (Gauss-point) von Mises stress.
-pub fn max_von_mises_json(field: &StressField, time: f64) -> serde_json::Value {
-    let m = field.max_element_von_mises;
-    serde_json::json!({ "value_pa": m.value, "element": m.element, "point_m": m.point, "time_s": time })
+impl ElementMaximum {
+    pub fn of(field: &StressField, time: f64) -> Self {
+        let m = field.max_element_von_mises;
+        ElementMaximum {
+            value_pa: m.value,
+            element: m.element,
+            point_m: m.point,
+            time_s: time,
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::parse::from_table;
+
+    fn ctx() -> CaseContext {
+        CaseContext {
+            file: "c.toml".into(),
+            out_dir: "o".into(),
+        }
+    }
 
     #[test]
     fn section_parses_numbers_and_names() {
-        let s: StressSection = toml::from_str(
-            "enabled = true\ntimes = [\"peak\", 2, 3.5]\n[[constraints]]\nset = \"mid_plane\"\ncomponent = \"axial\"\n",
-        )
-        .unwrap();
+        let t: toml::Table = "enabled = true\ntimes = [\"peak\", 2, 3.5]\n[[constraints]]\nset = \"mid_plane\"\ncomponent = \"axial\"\n".parse().unwrap();
+        let s: StressSection = from_table(&ctx(), "stress", t).unwrap();
         assert!(s.enabled && !s.hub_constraint);
         assert_eq!(
             s.times.unwrap(),
             vec![
-                TimeSpec::Named("peak".into()),
-                TimeSpec::Seconds(2.0),
-                TimeSpec::Seconds(3.5)
+                StressTime::Peak,
+                StressTime::Seconds(2.0),
+                StressTime::Seconds(3.5)
             ]
         );
         assert_eq!(s.constraints.unwrap()[0].value, 0.0);
-        assert!(toml::from_str::<StressSection>("enable = true").is_err());
+        let t: toml::Table = "enable = true".parse().unwrap();
+        assert!(from_table::<StressSection>(&ctx(), "stress", t).is_err());
     }
 
     #[test]
-    fn parse_section_prefixes_keys() {
-        let ctx = CaseContext {
-            file: "c.toml".into(),
-            out_dir: "o".into(),
-        };
-        let v: toml::Value = toml::from_str(
-            "[stress]\nenabled = true\n[[stress.constraints]]\nset = 'a'\ncomponent = 1\n",
-        )
-        .unwrap();
-        let e = parse_section(&ctx, v.get("stress")).unwrap_err();
+    fn section_errors_carry_the_stress_prefix() {
+        let t: toml::Table = "enabled = true\n[[constraints]]\nset = 'a'\ncomponent = 1\n"
+            .parse()
+            .unwrap();
+        let e = from_table::<StressSection>(&ctx(), "stress", t).unwrap_err();
         assert!(
             e.to_string().contains("stress.constraints[0].component"),
             "{e}"
         );
-        assert!(!parse_section(&ctx, None).unwrap().enabled);
     }
 }

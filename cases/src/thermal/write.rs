@@ -2,12 +2,15 @@
 //! and `summary.json`, all into a staging directory that is committed only when every
 //! file is written (a failed case leaves no half-written result directory).
 
-use crate::thermal::{ThermalResult, ThermalSetup};
+use super::analysis::ThermalResult;
+use super::elastic::ExtraFields;
+use super::model::ThermalSetup;
+use super::stress::StressOutputs;
+use super::summary::ThermalSummary;
 use crate::{CaseContext, CaseError};
 use mesh::{CellKind, Mesh};
 use output::{CellType, Cells, Field, StagedDir};
 use rayon::prelude::*;
-use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 fn out_err(ctx: &CaseContext, e: output::OutputError) -> CaseError {
@@ -24,14 +27,6 @@ pub fn cell_type(mesh: &Mesh) -> CellType {
         CellKind::Quad8 => CellType::Quad8,
         CellKind::Hex20 => CellType::Hex20,
     }
-}
-
-/// Extra point data for one output time (stress fields), owned.
-#[derive(Clone, Debug, Default)]
-pub struct ExtraFields {
-    pub scalars: Vec<(String, Vec<f64>)>,
-    pub vectors: Vec<(String, Vec<[f64; 3]>)>,
-    pub tensors: Vec<(String, Vec<[f64; 6]>)>,
 }
 
 /// Write a mesh alone (for `brakefe mesh`), with node-set membership as point data.
@@ -75,8 +70,8 @@ pub fn write_thermal(
     ctx: &CaseContext,
     setup: &ThermalSetup,
     result: &ThermalResult,
-    stress: Option<&crate::coupled::StressOutputs>,
-    summary: &Value,
+    stress: Option<&StressOutputs>,
+    summary: &ThermalSummary,
 ) -> Result<PathBuf, CaseError> {
     let staged = StagedDir::new(&ctx.out_dir).map_err(|e| out_err(ctx, e))?;
     let dir = staged.path().to_path_buf();
@@ -129,7 +124,8 @@ fn write_series(
         .par_iter()
         .enumerate()
         .map(|(k, (_step, time, temp))| {
-            let rise: Vec<f64> = temp.iter().map(|t| t - setup.initial_temperature).collect();
+            let t0 = setup.inputs.initial_temperature;
+            let rise: Vec<f64> = temp.iter().map(|t| t - t0).collect();
             let mut fields = vec![
                 Field::Scalar {
                     name: "temperature",

@@ -1,0 +1,293 @@
+//! The transient analysis of a thermal model: assemble (solver::heat), integrate
+//! (solver::transient) with an observer that records the probes, the extremes and the
+//! output fields in memory, and close the energy ledger. Nothing is written here.
+//!
+//! ```text
+//!     C dT/dt + K T = f(t)       C = ∫ ρc NᵀN dΩ,  K = ∫ Bᵀ k B dΩ + ∫_Γc h NᵀN dΓ,
+//!                                f = ∫_Γc h T∞ N dΓ + ∫_pad q̂ g(t) N dΓ
+//! ```
+
+use super::model::ThermalSetup;
+use super::resolve::LinearChoice;
+use super::schema::StressTime;
+use crate::{CaseContext, CaseError};
+use serde::Serialize;
+use solver::heat::{assemble_heat, ConvectionBc, FluxBc, HeatModel, ThermalMaterial};
+use solver::linsolve::{Cholesky, LinearSolver};
+use solver::transient::{solve_transient, StepState, TimeGrid, TransientReport};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// The heat ledger of a run (summary.json `energy`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Energy {
+    /// heat through the flux boundary, trapezoidal in time, J
+    pub heat_in: f64,
+    /// the exact integral of the load model over the modelled band and [0, end], J
+    pub heat_in_exact: Option<f64>,
+    pub convection_out: f64,
+    /// ∫ρc(T − T₀)dΩ at the end, J
+    pub stored: f64,
+    pub balance_residual: f64,
+    pub max_step_residual: f64,
+    pub time_discretisation_residual: f64,
+    pub scheme_ledger: SchemeLedger,
+}
+
+/// Heat in / out / stored as the time scheme samples them.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SchemeLedger {
+    pub heat_in: f64,
+    pub convection_out: f64,
+    pub stored: f64,
+}
+
+/// Wall times of the analysis stages, s.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AnalysisTiming {
+    pub assemble: f64,
+    pub factorize: f64,
+    pub steps: f64,
+    pub solve: f64,
+}
+
+/// The temperature history of a run, kept in memory for the writers.
+pub struct ThermalResult {
+    pub times: Vec<f64>,
+    /// (step, time, nodal temperature) at the output steps.
+    pub fields: Vec<(usize, f64, Vec<f64>)>,
+    /// One row per step: time, then each probe.
+    pub history: Vec<Vec<f64>>,
+    pub max_value: f64,
+    pub max_time: f64,
+    pub max_node: usize,
+    /// Time average over [0, stop] of the surface-probe rise (trapezoid over all steps).
+    pub surface_avg_rise: f64,
+    /// Time step, s.
+    pub dt: f64,
+    /// Step and nodal field of the peak temperature (for stress at "peak").
+    pub peak_step: usize,
+    pub peak_field: Vec<f64>,
+    pub energy: Energy,
+    pub timing: AnalysisTiming,
+    /// The linear solver used.
+    pub linear_solver: &'static str,
+}
+
+/// The step of the grid nearest to time t.
+pub fn nearest_step(t: f64, dt: f64, steps: usize) -> usize {
+    ((t / dt).round().max(0.0) as usize).min(steps)
+}
+
+/// The semi-discrete heat model of a setup: disc material, convection on its sets, the
+/// load's flux q̂(r) g(t) on the pad band.
+fn heat_model(s: &ThermalSetup) -> HeatModel<'_> {
+    let i = &s.inputs;
+    let space = i.load.space.clone();
+    let radius_of = s.model.radius_of();
+    HeatModel {
+        mesh: &s.mesh,
+        geometry: s.geometry,
+        material: ThermalMaterial {
+            conductivity: i.disc.conductivity,
+            density: i.disc.density,
+            specific_heat: i.disc.specific_heat,
+        },
+        convection: s
+            .convection_sets
+            .iter()
+            .map(|set| ConvectionBc {
+                set: set.clone(),
+                film_coefficient: i.convection.film_coefficient,
+                ambient: i.convection.ambient,
+            })
+            .collect(),
+        fluxes: vec![FluxBc {
+            set: "pad_band".into(),
+            account: "heat_in".into(),
+            spatial: Arc::new(move |x: &[f64; 3]| space.eval(radius_of(x))),
+            time: i.load.time.to_fn(),
+        }],
+        cell_points: s.cell_points,
+        face_points: s.face_points,
+    }
+}
+
+fn linear_solver(choice: LinearChoice) -> Box<dyn LinearSolver> {
+    match choice {
+        LinearChoice::Cholesky => Box::new(Cholesky::new()),
+        LinearChoice::Pcg { tolerance } => {
+            let mut pcg = solver::pcg::Pcg::new();
+            pcg.tolerance = tolerance;
+            Box::new(pcg)
+        }
+    }
+}
+
+/// What the observer records at every step.
+struct Recorder<'a> {
+    s: &'a ThermalSetup,
+    /// steps whose fields the stress pass needs besides the output steps
+    keep: Vec<usize>,
+    stop: f64,
+    times: Vec<f64>,
+    fields: Vec<(usize, f64, Vec<f64>)>,
+    history: Vec<Vec<f64>>,
+    max: (f64, f64, usize),
+    /// ∫₀^stop (T_surface − T₀) dt by the trapezoid rule, and the previous sample
+    rise_integral: f64,
+    prev: (f64, f64),
+    peak_field: Vec<f64>,
+    peak_step: usize,
+}
+
+impl Recorder<'_> {
+    fn observe(&mut self, st: &StepState) {
+        let s = self.s;
+        let mut row = Vec::with_capacity(s.probes.len() + 1);
+        row.push(st.time);
+        row.extend(s.probes.iter().map(|p| p.value(st.temperature)));
+        self.history.push(row);
+        let mut max_node_step = None;
+        for (i, &t) in st.temperature.iter().enumerate() {
+            if t > self.max.0 {
+                self.max = (t, st.time, i);
+                max_node_step = Some(st.step);
+            }
+        }
+        let rise = s.surface_probe.value(st.temperature) - s.inputs.initial_temperature;
+        let (prev_rise, prev_t) = self.prev;
+        if st.step > 0 && prev_t < self.stop {
+            let t1 = st.time.min(self.stop);
+            self.rise_integral += 0.5 * (rise + prev_rise) * (t1 - prev_t);
+        }
+        self.prev = (rise, st.time);
+        if s.inputs.stress.enabled && (max_node_step == Some(st.step) || self.peak_field.is_empty())
+        {
+            self.peak_field.clear();
+            self.peak_field.extend_from_slice(st.temperature);
+            self.peak_step = st.step;
+        }
+        if st.step.is_multiple_of(s.inputs.output_every)
+            || st.step == s.inputs.steps
+            || self.keep.contains(&st.step)
+        {
+            self.times.push(st.time);
+            self.fields
+                .push((st.step, st.time, st.temperature.to_vec()));
+        }
+    }
+}
+
+/// Steps whose fields the stress pass needs besides the output steps: the numeric
+/// `[stress] times` and the stop time, each at its nearest step.
+fn stress_steps(s: &ThermalSetup, dt: f64) -> Vec<usize> {
+    let i = &s.inputs;
+    if !i.stress.enabled {
+        return Vec::new();
+    }
+    let mut steps = vec![nearest_step(
+        i.load.summary.stop_time.min(i.end_time),
+        dt,
+        i.steps,
+    )];
+    for t in i.stress.times.iter().flatten() {
+        if let StressTime::Seconds(x) = t {
+            steps.push(nearest_step(*x, dt, i.steps));
+        }
+    }
+    steps
+}
+
+/// The energy ledger of a finished run.
+fn energy(s: &ThermalSetup, report: &TransientReport) -> Energy {
+    let e = &report.energy;
+    let i = &s.inputs;
+    Energy {
+        heat_in: e.account_trapezoid("heat_in"),
+        // exact heat of the load model over [0, end] on the modelled face, in the units
+        // of the geometry (planar: per metre of depth)
+        heat_in_exact: s
+            .flux_integral_exact
+            .map(|q| q * i.load.time.integral_to(i.end_time)),
+        convection_out: e.boundary_exchange_trapezoid - e.account_trapezoid("convection"),
+        stored: e.stored,
+        balance_residual: e.residual(),
+        max_step_residual: report.max_residual,
+        time_discretisation_residual: e.physical_residual(),
+        scheme_ledger: SchemeLedger {
+            heat_in: e.account("heat_in"),
+            convection_out: e.boundary_exchange - e.account("convection"),
+            stored: e.stored_scheme,
+        },
+    }
+}
+
+/// Assemble and integrate; nothing is written here.
+pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult, CaseError> {
+    let analysis = |e: solver::SolverError| CaseError::Analysis {
+        file: ctx.file.clone(),
+        reason: e.to_string(),
+    };
+    let i = &s.inputs;
+    let clock = Instant::now();
+    let system = assemble_heat(&heat_model(s)).map_err(analysis)?;
+    let assemble = clock.elapsed().as_secs_f64();
+
+    let dt = i.end_time / i.steps as f64;
+    let grid = TimeGrid {
+        start: 0.0,
+        dt,
+        steps: i.steps,
+    };
+    let initial = vec![i.initial_temperature; s.mesh.num_nodes()];
+    let mut rec = Recorder {
+        s,
+        keep: stress_steps(s, dt),
+        stop: i.load.summary.stop_time,
+        times: Vec::new(),
+        fields: Vec::new(),
+        history: Vec::new(),
+        max: (f64::NEG_INFINITY, 0.0, 0),
+        rise_integral: 0.0,
+        prev: (0.0, 0.0),
+        peak_field: Vec::new(),
+        peak_step: 0,
+    };
+    let mut solver = linear_solver(s.linear);
+    let mut observer = |st: &StepState| -> Result<(), solver::SolverError> {
+        rec.observe(st);
+        Ok(())
+    };
+    let report = solve_transient(
+        &system,
+        &initial,
+        i.scheme,
+        grid,
+        None,
+        solver.as_mut(),
+        &mut observer,
+    )
+    .map_err(analysis)?;
+    let solve = clock.elapsed().as_secs_f64() - assemble;
+    Ok(ThermalResult {
+        surface_avg_rise: rec.rise_integral / rec.stop.min(i.end_time),
+        times: rec.times,
+        fields: rec.fields,
+        history: rec.history,
+        max_value: rec.max.0,
+        max_time: rec.max.1,
+        max_node: rec.max.2,
+        dt,
+        peak_step: rec.peak_step,
+        peak_field: rec.peak_field,
+        energy: energy(s, &report),
+        timing: AnalysisTiming {
+            assemble,
+            factorize: report.factor_seconds,
+            steps: report.step_seconds,
+            solve,
+        },
+        linear_solver: solver.name(),
+    })
+}

@@ -1,0 +1,114 @@
+//! The thermal case pipeline of `strip2d` and `sector3d`, one way for both:
+//!
+//! ```text
+//!   schema   the typed case file (parsed once from the document table)
+//!   resolve  materials, pad band, the load's flux q(r, t), end time and scheme
+//!   model    mesh, face sets, boundary conditions, probes (strip or sector)
+//!   analysis assemble C, K, f(t); integrate; record probes, extremes, fields, energy
+//!   stress   optional one-way coupled elastic solves at chosen times
+//!   compare  sector only: the planar and axisymmetric strips beside it
+//!   summary  the typed summary.json and the batch metrics
+//!   write    VTU series, history.csv, summary.json into a staging directory, committed
+//! ```
+//!
+//! Each module imports only the ones above it.
+
+pub mod analysis;
+pub mod compare;
+pub mod elastic;
+pub mod load;
+pub mod model;
+pub mod resolve;
+pub mod schema;
+pub mod stress;
+pub mod summary;
+pub mod write;
+
+pub use analysis::{run_thermal, ThermalResult};
+pub use model::{Model, ThermalSetup};
+pub use schema::{ThermalCase, ThermalKind};
+pub use summary::ThermalSummary;
+
+use crate::{CaseContext, CaseError, CaseOutcome};
+use model::{SectorModel, StripModel};
+use schema::ModelSpec;
+use std::time::Instant;
+
+/// Resolve a parsed case and mesh its model.
+pub fn setup_case(ctx: &CaseContext, case: &ThermalCase) -> Result<ThermalSetup, CaseError> {
+    let inputs = resolve::resolve(ctx, &case.common)?;
+    let model = match &case.model {
+        ModelSpec::Strip { geometry, mesh } => Model::Strip(StripModel {
+            geometry: *geometry,
+            mesh: mesh.clone(),
+        }),
+        ModelSpec::Sector { sector, mesh, .. } => Model::Sector(SectorModel {
+            sector: sector.clone(),
+            mesh: mesh.clone(),
+        }),
+    };
+    model.build(ctx, inputs)
+}
+
+/// Parse, resolve and mesh a thermal case from its TOML text (for tests and tools).
+pub fn setup(ctx: &CaseContext, text: &str) -> Result<ThermalSetup, CaseError> {
+    let doc = crate::parse::parse_toml(ctx, text)?;
+    let kind = match crate::ModelKind::of(ctx, &doc)? {
+        crate::ModelKind::Thermal(k) => k,
+        _ => return Err(ctx.input_error("model", "expected a thermal model: strip2d or sector3d")),
+    };
+    setup_case(ctx, &ThermalCase::parse(ctx, kind, doc)?)
+}
+
+/// Run a thermal case end to end — model, transient, stress pass, 2D-vs-3D comparison,
+/// summary — and write its result directory. `started` is when the case began (for
+/// `timing.total`).
+pub fn run(
+    ctx: &CaseContext,
+    kind: ThermalKind,
+    doc: toml::Table,
+    started: Instant,
+) -> Result<CaseOutcome, CaseError> {
+    let case = ThermalCase::parse(ctx, kind, doc)?;
+    let setup = setup_case(ctx, &case)?;
+    let mut plan = stress::prepare(ctx, &setup)?;
+    let mut result = run_thermal(ctx, &setup)?;
+    let stress = match plan.as_mut() {
+        Some(p) => Some(stress::stress_pass(ctx, &setup, &mut result, p)?),
+        None => None,
+    };
+    let comparison = match &case.model {
+        ModelSpec::Sector { mesh, compare, .. } if compare.strip => {
+            Some(compare::compare(ctx, &setup, mesh, compare, &result)?)
+        }
+        _ => None,
+    };
+    let mut summary = ThermalSummary::new(
+        &setup,
+        &result,
+        stress.as_ref().map(|s| s.summary.clone()),
+        comparison,
+    );
+    summary.timing.total = started.elapsed().as_secs_f64();
+    write::write_thermal(ctx, &setup, &result, stress.as_ref(), &summary)?;
+    Ok(CaseOutcome {
+        name: summary.case.clone(),
+        model: summary.model.to_string(),
+        out_dir: ctx.out_dir.clone(),
+        metrics: summary.metrics(),
+    })
+}
+
+/// Mesh only (for `brakefe mesh`).
+pub fn mesh_only(
+    ctx: &CaseContext,
+    kind: ThermalKind,
+    doc: toml::Table,
+) -> Result<std::path::PathBuf, CaseError> {
+    let case = ThermalCase::parse(ctx, kind, doc)?;
+    let setup = setup_case(ctx, &case)?;
+    write::write_mesh_only(ctx, &setup.mesh, &setup.inputs.name)
+}
+
+#[cfg(test)]
+mod tests;

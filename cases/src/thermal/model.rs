@@ -1,0 +1,545 @@
+//! Resolved inputs → the finite-element model: mesh, face sets with their boundary
+//! conditions, probes located in the mesh, the exact flux integral of the pad band.
+//!
+//! Strip and sector differ here only in how they mesh, where a probe (r, x, θ) lies in
+//! mesh coordinates, and how a mesh point is reported; [`Model`] holds those operations.
+//! The strip is the radial–axial section (coordinates (r, x, 0)), planar (unit depth, as
+//! the seed's ANSYS study) or axisymmetric (2πr), 8-node quads; the sector is the 1/6
+//! sector of the vented (drilled) disc, coordinates (x, y, z) with z the depth, Hex20.
+
+use super::load::SpaceShape;
+use super::resolve::{Band, LinearChoice, Resolved};
+use super::schema::{ProbeSpec, SectorGeometry, SectorMesh, StripGeometry, StripMesh};
+use crate::parse::{check_positive, check_range};
+use crate::{CaseContext, CaseError};
+use mesh::sector::{Hole, SectorReport, SectorSpec};
+use mesh::strip::{Divisions, StripSpec};
+use mesh::Mesh;
+use serde::Serialize;
+use solver::heat::{interpolation_weights, locate};
+use solver::mapping::Geometry;
+use std::f64::consts::PI;
+use std::time::Instant;
+
+/// The strip model: its geometry and `[mesh]` table.
+#[derive(Clone, Debug)]
+pub struct StripModel {
+    pub geometry: StripGeometry,
+    pub mesh: StripMesh,
+}
+
+/// The sector model: its `[sector]` and `[mesh]` tables.
+#[derive(Clone, Debug)]
+pub struct SectorModel {
+    pub sector: SectorGeometry,
+    pub mesh: SectorMesh,
+}
+
+/// The thermal models.
+#[derive(Clone, Debug)]
+pub enum Model {
+    Strip(StripModel),
+    Sector(SectorModel),
+}
+
+/// A mesh point as reported in `summary.json`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Location {
+    Strip {
+        r: f64,
+        x: f64,
+    },
+    Sector {
+        x: f64,
+        y: f64,
+        z: f64,
+        r: f64,
+        theta_deg: f64,
+    },
+}
+
+/// The mesh part of `summary.json`.
+#[derive(Clone, Debug, Serialize)]
+#[serde(untagged)]
+pub enum MeshInfo {
+    Strip {
+        radial_elements: usize,
+        axial_elements: usize,
+        quality: mesh::quality::QualityReport,
+    },
+    Sector {
+        spec: SectorSpec,
+        report: SectorReport,
+    },
+}
+
+/// A probe located in the mesh: interpolation weights of the FE field at its point.
+#[derive(Clone, Debug)]
+pub struct Probe {
+    pub name: String,
+    pub point: [f64; 3],
+    pub weights: Vec<(usize, f64)>,
+}
+
+impl Probe {
+    /// Locate `point` in `mesh`; `key` names the probe in errors.
+    pub fn locate(
+        ctx: &CaseContext,
+        mesh: &Mesh,
+        name: &str,
+        point: [f64; 3],
+        key: &str,
+    ) -> Result<Probe, CaseError> {
+        let (cell, xi) = locate(mesh, point).ok_or_else(|| {
+            ctx.input_error(
+                key,
+                format!("probe `{name}` at {point:?} m lies outside the meshed domain"),
+            )
+        })?;
+        Ok(Probe {
+            name: name.to_string(),
+            point,
+            weights: interpolation_weights(mesh, cell, xi),
+        })
+    }
+    /// Σ N_i T_i at the probe point.
+    pub fn value(&self, field: &[f64]) -> f64 {
+        self.weights.iter().map(|(i, w)| w * field[*i]).sum()
+    }
+}
+
+/// Everything the transient analysis needs: the resolved inputs and the meshed model.
+pub struct ThermalSetup {
+    pub inputs: Resolved,
+    pub model: Model,
+    pub mesh: Mesh,
+    pub geometry: Geometry,
+    /// Convection on these face sets.
+    pub convection_sets: Vec<String>,
+    pub probes: Vec<Probe>,
+    /// The friction-surface point at the effective radius (the seed's surface curve).
+    pub surface_probe: Probe,
+    pub cell_points: usize,
+    pub face_points: usize,
+    pub mesh_info: MeshInfo,
+    pub mesh_seconds: f64,
+    /// The linear solver of the time steps.
+    pub linear: LinearChoice,
+    /// ∫ q̂ dΓ over the pad band, exact from the geometry (W at g = 1), for the summary's
+    /// `heat_in_exact`; None where no closed form is used.
+    pub flux_integral_exact: Option<f64>,
+}
+
+impl ThermalSetup {
+    /// `strip2d` or `sector3d`.
+    pub fn model_name(&self) -> &'static str {
+        self.model.name()
+    }
+    /// A mesh point as reported.
+    pub fn location(&self, x: &[f64; 3]) -> Location {
+        self.model.location(x)
+    }
+}
+
+/// What meshing a model produces.
+struct Meshed {
+    mesh: Mesh,
+    geometry: Geometry,
+    info: MeshInfo,
+    seconds: f64,
+    default_sets: &'static [&'static str],
+    cell_points: usize,
+    face_points: usize,
+    flux_integral_exact: Option<f64>,
+}
+
+impl Model {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Model::Strip(_) => "strip2d",
+            Model::Sector(_) => "sector3d",
+        }
+    }
+
+    /// `planar`, `axisymmetric` or `solid`.
+    pub fn geometry_name(&self) -> &'static str {
+        match self {
+            Model::Strip(s) => s.geometry.name(),
+            Model::Sector(_) => "solid",
+        }
+    }
+
+    /// The mesh coordinates of radius r, depth x and (sector) angle θ in degrees.
+    pub fn probe_point(&self, r: f64, x: f64, theta_deg: Option<f64>) -> [f64; 3] {
+        match self {
+            Model::Strip(_) => [r, x, 0.0],
+            Model::Sector(s) => {
+                let t = theta_deg.unwrap_or(0.5 * s.sector.angle_deg).to_radians();
+                [r * t.cos(), r * t.sin(), x]
+            }
+        }
+    }
+
+    /// A mesh point as reported in `summary.json`.
+    pub fn location(&self, x: &[f64; 3]) -> Location {
+        match self {
+            Model::Strip(_) => Location::Strip { r: x[0], x: x[1] },
+            Model::Sector(_) => Location::Sector {
+                x: x[0],
+                y: x[1],
+                z: x[2],
+                r: x[0].hypot(x[1]),
+                theta_deg: x[1].atan2(x[0]).to_degrees(),
+            },
+        }
+    }
+
+    /// The disc radius of a mesh point (strip: x₀; sector: √(x² + y²)).
+    pub fn radius_of(&self) -> fn(&[f64; 3]) -> f64 {
+        match self {
+            Model::Strip(_) => |x| x[0],
+            Model::Sector(_) => |x| x[0].hypot(x[1]),
+        }
+    }
+
+    fn mesh(&self, ctx: &CaseContext, r: &Resolved) -> Result<Meshed, CaseError> {
+        match self {
+            Model::Strip(s) => mesh_strip(ctx, s, r),
+            Model::Sector(s) => mesh_sector(ctx, s, r),
+        }
+    }
+
+    /// Mesh the model and place its sets, probes and solver choice.
+    pub fn build(self, ctx: &CaseContext, inputs: Resolved) -> Result<ThermalSetup, CaseError> {
+        let m = self.mesh(ctx, &inputs)?;
+        let convection_sets = convection_sets(ctx, &inputs, &m.mesh, m.default_sets)?;
+        let (probes, surface_probe) = place_probes(ctx, &self, &m.mesh, &inputs)?;
+        let linear = LinearChoice::pick(&inputs.solver, m.mesh.num_nodes());
+        Ok(ThermalSetup {
+            inputs,
+            model: self,
+            mesh: m.mesh,
+            geometry: m.geometry,
+            convection_sets,
+            probes,
+            surface_probe,
+            cell_points: m.cell_points,
+            face_points: m.face_points,
+            mesh_info: m.info,
+            mesh_seconds: m.seconds,
+            linear,
+            flux_integral_exact: m.flux_integral_exact,
+        })
+    }
+}
+
+/// A mesher error as a case error (input errors keep their key).
+fn mesh_error(ctx: &CaseContext, e: mesh::MeshError) -> CaseError {
+    match e {
+        mesh::MeshError::Input { key, reason } => ctx.input_error(key, reason),
+        other => CaseError::Analysis {
+            file: ctx.file.clone(),
+            reason: other.to_string(),
+        },
+    }
+}
+
+fn divisions(
+    ctx: &CaseContext,
+    key: &str,
+    count: Option<usize>,
+    size: Option<f64>,
+    default: usize,
+) -> Result<Divisions, CaseError> {
+    match (count, size) {
+        (Some(_), Some(_)) => Err(ctx.input_error(
+            format!("mesh.{key}_elements"),
+            format!("give `{key}_elements` or `{key}_size`, not both"),
+        )),
+        (Some(n), None) => {
+            if n == 0 || n > 100_000 {
+                return Err(ctx.input_error(
+                    format!("mesh.{key}_elements"),
+                    format!("{n} is outside the allowed range [1, 100000]"),
+                ));
+            }
+            Ok(Divisions::Count(n))
+        }
+        (None, Some(h)) => {
+            check_positive(ctx, &format!("mesh.{key}_size"), h, "m")?;
+            Ok(Divisions::Size(h))
+        }
+        (None, None) => Ok(Divisions::Count(default)),
+    }
+}
+
+fn check_points(ctx: &CaseContext, key: &str, n: usize) -> Result<(), CaseError> {
+    if (2..=5).contains(&n) {
+        Ok(())
+    } else {
+        Err(ctx.input_error(
+            key,
+            format!("{n} is outside the allowed range [2, 5] Gauss points per direction"),
+        ))
+    }
+}
+
+fn mesh_strip(ctx: &CaseContext, s: &StripModel, r: &Resolved) -> Result<Meshed, CaseError> {
+    let m = &s.mesh;
+    check_range(ctx, "mesh.axial_grading", m.axial_grading, 1e-3, 1e3, "")?;
+    check_points(ctx, "mesh.cell_points", m.cell_points)?;
+    check_points(ctx, "mesh.face_points", m.face_points)?;
+    for (i, p) in r.probes.iter().enumerate() {
+        if p.theta_deg.is_some() {
+            return Err(ctx.input_error(format!("probe[{i}].theta_deg"), "only for sector3d cases"));
+        }
+    }
+    let disc = &r.disc_dims;
+    let clock = Instant::now();
+    let spec = StripSpec {
+        r_inner: disc.inner_radius,
+        r_outer: disc.outer_radius,
+        half_thickness: disc.half_thickness,
+        radial: divisions(ctx, "radial", m.radial_elements, m.radial_size, 57)?,
+        axial: divisions(ctx, "axial", m.axial_elements, m.axial_size, 2)?,
+        pad_band: Some((r.band.r1, r.band.r2)),
+        axial_grading: m.axial_grading,
+    };
+    let mesh = mesh::strip::strip(&spec).map_err(|e| mesh_error(ctx, e))?;
+    let quality = mesh::quality::quality(&mesh);
+    let seconds = clock.elapsed().as_secs_f64();
+    let geometry = match s.geometry {
+        StripGeometry::Planar => Geometry::Planar { thickness: 1.0 },
+        StripGeometry::Axisymmetric => Geometry::Axisymmetric,
+    };
+    Ok(Meshed {
+        info: MeshInfo::Strip {
+            radial_elements: set_count(&mesh, "friction_face"),
+            axial_elements: set_count(&mesh, "inner_rim"),
+            quality,
+        },
+        mesh,
+        geometry,
+        seconds,
+        default_sets: &["friction_face_free", "inner_rim", "outer_rim"],
+        cell_points: m.cell_points,
+        face_points: m.face_points,
+        flux_integral_exact: Some(strip_flux_integral(&r.load.space, &r.band, geometry)),
+    })
+}
+
+/// ∫ q̂ over the strip's pad band: planar ∫ q̂ dr times the depth; axisymmetric the annulus.
+fn strip_flux_integral(space: &SpaceShape, band: &Band, geometry: Geometry) -> f64 {
+    match geometry {
+        Geometry::Planar { thickness } => match *space {
+            SpaceShape::Uniform { q0 } => q0 * (band.r2 - band.r1) * thickness,
+            SpaceShape::Radial { slope } => {
+                slope * 0.5 * (band.r2.powi(2) - band.r1.powi(2)) * thickness
+            }
+        },
+        _ => space.band_integral(band.r1, band.r2, 2.0 * PI),
+    }
+}
+
+/// The number of faces in a face set.
+fn set_count(mesh: &Mesh, set: &str) -> usize {
+    mesh.face_sets
+        .get(set)
+        .map(|s| s.len(mesh.face_kind()))
+        .unwrap_or(0)
+}
+
+fn mesh_sector(ctx: &CaseContext, s: &SectorModel, r: &Resolved) -> Result<Meshed, CaseError> {
+    let (sector, m) = (&s.sector, &s.mesh);
+    check_range(ctx, "sector.angle_deg", sector.angle_deg, 1e-6, 360.0, "°")?;
+    check_points(ctx, "mesh.cell_points", m.cell_points)?;
+    check_points(ctx, "mesh.face_points", m.face_points)?;
+    let disc = &r.disc_dims;
+    let spec = SectorSpec {
+        r_inner: disc.inner_radius,
+        r_outer: disc.outer_radius,
+        half_thickness: disc.half_thickness,
+        angle_deg: sector.angle_deg,
+        holes: sector
+            .holes
+            .iter()
+            .map(|h| Hole {
+                r: h.r,
+                theta_deg: h.theta_deg,
+                diameter: h.diameter,
+            })
+            .collect(),
+        pad_band: (r.band.r1, r.band.r2),
+        size: m.size,
+        hole_size_ratio: m.hole_size_ratio,
+        chord_tolerance: m.chord_tolerance,
+        layers: m.layers,
+        max_elements: m.max_elements,
+    };
+    let (mesh, report) = mesh::sector::sector(&spec).map_err(|e| mesh_error(ctx, e))?;
+    let flux = band_flux_integral(
+        &r.load.space,
+        r.band.r1,
+        r.band.r2,
+        sector.angle_deg,
+        &spec.holes,
+    );
+    Ok(Meshed {
+        mesh,
+        geometry: Geometry::Solid,
+        seconds: report.mesh_seconds,
+        info: MeshInfo::Sector { spec, report },
+        default_sets: &["friction_face_free", "inner_rim", "outer_rim", "hole_walls"],
+        cell_points: m.cell_points,
+        face_points: m.face_points,
+        flux_integral_exact: flux,
+    })
+}
+
+/// ∫ q̂ dA over the pad band of the sector minus the hole openings, exact: the band
+/// sector's integral less, for each hole, the area of the hole disc inside the annulus
+/// [r1, r2] (two circle–circle lens areas). Holes lie inside the sector (the mesher keeps
+/// them clear of the cuts). For the radial (pressure) flux the holes have no short closed
+/// form: None when a hole meets the band.
+fn band_flux_integral(
+    space: &SpaceShape,
+    r1: f64,
+    r2: f64,
+    angle_deg: f64,
+    holes: &[Hole],
+) -> Option<f64> {
+    let band = space.band_integral(r1, r2, angle_deg.to_radians());
+    let cut: f64 = holes
+        .iter()
+        .map(|h| lens(r2, h.r, 0.5 * h.diameter) - lens(r1, h.r, 0.5 * h.diameter))
+        .sum();
+    match space {
+        SpaceShape::Uniform { q0 } => Some(band - q0 * cut),
+        SpaceShape::Radial { .. } if cut == 0.0 => Some(band),
+        SpaceShape::Radial { .. } => None,
+    }
+}
+
+/// Area of the intersection of the disc of radius `big` about the origin with the disc of
+/// radius `a` about a point at distance `d` (the classic two-circle lens).
+fn lens(big: f64, d: f64, a: f64) -> f64 {
+    if d >= big + a {
+        return 0.0;
+    }
+    if d <= (big - a).abs() {
+        return PI * big.min(a).powi(2);
+    }
+    let alpha = ((d * d + big * big - a * a) / (2.0 * d * big))
+        .clamp(-1.0, 1.0)
+        .acos();
+    let beta = ((d * d + a * a - big * big) / (2.0 * d * a))
+        .clamp(-1.0, 1.0)
+        .acos();
+    let k = (-d + big + a) * (d + big - a) * (d - big + a) * (d + big + a);
+    big * big * alpha + a * a * beta - 0.5 * k.max(0.0).sqrt()
+}
+
+/// The convection face sets: the case's list (checked against the mesh) or `default`.
+fn convection_sets(
+    ctx: &CaseContext,
+    r: &Resolved,
+    mesh: &Mesh,
+    default: &[&str],
+) -> Result<Vec<String>, CaseError> {
+    match &r.convection.sets {
+        Some(s) => {
+            for (i, name) in s.iter().enumerate() {
+                if !mesh.face_sets.contains_key(name) {
+                    let known: Vec<&str> = mesh.face_sets.keys().map(String::as_str).collect();
+                    return Err(ctx.input_error(
+                        format!("convection.sets[{i}]"),
+                        format!("unknown set `{name}`; known: {}", known.join(", ")),
+                    ));
+                }
+            }
+            Ok(s.clone())
+        }
+        None => Ok(default.iter().map(|s| s.to_string()).collect()),
+    }
+}
+
+/// Locate the case's probes (or, without any, `surface`, `mid_depth` and `mid_plane`
+/// at the effective radius r_e and depths 0, h/2, h) and the surface point at r_e used by
+/// the seed check.
+fn place_probes(
+    ctx: &CaseContext,
+    model: &Model,
+    mesh: &Mesh,
+    r: &Resolved,
+) -> Result<(Vec<Probe>, Probe), CaseError> {
+    let re = r.band.effective_radius;
+    let h = r.disc_dims.half_thickness;
+    let mut probes = Vec::new();
+    if r.probes.is_empty() {
+        for (n, x) in [("surface", 0.0), ("mid_depth", 0.5 * h), ("mid_plane", h)] {
+            let point = model.probe_point(re, x, None);
+            probes.push(Probe::locate(ctx, mesh, n, point, "probe")?);
+        }
+    }
+    for (i, p) in r.probes.iter().enumerate() {
+        check_probe_name(ctx, i, p, &probes)?;
+        let point = model.probe_point(p.r, p.x, p.theta_deg);
+        let key = format!("probe[{i}]");
+        probes.push(Probe::locate(ctx, mesh, &p.name, point, &key)?);
+    }
+    let at = model.probe_point(re, 0.0, None);
+    let surface = Probe::locate(ctx, mesh, "surface_re", at, "pad")?;
+    Ok((probes, surface))
+}
+
+/// Probe names must be non-empty, unique and usable as CSV column names.
+fn check_probe_name(
+    ctx: &CaseContext,
+    i: usize,
+    p: &ProbeSpec,
+    existing: &[Probe],
+) -> Result<(), CaseError> {
+    let name = &p.name;
+    if name.is_empty()
+        || name.contains([',', '"', '\n'])
+        || name == "time"
+        || existing.iter().any(|q| &q.name == name)
+    {
+        return Err(ctx.input_error(
+            format!("probe[{i}].name"),
+            format!("`{name}` must be non-empty, unique, not `time` and without commas or quotes"),
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Lens areas: disjoint, contained, and the symmetric half-overlap of two unit circles
+    /// at distance 1 (2π/3 − √3/2).
+    #[test]
+    fn lens_area() {
+        assert_eq!(lens(1.0, 3.0, 1.0), 0.0);
+        assert!((lens(5.0, 1.0, 1.0) - PI).abs() < 1e-15);
+        assert!((lens(1.0, 1.0, 1.0) - (2.0 * PI / 3.0 - 3f64.sqrt() / 2.0)).abs() < 1e-14);
+        // a hole straddling a band edge, against a midpoint-grid quadrature of the
+        // indicator of (inside the hole) ∧ (inside r = 60 mm)
+        let (big, d, a) = (0.060, 0.0605, 0.003);
+        let n = 2000;
+        let h = 2.0 * a / n as f64;
+        let mut area = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                let (x, y) = (d - a + (i as f64 + 0.5) * h, -a + (j as f64 + 0.5) * h);
+                if (x - d).powi(2) + y * y <= a * a && x * x + y * y <= big * big {
+                    area += h * h;
+                }
+            }
+        }
+        let exact = lens(big, d, a);
+        assert!((exact - area).abs() / exact < 1e-3, "{exact} vs {area}");
+    }
+}

@@ -1,0 +1,508 @@
+//! Schema → resolved inputs: materials from the library, the pad band, the flux load of
+//! the `[load]` model (derived physics in [`super::load`]), the end time and scheme, each
+//! value checked against its documented range with its dotted key.
+
+use super::load::{FluxLoad, LoadSummary, SpaceShape, TimeShape, Vehicle};
+use super::schema::{
+    Common, ConvectionSpec, Deceleration, Disc, EndTime, FluxLoadSpec, LinearName, LoadSpec,
+    MaterialSpec, Pad, Partition, PressureLoad, ProbeSpec, SchemeName, SeedCheck, SolverSpec,
+    StressSection, TimeSpec, VehicleLoad, K1,
+};
+use crate::parse::{check_positive, check_range};
+use crate::{CaseContext, CaseError};
+use materials::Material;
+use solver::transient::Scheme;
+use std::f64::consts::PI;
+
+/// The resolved pad band [r1, r2] on the friction face.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Band {
+    pub r1: f64,
+    pub r2: f64,
+    pub effective_radius: f64,
+    pub width: f64,
+}
+
+/// The model-independent inputs of a thermal case, resolved and checked.
+#[derive(Clone, Debug)]
+pub struct Resolved {
+    pub name: String,
+    pub disc_dims: Disc,
+    pub disc: Material,
+    pub pad: Material,
+    pub band: Band,
+    pub load: FluxLoad,
+    pub end_time: f64,
+    pub steps: usize,
+    pub scheme: Scheme,
+    pub output_every: usize,
+    pub initial_temperature: f64,
+    pub convection: ConvectionSpec,
+    pub probes: Vec<ProbeSpec>,
+    pub seed_check: SeedCheck,
+    pub stress: StressSection,
+    pub solver: SolverSpec,
+}
+
+/// Resolve the tables common to strip and sector cases.
+pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
+    check_range(
+        ctx,
+        "initial_temperature",
+        c.initial_temperature,
+        1.0,
+        5000.0,
+        "K",
+    )?;
+    check_disc(ctx, &c.disc)?;
+    let disc = resolve_material(ctx, &c.disc.material, "disc.material")?;
+    let pad = resolve_material(ctx, &c.pad.material, "pad.material")?;
+    let band = resolve_band(ctx, &c.pad, &c.disc)?;
+    let load = resolve_load(ctx, &c.load, &band, &disc, &pad)?;
+    let (end_time, scheme) = resolve_time(ctx, &c.time, load.summary.stop_time)?;
+    check_convection(ctx, &c.convection)?;
+    check_range(
+        ctx,
+        "solver.pcg_tolerance",
+        c.solver.pcg_tolerance,
+        1e-15,
+        1e-6,
+        "",
+    )?;
+    Ok(Resolved {
+        name: c.name.clone(),
+        disc_dims: c.disc.clone(),
+        disc,
+        pad,
+        band,
+        load,
+        end_time,
+        steps: c.time.steps,
+        scheme,
+        output_every: c.time.output_every,
+        initial_temperature: c.initial_temperature,
+        convection: c.convection.clone(),
+        probes: c.probe.clone(),
+        seed_check: c.seed_check.clone(),
+        stress: c.stress.clone(),
+        solver: c.solver.clone(),
+    })
+}
+
+/// The one rule for the disc dimensions: 0 < inner_radius < outer_radius ≤ 2 m and
+/// 0 < half_thickness ≤ 0.5 m.
+pub fn check_disc(ctx: &CaseContext, d: &Disc) -> Result<(), CaseError> {
+    check_positive(ctx, "disc.inner_radius", d.inner_radius, "m")?;
+    check_range(ctx, "disc.inner_radius", d.inner_radius, 0.0, 2.0, "m")?;
+    check_range(ctx, "disc.outer_radius", d.outer_radius, 0.0, 2.0, "m")?;
+    if d.outer_radius <= d.inner_radius {
+        return Err(ctx.input_error(
+            "disc.outer_radius",
+            format!(
+                "{} m must exceed disc.inner_radius = {} m",
+                d.outer_radius, d.inner_radius
+            ),
+        ));
+    }
+    check_positive(ctx, "disc.half_thickness", d.half_thickness, "m")?;
+    check_range(
+        ctx,
+        "disc.half_thickness",
+        d.half_thickness,
+        0.0,
+        0.5,
+        "m (metres: did you give mm?)",
+    )
+}
+
+fn check_convection(ctx: &CaseContext, c: &ConvectionSpec) -> Result<(), CaseError> {
+    check_range(
+        ctx,
+        "convection.film_coefficient",
+        c.film_coefficient,
+        0.0,
+        1e6,
+        "W/(m² K)",
+    )?;
+    check_range(ctx, "convection.ambient", c.ambient, 1.0, 5000.0, "K")
+}
+
+/// Resolve a material against the library; `key` is the dotted key for errors.
+pub fn resolve_material(
+    ctx: &CaseContext,
+    spec: &MaterialSpec,
+    key: &str,
+) -> Result<Material, CaseError> {
+    let unknown = |n: &str| {
+        ctx.input_error(
+            key,
+            format!(
+                "unknown material `{n}`; the library has {}",
+                materials::LIBRARY.join(", ")
+            ),
+        )
+    };
+    let m = match spec {
+        MaterialSpec::Name(n) => materials::library(n).ok_or_else(|| unknown(n))?,
+        MaterialSpec::Table(t) => {
+            let base = match &t.base {
+                Some(b) => Some(materials::library(b).ok_or_else(|| unknown(b))?),
+                None => None,
+            };
+            let b = base.as_ref();
+            let need = |v: Option<f64>, from_base: Option<f64>, k: &str| {
+                v.or(from_base).ok_or_else(|| {
+                    ctx.input_error(
+                        format!("{key}.{k}"),
+                        "missing (give it, or a `base` library material)",
+                    )
+                })
+            };
+            Material {
+                name: t
+                    .name
+                    .clone()
+                    .or(t.base.clone())
+                    .unwrap_or_else(|| "custom".into()),
+                density: need(t.density, b.map(|b| b.density), "density")?,
+                specific_heat: need(t.specific_heat, b.map(|b| b.specific_heat), "specific_heat")?,
+                conductivity: need(t.conductivity, b.map(|b| b.conductivity), "conductivity")?,
+                young_modulus: t.young_modulus.or(b.and_then(|b| b.young_modulus)),
+                poisson_ratio: t.poisson_ratio.or(b.and_then(|b| b.poisson_ratio)),
+                thermal_expansion: t.thermal_expansion.or(b.and_then(|b| b.thermal_expansion)),
+            }
+        }
+    };
+    m.validate().map_err(|e| {
+        ctx.input_error(
+            format!("{key}.{}", e.key),
+            format!("{} {}", e.value, e.reason),
+        )
+    })?;
+    Ok(m)
+}
+
+/// Resolve and check the pad band against the disc.
+pub fn resolve_band(ctx: &CaseContext, pad: &Pad, disc: &Disc) -> Result<Band, CaseError> {
+    let (r1, r2) = match (pad.effective_radius, pad.inner_radius, pad.outer_radius) {
+        (Some(re), None, None) => {
+            let w = pad.width.unwrap_or(0.025);
+            check_positive(ctx, "pad.width", w, "m")?;
+            (re - 0.5 * w, re + 0.5 * w)
+        }
+        (None, Some(a), Some(b)) if pad.width.is_none() => (a, b),
+        _ => {
+            return Err(ctx.input_error(
+                "pad",
+                "give `effective_radius` (+ optional `width`, default 0.025 m) or both `inner_radius` and `outer_radius`",
+            ))
+        }
+    };
+    if !(r1.is_finite() && r2.is_finite() && r2 > r1) {
+        return Err(ctx.input_error("pad", format!("band [{r1}, {r2}] m is empty")));
+    }
+    if r1 < disc.inner_radius - 1e-12 || r2 > disc.outer_radius + 1e-12 {
+        return Err(ctx.input_error(
+            "pad",
+            format!(
+                "pad band [{r1:.6}, {r2:.6}] m lies outside the disc [{}, {}] m",
+                disc.inner_radius, disc.outer_radius
+            ),
+        ));
+    }
+    Ok(Band {
+        r1,
+        r2,
+        effective_radius: 0.5 * (r1 + r2),
+        width: r2 - r1,
+    })
+}
+
+/// Resolve the `[load]` table to a flux load on the pad band.
+pub fn resolve_load(
+    ctx: &CaseContext,
+    load: &LoadSpec,
+    band: &Band,
+    disc: &Material,
+    pad: &Material,
+) -> Result<FluxLoad, CaseError> {
+    match load {
+        LoadSpec::Vehicle(v) => {
+            let partition = resolve_partition(ctx, v.partition, disc, pad)?;
+            let swept_area = resolve_swept_area(ctx, v.swept_area, band)?;
+            resolve_vehicle(ctx, v, partition, swept_area)
+        }
+        LoadSpec::Flux(f) => {
+            let swept_area = resolve_swept_area(ctx, f.swept_area, band)?;
+            resolve_flux(ctx, f, swept_area)
+        }
+        LoadSpec::Pressure(p) => {
+            let partition = resolve_partition(ctx, p.partition, disc, pad)?;
+            let swept_area = resolve_swept_area(ctx, p.swept_area, band)?;
+            resolve_pressure(ctx, p, band, partition, swept_area)
+        }
+    }
+}
+
+/// σ as given, or from the contact materials.
+fn resolve_partition(
+    ctx: &CaseContext,
+    p: Partition,
+    disc: &Material,
+    pad: &Material,
+) -> Result<f64, CaseError> {
+    match p {
+        Partition::Auto => Ok(materials::partition_factor(disc, pad)),
+        Partition::Value(s) => {
+            check_range(ctx, "load.partition", s, 0.0, 1.0, "")?;
+            Ok(s)
+        }
+    }
+}
+
+/// A_p as given, or 2π r_e w.
+fn resolve_swept_area(ctx: &CaseContext, a: Option<f64>, band: &Band) -> Result<f64, CaseError> {
+    match a {
+        Some(a) => {
+            check_positive(ctx, "load.swept_area", a, "m²")?;
+            Ok(a)
+        }
+        None => Ok(2.0 * PI * band.effective_radius * band.width),
+    }
+}
+
+/// The vehicle model: m, V₁, a, K1, σ, A_p, n_f → q(t).
+fn resolve_vehicle(
+    ctx: &CaseContext,
+    l: &VehicleLoad,
+    partition: f64,
+    swept_area: f64,
+) -> Result<FluxLoad, CaseError> {
+    check_range(ctx, "load.mass", l.mass, 1.0, 1.0e5, "kg")?;
+    check_range(ctx, "load.speed_kmph", l.speed_kmph, 0.1, 500.0, "km/h")?;
+    let deceleration = match l.deceleration {
+        Deceleration::Value(a) => {
+            check_range(ctx, "load.deceleration", a, 1e-3, 100.0, "m/s²")?;
+            a
+        }
+        Deceleration::RearWheel => rear_wheel(ctx, l)?,
+    };
+    let k1 = match l.k1 {
+        K1::Value(k) => {
+            check_range(ctx, "load.k1", k, 1.0, 3.0, "")?;
+            k
+        }
+        K1::Wheel => wheel_k1(ctx, l)?,
+    };
+    let faces = l.faces.unwrap_or(2.0);
+    check_range(ctx, "load.faces", faces, 1.0, 2.0, "")?;
+    Ok(Vehicle {
+        mass: l.mass,
+        speed: l.speed_kmph / 3.6,
+        deceleration,
+        k1,
+        partition,
+        swept_area,
+        faces,
+    }
+    .flux())
+}
+
+/// a = g c μ/(1 + μ h/l), each input checked.
+fn rear_wheel(ctx: &CaseContext, l: &VehicleLoad) -> Result<f64, CaseError> {
+    let g = l.gravity.unwrap_or(9.81);
+    check_range(ctx, "load.gravity", g, 0.1, 100.0, "m/s²")?;
+    let c = l
+        .rear_load_fraction
+        .ok_or_else(|| ctx.input_error("load.rear_load_fraction", "missing"))?;
+    check_range(ctx, "load.rear_load_fraction", c, 0.0, 1.0, "")?;
+    let h = l.cg_height.unwrap_or(0.62218);
+    check_range(ctx, "load.cg_height", h, 0.0, 10.0, "m")?;
+    let wb = l.wheelbase.unwrap_or(1.33);
+    check_range(ctx, "load.wheelbase", wb, 0.1, 20.0, "m")?;
+    let mu = l.tyre_friction.unwrap_or(0.7);
+    check_range(ctx, "load.tyre_friction", mu, 0.01, 2.0, "")?;
+    Ok(super::load::rear_wheel_deceleration(g, c, h, wb, mu))
+}
+
+/// K1 = 1 + I_w/(m R²), I_w given or m_w R².
+fn wheel_k1(ctx: &CaseContext, l: &VehicleLoad) -> Result<f64, CaseError> {
+    let radius = l.rolling_radius.unwrap_or(0.3);
+    check_range(ctx, "load.rolling_radius", radius, 0.05, 2.0, "m")?;
+    let inertia = match (l.wheel_inertia, l.wheel_mass) {
+        (Some(i), None) => i,
+        (None, m) => m.unwrap_or(12.0) * radius * radius,
+        (Some(_), Some(_)) => {
+            return Err(ctx.input_error(
+                "load.wheel_inertia",
+                "give wheel_inertia or wheel_mass, not both",
+            ))
+        }
+    };
+    check_range(ctx, "load.wheel_inertia", inertia, 0.0, 1e4, "kg m²")?;
+    Ok(super::load::rotating_mass_factor(inertia, l.mass, radius))
+}
+
+/// The flux model: q₀ (1 − t/t_d), or a table; uniform on the band.
+fn resolve_flux(
+    ctx: &CaseContext,
+    l: &FluxLoadSpec,
+    swept_area: f64,
+) -> Result<FluxLoad, CaseError> {
+    let (space, time) = match (l.peak_flux, l.duration, &l.table) {
+        (Some(q0), Some(td), None) => {
+            check_range(ctx, "load.peak_flux", q0, 0.0, 1e9, "W/m²")?;
+            check_positive(ctx, "load.duration", td, "s")?;
+            (
+                SpaceShape::Uniform { q0 },
+                TimeShape::LinearDecay { stop: td },
+            )
+        }
+        (None, None, Some(t)) => (SpaceShape::Uniform { q0: 1.0 }, flux_table(ctx, t)?),
+        _ => {
+            return Err(ctx.input_error(
+                "load",
+                "model \"flux\" needs `peak_flux` + `duration`, or `table`",
+            ))
+        }
+    };
+    let q0 = match &time {
+        TimeShape::Table(p) => p[0].1,
+        _ => space.eval(0.0),
+    };
+    let total = swept_area * space.eval(0.0) * time.integral();
+    Ok(FluxLoad {
+        summary: LoadSummary {
+            model: "flux".into(),
+            stop_time: time.end(),
+            partition: 1.0,
+            swept_area,
+            q0,
+            total_heat_face: total,
+            ..Default::default()
+        },
+        space,
+        time,
+    })
+}
+
+/// A `[[t, q], …]` table: at least two rows, finite, t ≥ 0, strictly increasing.
+fn flux_table(ctx: &CaseContext, t: &[[f64; 2]]) -> Result<TimeShape, CaseError> {
+    if t.len() < 2 {
+        return Err(ctx.input_error("load.table", "needs at least two [time, flux] rows"));
+    }
+    for (i, w) in t.windows(2).enumerate() {
+        if w[1][0] <= w[0][0] || w[1][0].is_nan() {
+            return Err(ctx.input_error(
+                format!("load.table[{}]", i + 1),
+                "times must increase strictly",
+            ));
+        }
+    }
+    if t.iter()
+        .any(|r| !r[0].is_finite() || !r[1].is_finite() || r[0] < 0.0)
+    {
+        return Err(ctx.input_error("load.table", "rows must be finite with time ≥ 0"));
+    }
+    Ok(TimeShape::Table(t.iter().map(|r| (r[0], r[1])).collect()))
+}
+
+/// The pressure model: q(r, t) = σ f p ω₀ (1 − t/t_s) r (θ_p/360°).
+fn resolve_pressure(
+    ctx: &CaseContext,
+    l: &PressureLoad,
+    band: &Band,
+    partition: f64,
+    swept_area: f64,
+) -> Result<FluxLoad, CaseError> {
+    let f = l.friction_coefficient;
+    check_range(ctx, "load.friction_coefficient", f, 0.0, 2.0, "")?;
+    check_range(ctx, "load.pressure", l.pressure, 0.0, 1e9, "Pa")?;
+    check_range(ctx, "load.omega0", l.omega0, 0.0, 1e5, "rad/s")?;
+    let ts = l.stop_time;
+    check_positive(ctx, "load.stop_time", ts, "s")?;
+    let ang = l.pad_angle_deg;
+    check_range(ctx, "load.pad_angle_deg", ang, 0.0, 360.0, "°")?;
+    let slope = partition * f * l.pressure * l.omega0 * ang / 360.0;
+    // ∫ q̂ dA over the annular band = slope · 2π (r2³ − r1³)/3
+    let band_int = slope * 2.0 * PI * (band.r2.powi(3) - band.r1.powi(3)) / 3.0;
+    Ok(FluxLoad {
+        space: SpaceShape::Radial { slope },
+        time: TimeShape::LinearDecay { stop: ts },
+        summary: LoadSummary {
+            model: "pressure".into(),
+            stop_time: ts,
+            partition,
+            swept_area,
+            q0: slope * band.effective_radius,
+            total_heat_face: band_int * 0.5 * ts,
+            ..Default::default()
+        },
+    })
+}
+
+/// The end time and the scheme.
+pub fn resolve_time(
+    ctx: &CaseContext,
+    t: &TimeSpec,
+    stop: f64,
+) -> Result<(f64, Scheme), CaseError> {
+    let end = match t.end {
+        EndTime::Seconds(s) => {
+            check_range(ctx, "time.end", s, 1e-9, 1e7, "s")?;
+            s
+        }
+        EndTime::Stop => stop,
+    };
+    if !(end > 0.0 && end.is_finite()) {
+        return Err(ctx.input_error("time.end", format!("end time {end} s must be > 0")));
+    }
+    if t.steps == 0 || t.steps > 10_000_000 {
+        return Err(ctx.input_error(
+            "time.steps",
+            format!("{} is outside the allowed range [1, 10000000]", t.steps),
+        ));
+    }
+    if t.output_every == 0 {
+        return Err(ctx.input_error(
+            "time.output_every",
+            "0 is outside the allowed range [1, steps]",
+        ));
+    }
+    let scheme = match t.scheme {
+        SchemeName::Bdf2 => {
+            if t.theta.is_some() {
+                return Err(ctx.input_error("time.theta", "only used with scheme = \"theta\""));
+            }
+            Scheme::Bdf2
+        }
+        SchemeName::Theta => {
+            let theta = t.theta.unwrap_or(1.0);
+            check_range(ctx, "time.theta", theta, 0.5, 1.0, "")?;
+            Scheme::Theta { theta }
+        }
+    };
+    Ok((end, scheme))
+}
+
+/// The resolved linear-solver choice.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LinearChoice {
+    Cholesky,
+    Pcg { tolerance: f64 },
+}
+
+impl LinearChoice {
+    /// The solver of `spec` for `dofs` unknowns (the tolerance is checked in [`resolve`]).
+    pub fn pick(spec: &SolverSpec, dofs: usize) -> Self {
+        let pcg = LinearChoice::Pcg {
+            tolerance: spec.pcg_tolerance,
+        };
+        match spec.linear {
+            LinearName::Cholesky => LinearChoice::Cholesky,
+            LinearName::Pcg => pcg,
+            LinearName::Auto if dofs <= spec.auto_cholesky_limit => LinearChoice::Cholesky,
+            LinearName::Auto => pcg,
+        }
+    }
+}

@@ -1,0 +1,922 @@
+//! The thermal case-file schema (`model = "strip2d"` and `"sector3d"`): one struct per
+//! model, shared sub-tables, the `[load]` table as an enum of its three models, and typed
+//! enums wherever the file takes a keyword. All quantities are SI: m, s, K, W, kg, Pa —
+//! except `speed_kmph` (km/h) and angles in degrees (`*_deg`). README.md documents every
+//! key; keep the two in step.
+//!
+//! Parsing: the document is a `toml::Table` read once from the text. The `model` keys (of
+//! the document and of `[load]`) are read by hand and the matching struct deserialized with
+//! `serde_path_to_error`, so every error keeps its dotted key (serde's own tagged enums
+//! would buffer the table and lose the path). A `[load]` key of another load model is an
+//! error naming the model it belongs to.
+
+use crate::parse::from_table;
+use crate::{CaseContext, CaseError};
+use serde::de::{self, Deserializer, Unexpected, Visitor};
+use serde::Deserialize;
+use std::fmt;
+
+/// A number, or one keyword: `$name::$kw` for `$word`, `$name::$num(f64)` for a number.
+macro_rules! number_or_keyword {
+    ($(#[$m:meta])* $name:ident { $kw:ident = $word:literal, $num:ident($what:literal) }) => {
+        $(#[$m])*
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub enum $name {
+            $kw,
+            $num(f64),
+        }
+        impl<'de> Deserialize<'de> for $name {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                struct V;
+                impl Visitor<'_> for V {
+                    type Value = $name;
+                    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                        f.write_str(concat!("\"", $word, "\" or ", $what))
+                    }
+                    fn visit_f64<E: de::Error>(self, v: f64) -> Result<$name, E> {
+                        Ok($name::$num(v))
+                    }
+                    fn visit_i64<E: de::Error>(self, v: i64) -> Result<$name, E> {
+                        Ok($name::$num(v as f64))
+                    }
+                    fn visit_u64<E: de::Error>(self, v: u64) -> Result<$name, E> {
+                        Ok($name::$num(v as f64))
+                    }
+                    fn visit_str<E: de::Error>(self, v: &str) -> Result<$name, E> {
+                        if v == $word {
+                            Ok($name::$kw)
+                        } else {
+                            Err(E::invalid_value(Unexpected::Str(v), &self))
+                        }
+                    }
+                }
+                d.deserialize_any(V)
+            }
+        }
+    };
+}
+
+number_or_keyword!(
+    /// `load.deceleration`: a in m/s², or the rear-wheel-limited a = g c μ/(1 + μ h/l).
+    Deceleration { RearWheel = "rear_wheel", Value("a number in m/s²") }
+);
+number_or_keyword!(
+    /// `load.k1`: the rotating-mass factor, or K1 = 1 + I_w/(m R²) of the wheel.
+    K1 { Wheel = "wheel", Value("a number in [1, 3]") }
+);
+number_or_keyword!(
+    /// `load.partition`: σ, or the contact-material formula σ = 1/(1 + √(ρ_p c_p k_p / ρ_d c_d k_d)).
+    Partition { Auto = "auto", Value("a number in [0, 1]") }
+);
+number_or_keyword!(
+    /// `time.end`: the load's stopping time, or seconds.
+    EndTime { Stop = "stop", Seconds("a time in seconds") }
+);
+
+/// A material: a library name, or a table (`base` + overrides, or every value). The
+/// dispatch is by hand (a string or a table) so that an error inside the table keeps its
+/// key and serde's reason.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MaterialSpec {
+    Name(String),
+    Table(MaterialTable),
+}
+
+impl<'de> Deserialize<'de> for MaterialSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = MaterialSpec;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a library material name or a material table")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<MaterialSpec, E> {
+                Ok(MaterialSpec::Name(v.to_string()))
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<MaterialSpec, A::Error> {
+                MaterialTable::deserialize(de::value::MapAccessDeserializer::new(map))
+                    .map(MaterialSpec::Table)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// An inline material table: every value, or a `base` library material and overrides.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialTable {
+    pub base: Option<String>,
+    pub name: Option<String>,
+    pub density: Option<f64>,
+    pub specific_heat: Option<f64>,
+    pub conductivity: Option<f64>,
+    pub young_modulus: Option<f64>,
+    pub poisson_ratio: Option<f64>,
+    pub thermal_expansion: Option<f64>,
+}
+
+fn default_cast_iron() -> MaterialSpec {
+    MaterialSpec::Name("cast_iron".into())
+}
+fn default_pad() -> MaterialSpec {
+    MaterialSpec::Name("pad".into())
+}
+
+/// `[disc]`
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Disc {
+    /// m, default 0.040 (assumed)
+    #[serde(default = "d_inner")]
+    pub inner_radius: f64,
+    /// m, default 0.125 (assumed)
+    #[serde(default = "d_outer")]
+    pub outer_radius: f64,
+    /// m, default 0.003
+    #[serde(default = "d_half")]
+    pub half_thickness: f64,
+    #[serde(default = "default_cast_iron")]
+    pub material: MaterialSpec,
+}
+fn d_inner() -> f64 {
+    0.040
+}
+fn d_outer() -> f64 {
+    0.125
+}
+fn d_half() -> f64 {
+    0.003
+}
+
+/// `[pad]`: the band [r_e − w/2, r_e + w/2], or [inner_radius, outer_radius].
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pad {
+    pub effective_radius: Option<f64>,
+    /// m, default 0.025
+    pub width: Option<f64>,
+    pub inner_radius: Option<f64>,
+    pub outer_radius: Option<f64>,
+    #[serde(default = "default_pad")]
+    pub material: MaterialSpec,
+}
+
+/// `[load] model = "vehicle"`: the braking motorcycle.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleLoad {
+    /// m, kg
+    pub mass: f64,
+    /// V₁, km/h
+    pub speed_kmph: f64,
+    #[serde(default = "d_decel")]
+    pub deceleration: Deceleration,
+    /// c (required with `deceleration = "rear_wheel"`)
+    pub rear_load_fraction: Option<f64>,
+    /// h, m, default 0.62218
+    pub cg_height: Option<f64>,
+    /// l, m, default 1.33
+    pub wheelbase: Option<f64>,
+    /// μ, default 0.7
+    pub tyre_friction: Option<f64>,
+    /// g, m/s², default 9.81
+    pub gravity: Option<f64>,
+    #[serde(default = "d_k1")]
+    pub k1: K1,
+    /// m_w, kg (I_w = m_w R²), default 12
+    pub wheel_mass: Option<f64>,
+    /// I_w, kg m²
+    pub wheel_inertia: Option<f64>,
+    /// R, m, default 0.3
+    pub rolling_radius: Option<f64>,
+    #[serde(default = "d_partition")]
+    pub partition: Partition,
+    /// A_p of one face, m² (default 2π r_e w)
+    pub swept_area: Option<f64>,
+    /// friction faces sharing the heat, default 2
+    pub faces: Option<f64>,
+}
+fn d_decel() -> Deceleration {
+    Deceleration::RearWheel
+}
+fn d_k1() -> K1 {
+    K1::Wheel
+}
+fn d_partition() -> Partition {
+    Partition::Auto
+}
+
+/// `[load] model = "flux"`: q(t) = q₀ (1 − t/t_d), or a piecewise-linear table.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluxLoadSpec {
+    /// q₀, W/m²
+    pub peak_flux: Option<f64>,
+    /// t_d, s
+    pub duration: Option<f64>,
+    /// `[[t, q], …]`
+    pub table: Option<Vec<[f64; 2]>>,
+    /// A_p of one face, m² (default 2π r_e w), for `total_heat_face`
+    pub swept_area: Option<f64>,
+}
+
+/// `[load] model = "pressure"`: q(r, t) = σ f p ω₀ (1 − t/t_s) r (θ_p/360°).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PressureLoad {
+    pub friction_coefficient: f64,
+    /// Pa
+    pub pressure: f64,
+    /// rad/s
+    pub omega0: f64,
+    /// s
+    pub stop_time: f64,
+    /// degrees
+    pub pad_angle_deg: f64,
+    #[serde(default = "d_partition")]
+    pub partition: Partition,
+    /// A_p of one face, m² (default 2π r_e w), for the summary
+    pub swept_area: Option<f64>,
+}
+
+/// `[load]`, by its `model` key.
+#[derive(Clone, Debug)]
+pub enum LoadSpec {
+    Vehicle(VehicleLoad),
+    Flux(FluxLoadSpec),
+    Pressure(PressureLoad),
+}
+
+/// The load models and the keys of each (besides `model`).
+pub fn load_models() -> [(&'static str, &'static [&'static str]); 3] {
+    [
+        ("vehicle", crate::parse::struct_fields::<VehicleLoad>()),
+        ("flux", crate::parse::struct_fields::<FluxLoadSpec>()),
+        ("pressure", crate::parse::struct_fields::<PressureLoad>()),
+    ]
+}
+
+impl LoadSpec {
+    /// Parse the `[load]` table: read `model`, refuse keys of the other models (naming
+    /// the model they belong to), then deserialize the model's struct.
+    pub fn parse(ctx: &CaseContext, mut table: toml::Table) -> Result<Self, CaseError> {
+        let models = load_models();
+        let names: Vec<String> = models.iter().map(|(m, _)| format!("\"{m}\"")).collect();
+        let model = match table.remove("model") {
+            Some(toml::Value::String(m)) => m,
+            Some(other) => {
+                return Err(ctx.input_error(
+                    "load.model",
+                    format!("{other} must be one of {}", names.join(", ")),
+                ))
+            }
+            None => {
+                return Err(ctx.input_error(
+                    "load.model",
+                    format!("missing; expected one of {}", names.join(", ")),
+                ))
+            }
+        };
+        let Some((_, own)) = models.iter().find(|(m, _)| *m == model) else {
+            return Err(ctx.input_error(
+                "load.model",
+                format!("`{model}`: expected one of {}", names.join(", ")),
+            ));
+        };
+        for key in table.keys() {
+            if own.contains(&key.as_str()) {
+                continue;
+            }
+            let owners: Vec<String> = models
+                .iter()
+                .filter(|(_, f)| f.contains(&key.as_str()))
+                .map(|(m, _)| format!("`{m}`"))
+                .collect();
+            if !owners.is_empty() {
+                let noun = if owners.len() == 1 { "model" } else { "models" };
+                return Err(ctx.input_error(
+                    format!("load.{key}"),
+                    format!(
+                        "`load.{key}` belongs to load {noun} {}, not `{model}`",
+                        owners.join(", ")
+                    ),
+                ));
+            }
+        }
+        Ok(match model.as_str() {
+            "vehicle" => LoadSpec::Vehicle(from_table(ctx, "load", table)?),
+            "flux" => LoadSpec::Flux(from_table(ctx, "load", table)?),
+            _ => LoadSpec::Pressure(from_table(ctx, "load", table)?),
+        })
+    }
+}
+
+/// `[convection]`
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConvectionSpec {
+    /// h, W/(m² K), default 12 (as read; assumed). 0 = adiabatic.
+    #[serde(default = "d_h")]
+    pub film_coefficient: f64,
+    /// K, default 300
+    #[serde(default = "d_ambient")]
+    pub ambient: f64,
+    /// face sets that convect (default: every face but the pad band, mid-plane and cuts)
+    pub sets: Option<Vec<String>>,
+}
+fn d_h() -> f64 {
+    12.0
+}
+fn d_ambient() -> f64 {
+    300.0
+}
+impl Default for ConvectionSpec {
+    fn default() -> Self {
+        ConvectionSpec {
+            film_coefficient: d_h(),
+            ambient: d_ambient(),
+            sets: None,
+        }
+    }
+}
+
+/// `time.scheme`
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum SchemeName {
+    /// 2nd-order backward differences (L-stable), the default
+    #[default]
+    Bdf2,
+    /// the θ-method with `time.theta`
+    Theta,
+}
+
+/// `[time]`
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    /// "stop" (default) or seconds
+    #[serde(default = "d_end")]
+    pub end: EndTime,
+    /// default 200
+    #[serde(default = "d_steps")]
+    pub steps: usize,
+    #[serde(default)]
+    pub scheme: SchemeName,
+    /// θ ∈ [0.5, 1], default 1 (with scheme = "theta")
+    pub theta: Option<f64>,
+    /// write fields every n steps (and the last), default 10
+    #[serde(default = "d_every")]
+    pub output_every: usize,
+}
+fn d_end() -> EndTime {
+    EndTime::Stop
+}
+fn d_steps() -> usize {
+    200
+}
+fn d_every() -> usize {
+    10
+}
+impl Default for TimeSpec {
+    fn default() -> Self {
+        TimeSpec {
+            end: d_end(),
+            steps: d_steps(),
+            scheme: SchemeName::Bdf2,
+            theta: None,
+            output_every: d_every(),
+        }
+    }
+}
+
+/// `[[probe]]`: a point where the temperature history is recorded (interpolated).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeSpec {
+    pub name: String,
+    /// radius, m
+    pub r: f64,
+    /// axial depth from the friction face, m
+    pub x: f64,
+    /// sector only: angle, degrees (default: half the sector angle)
+    pub theta_deg: Option<f64>,
+}
+
+/// `[seed_check]`: the seed's average-rise check.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SeedCheck {
+    /// K1 used by the seed's check, default 1.1
+    #[serde(default = "d_seed_k1")]
+    pub k1: f64,
+    /// heated thickness (whole disc), m, default 0.006
+    #[serde(default = "d_seed_th")]
+    pub thickness: f64,
+}
+fn d_seed_k1() -> f64 {
+    1.1
+}
+fn d_seed_th() -> f64 {
+    0.006
+}
+impl Default for SeedCheck {
+    fn default() -> Self {
+        SeedCheck {
+            k1: d_seed_k1(),
+            thickness: d_seed_th(),
+        }
+    }
+}
+
+/// `solver.linear`
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum LinearName {
+    /// Cholesky up to `auto_cholesky_limit` dofs, PCG above (default)
+    #[default]
+    Auto,
+    Cholesky,
+    Pcg,
+}
+
+/// `[solver]`: the linear solver of the time steps.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    #[serde(default)]
+    pub linear: LinearName,
+    /// relative residual of PCG, default 1e-12
+    #[serde(default = "d_pcg_tol")]
+    pub pcg_tolerance: f64,
+    /// "auto": Cholesky up to this many dofs (its factor needs ~4 kB per dof on thin
+    /// 3D discs: 2 GB at ~5e5 dofs), PCG above. Default 500 000.
+    #[serde(default = "d_auto_limit")]
+    pub auto_cholesky_limit: usize,
+}
+fn d_pcg_tol() -> f64 {
+    1e-12
+}
+fn d_auto_limit() -> usize {
+    500_000
+}
+impl Default for SolverSpec {
+    fn default() -> Self {
+        SolverSpec {
+            linear: LinearName::Auto,
+            pcg_tolerance: d_pcg_tol(),
+            auto_cholesky_limit: d_auto_limit(),
+        }
+    }
+}
+
+/// `stress.idealisation`
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum IdealisationName {
+    PlaneStress,
+    PlaneStrain,
+    Axisymmetric,
+    Solid,
+}
+
+/// `stress.constraints[i].component`: strip r|radial, x|axial; sector x|y|z|axial|r|radial.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum Component {
+    R,
+    Radial,
+    X,
+    Axial,
+    Y,
+    Z,
+}
+
+/// A time of the thermal run for the stress pass: seconds, or a named time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StressTime {
+    /// the time of the peak temperature
+    Peak,
+    /// the stop time
+    Stop,
+    /// every output time
+    All,
+    Seconds(f64),
+}
+
+impl<'de> Deserialize<'de> for StressTime {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = StressTime;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("seconds or one of \"peak\", \"stop\", \"all\"")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<StressTime, E> {
+                Ok(StressTime::Seconds(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<StressTime, E> {
+                Ok(StressTime::Seconds(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<StressTime, E> {
+                Ok(StressTime::Seconds(v as f64))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<StressTime, E> {
+                match v {
+                    "peak" => Ok(StressTime::Peak),
+                    "stop" => Ok(StressTime::Stop),
+                    "all" => Ok(StressTime::All),
+                    _ => Err(E::invalid_value(Unexpected::Str(v), &self)),
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// `u_component = value` on a named node set.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ConstraintSpec {
+    pub set: String,
+    pub component: Component,
+    /// Prescribed displacement, m (default 0).
+    #[serde(default)]
+    pub value: f64,
+}
+
+/// The `[stress]` table of a strip or sector case.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StressSection {
+    /// Run the stress analysis (default false).
+    #[serde(default)]
+    pub enabled: bool,
+    /// default: planar strip → plane_stress (as in ANSYS), axisymmetric strip →
+    /// axisymmetric, sector → solid.
+    #[serde(default)]
+    pub idealisation: Option<IdealisationName>,
+    /// Times to solve at (default ["all"]).
+    #[serde(default)]
+    pub times: Option<Vec<StressTime>>,
+    /// Displacement constraints; absent → the documented defaults.
+    #[serde(default)]
+    pub constraints: Option<Vec<ConstraintSpec>>,
+    /// T_ref in K (default: the initial temperature).
+    #[serde(default)]
+    pub reference_temperature: Option<f64>,
+    /// Fix `inner_rim` radially (a rigid hub), default false.
+    #[serde(default)]
+    pub hub_constraint: bool,
+}
+
+/// `geometry` of a strip.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum StripGeometry {
+    /// unit depth, as the seed's ANSYS study (default)
+    #[default]
+    Planar,
+    /// 2πr
+    Axisymmetric,
+}
+
+impl StripGeometry {
+    pub fn name(self) -> &'static str {
+        match self {
+            StripGeometry::Planar => "planar",
+            StripGeometry::Axisymmetric => "axisymmetric",
+        }
+    }
+}
+
+/// `[mesh]` of a strip: counts or sizes per direction.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StripMesh {
+    /// radial element count (default: from `radial_size`, else 57)
+    pub radial_elements: Option<usize>,
+    /// target radial element size, m
+    pub radial_size: Option<f64>,
+    /// axial element count through the half thickness (default 2, as the seed)
+    pub axial_elements: Option<usize>,
+    pub axial_size: Option<f64>,
+    /// last/first axial element size (>1: finer at the friction face), default 1
+    #[serde(default = "d_grading")]
+    pub axial_grading: f64,
+    /// Gauss points per direction in cells (2..5, default 3) and on edges (default 3)
+    #[serde(default = "d_points")]
+    pub cell_points: usize,
+    #[serde(default = "d_points")]
+    pub face_points: usize,
+}
+fn d_grading() -> f64 {
+    1.0
+}
+fn d_points() -> usize {
+    3
+}
+impl Default for StripMesh {
+    fn default() -> Self {
+        StripMesh {
+            radial_elements: None,
+            radial_size: None,
+            axial_elements: None,
+            axial_size: None,
+            axial_grading: 1.0,
+            cell_points: 3,
+            face_points: 3,
+        }
+    }
+}
+
+/// `[sector]`: the angle and the holes.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectorGeometry {
+    /// degrees, (0, 360], default 60
+    #[serde(default = "d_angle")]
+    pub angle_deg: f64,
+    /// default: four Ø 6 mm holes at (60 mm, 12°), (75, 24°), (90, 36°), (105, 48°) (assumed)
+    #[serde(default = "d_holes")]
+    pub holes: Vec<HoleSpec>,
+}
+fn d_angle() -> f64 {
+    60.0
+}
+fn d_holes() -> Vec<HoleSpec> {
+    [(0.060, 12.0), (0.075, 24.0), (0.090, 36.0), (0.105, 48.0)]
+        .into_iter()
+        .map(|(r, theta_deg)| HoleSpec {
+            r,
+            theta_deg,
+            diameter: 0.006,
+        })
+        .collect()
+}
+impl Default for SectorGeometry {
+    fn default() -> Self {
+        SectorGeometry {
+            angle_deg: d_angle(),
+            holes: d_holes(),
+        }
+    }
+}
+
+/// A hole: centre radius (m), angle (degrees), diameter (m).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HoleSpec {
+    pub r: f64,
+    pub theta_deg: f64,
+    pub diameter: f64,
+}
+
+/// `[mesh]` of a sector.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectorMesh {
+    /// target element size away from holes, m (default 0.004)
+    #[serde(default = "d_size")]
+    pub size: f64,
+    /// size at hole walls / size, (0, 1] (default 0.25)
+    #[serde(default = "d_ratio")]
+    pub hole_size_ratio: f64,
+    /// largest chord sagitta on arcs, m (default 2e-5)
+    #[serde(default = "d_chord")]
+    pub chord_tolerance: f64,
+    /// brick layers through the half thickness (default 2; the seed used 1)
+    #[serde(default = "d_layers")]
+    pub layers: usize,
+    /// element budget (default 200 000)
+    #[serde(default = "d_budget")]
+    pub max_elements: usize,
+    #[serde(default = "d_points")]
+    pub cell_points: usize,
+    #[serde(default = "d_points")]
+    pub face_points: usize,
+}
+fn d_size() -> f64 {
+    0.004
+}
+fn d_ratio() -> f64 {
+    0.25
+}
+fn d_chord() -> f64 {
+    2e-5
+}
+fn d_layers() -> usize {
+    2
+}
+fn d_budget() -> usize {
+    200_000
+}
+impl Default for SectorMesh {
+    fn default() -> Self {
+        SectorMesh {
+            size: d_size(),
+            hole_size_ratio: d_ratio(),
+            chord_tolerance: d_chord(),
+            layers: d_layers(),
+            max_elements: d_budget(),
+            cell_points: 3,
+            face_points: 3,
+        }
+    }
+}
+
+/// `[compare]`: the 2D strips solved beside the sector for the 2D-vs-3D table.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Compare {
+    /// default true
+    #[serde(default = "d_true")]
+    pub strip: bool,
+    /// radial elements of the comparison strips (default 57)
+    #[serde(default = "d_radial")]
+    pub radial_elements: usize,
+}
+fn d_true() -> bool {
+    true
+}
+fn d_radial() -> usize {
+    57
+}
+impl Default for Compare {
+    fn default() -> Self {
+        Compare {
+            strip: true,
+            radial_elements: d_radial(),
+        }
+    }
+}
+
+fn d_t0() -> f64 {
+    300.0
+}
+
+/// A `strip2d` case file (without `model` and `[load]`, which are read by hand).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StripDoc {
+    pub name: String,
+    #[serde(default)]
+    pub geometry: StripGeometry,
+    /// K, default 300
+    #[serde(default = "d_t0")]
+    pub initial_temperature: f64,
+    pub disc: Disc,
+    pub pad: Pad,
+    #[serde(default)]
+    pub convection: ConvectionSpec,
+    #[serde(default)]
+    pub time: TimeSpec,
+    #[serde(default)]
+    pub mesh: StripMesh,
+    #[serde(default)]
+    pub probe: Vec<ProbeSpec>,
+    #[serde(default)]
+    pub seed_check: SeedCheck,
+    #[serde(default)]
+    pub stress: StressSection,
+    #[serde(default)]
+    pub solver: SolverSpec,
+}
+
+/// A `sector3d` case file (without `model` and `[load]`, which are read by hand).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectorDoc {
+    pub name: String,
+    /// K, default 300
+    #[serde(default = "d_t0")]
+    pub initial_temperature: f64,
+    pub disc: Disc,
+    pub pad: Pad,
+    #[serde(default)]
+    pub convection: ConvectionSpec,
+    #[serde(default)]
+    pub time: TimeSpec,
+    #[serde(default)]
+    pub sector: SectorGeometry,
+    #[serde(default)]
+    pub mesh: SectorMesh,
+    #[serde(default)]
+    pub probe: Vec<ProbeSpec>,
+    #[serde(default)]
+    pub seed_check: SeedCheck,
+    #[serde(default)]
+    pub compare: Compare,
+    #[serde(default)]
+    pub stress: StressSection,
+    #[serde(default)]
+    pub solver: SolverSpec,
+}
+
+/// The tables shared by both thermal models.
+#[derive(Clone, Debug)]
+pub struct Common {
+    pub name: String,
+    pub initial_temperature: f64,
+    pub disc: Disc,
+    pub pad: Pad,
+    pub load: LoadSpec,
+    pub convection: ConvectionSpec,
+    pub time: TimeSpec,
+    pub probe: Vec<ProbeSpec>,
+    pub seed_check: SeedCheck,
+    pub stress: StressSection,
+    pub solver: SolverSpec,
+}
+
+/// The model-specific tables.
+#[derive(Clone, Debug)]
+pub enum ModelSpec {
+    Strip {
+        geometry: StripGeometry,
+        mesh: StripMesh,
+    },
+    Sector {
+        sector: SectorGeometry,
+        mesh: SectorMesh,
+        compare: Compare,
+    },
+}
+
+/// A parsed thermal case.
+#[derive(Clone, Debug)]
+pub struct ThermalCase {
+    pub common: Common,
+    pub model: ModelSpec,
+}
+
+/// Which thermal model a document is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ThermalKind {
+    Strip,
+    Sector,
+}
+
+impl ThermalCase {
+    /// Parse a thermal case document (the `model` key already read as `kind`).
+    pub fn parse(
+        ctx: &CaseContext,
+        kind: ThermalKind,
+        mut doc: toml::Table,
+    ) -> Result<Self, CaseError> {
+        doc.remove("model");
+        let load = match doc.remove("load") {
+            Some(toml::Value::Table(t)) => LoadSpec::parse(ctx, t)?,
+            Some(_) => return Err(ctx.input_error("load", "must be a table")),
+            None => return Err(ctx.input_error("load", "missing")),
+        };
+        Ok(match kind {
+            ThermalKind::Strip => {
+                let d: StripDoc = from_table(ctx, "", doc)?;
+                ThermalCase {
+                    common: Common {
+                        name: d.name,
+                        initial_temperature: d.initial_temperature,
+                        disc: d.disc,
+                        pad: d.pad,
+                        load,
+                        convection: d.convection,
+                        time: d.time,
+                        probe: d.probe,
+                        seed_check: d.seed_check,
+                        stress: d.stress,
+                        solver: d.solver,
+                    },
+                    model: ModelSpec::Strip {
+                        geometry: d.geometry,
+                        mesh: d.mesh,
+                    },
+                }
+            }
+            ThermalKind::Sector => {
+                let d: SectorDoc = from_table(ctx, "", doc)?;
+                ThermalCase {
+                    common: Common {
+                        name: d.name,
+                        initial_temperature: d.initial_temperature,
+                        disc: d.disc,
+                        pad: d.pad,
+                        load,
+                        convection: d.convection,
+                        time: d.time,
+                        probe: d.probe,
+                        seed_check: d.seed_check,
+                        stress: d.stress,
+                        solver: d.solver,
+                    },
+                    model: ModelSpec::Sector {
+                        sector: d.sector,
+                        mesh: d.mesh,
+                        compare: d.compare,
+                    },
+                }
+            }
+        })
+    }
+}

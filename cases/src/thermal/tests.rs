@@ -1,0 +1,329 @@
+//! Tests of the thermal schema (generated over the load models and sub-tables) and of the
+//! NaN guard on a real summary.
+
+use super::schema::{load_models, ThermalCase, ThermalKind};
+use crate::{CaseContext, CaseError};
+
+fn ctx() -> CaseContext {
+    CaseContext {
+        file: "case.toml".into(),
+        out_dir: "out".into(),
+    }
+}
+
+/// A minimal valid `[load]` body of each model.
+fn load_body(model: &str) -> &'static str {
+    match model {
+        "vehicle" => "mass = 191.0\nspeed_kmph = 60.0\nrear_load_fraction = 0.6283\n",
+        "flux" => "peak_flux = 1e5\nduration = 4.0\n",
+        _ => "friction_coefficient = 0.4\npressure = 1e6\nomega0 = 50.0\nstop_time = 4.0\npad_angle_deg = 60.0\n",
+    }
+}
+
+/// A small valid case of `model` with `extra` appended (tables allowed).
+fn doc(model: &str, load: &str, top: &str, extra: &str) -> String {
+    format!(
+        "name = 't'\nmodel = '{model}'\n{top}\n[disc]\n[pad]\neffective_radius = 0.08\n[load]\n{load}\n{extra}"
+    )
+}
+
+fn vehicle(model: &str, top: &str, extra: &str) -> String {
+    doc(
+        model,
+        &format!("model = 'vehicle'\n{}", load_body("vehicle")),
+        top,
+        extra,
+    )
+}
+
+fn parse(kind: ThermalKind, text: &str) -> Result<ThermalCase, CaseError> {
+    let table = crate::parse::parse_toml(&ctx(), text)?;
+    let case = ThermalCase::parse(&ctx(), kind, table)?;
+    super::resolve::resolve(&ctx(), &case.common)?;
+    Ok(case)
+}
+
+fn input_error(r: Result<ThermalCase, CaseError>) -> (String, String) {
+    match r {
+        Err(CaseError::Input { key, reason, .. }) => (key, reason),
+        Err(e) => panic!("expected an input error, got {e}"),
+        Ok(_) => panic!("expected an input error, got Ok"),
+    }
+}
+
+const KINDS: [(ThermalKind, &str); 2] = [
+    (ThermalKind::Strip, "strip2d"),
+    (ThermalKind::Sector, "sector3d"),
+];
+
+#[test]
+fn every_load_model_parses() {
+    for (kind, name) in KINDS {
+        for (m, _) in load_models() {
+            let text = doc(name, &format!("model = '{m}'\n{}", load_body(m)), "", "");
+            parse(kind, &text).unwrap_or_else(|e| panic!("{name}/{m}: {e}"));
+        }
+    }
+}
+
+/// Every key of every load model, placed under every other load model, is refused with
+/// a message naming the key and the model(s) it belongs to.
+#[test]
+fn keys_of_other_load_models_are_refused_by_name() {
+    let models = load_models();
+    let mut checked = 0;
+    for (own, own_keys) in models {
+        for (other, other_keys) in models {
+            for key in other_keys.iter().filter(|k| !own_keys.contains(k)) {
+                let load = format!("model = '{own}'\n{}{key} = 1.0\n", load_body(own));
+                let (k, reason) =
+                    input_error(parse(ThermalKind::Strip, &doc("strip2d", &load, "", "")));
+                assert_eq!(k, format!("load.{key}"), "{own} + {other}.{key}: {reason}");
+                assert!(
+                    reason.contains(&format!("`load.{key}` belongs to load model"))
+                        && reason.contains(&format!("`{other}`"))
+                        && reason.contains(&format!("not `{own}`")),
+                    "{own} + {other}.{key}: {reason}"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 30, "{checked} foreign keys checked");
+}
+
+#[test]
+fn unknown_top_level_key() {
+    for (kind, name) in KINDS {
+        let (k, reason) = input_error(parse(kind, &vehicle(name, "nmae = 'x'", "")));
+        assert_eq!(k, "nmae", "{reason}");
+        assert!(
+            reason.contains("unknown field") && reason.contains("name"),
+            "{reason}"
+        );
+    }
+    // a table of the other thermal model
+    let (k, _) = input_error(parse(
+        ThermalKind::Strip,
+        &vehicle("strip2d", "", "[compare]\n"),
+    ));
+    assert_eq!(k, "compare");
+    let (k, _) = input_error(parse(
+        ThermalKind::Sector,
+        &vehicle("sector3d", "geometry = 'planar'", ""),
+    ));
+    assert_eq!(k, "geometry");
+}
+
+/// An unknown key in each sub-table is refused with its dotted key.
+#[test]
+fn unknown_key_in_each_sub_table() {
+    let common = [
+        "disc",
+        "pad",
+        "convection",
+        "time",
+        "mesh",
+        "seed_check",
+        "solver",
+        "stress",
+    ];
+    for (kind, name) in KINDS {
+        let own: &[&str] = match kind {
+            ThermalKind::Strip => &[],
+            ThermalKind::Sector => &["sector", "compare"],
+        };
+        for table in common.iter().chain(own) {
+            let text = vehicle(name, "", "")
+                .replace(&format!("[{table}]\n"), &format!("[{table}]\nbogus = 1\n"));
+            let text = if text.contains("bogus") {
+                text
+            } else {
+                format!("{text}\n[{table}]\nbogus = 1\n")
+            };
+            let (k, reason) = input_error(parse(kind, &text));
+            assert_eq!(k, format!("{table}.bogus"), "{name}: {reason}");
+            assert!(reason.contains("unknown field `bogus`"), "{reason}");
+        }
+        let text = vehicle(
+            name,
+            "",
+            "[[probe]]\nname = 'p'\nr = 0.08\nx = 0.0\nbogus = 1\n",
+        );
+        assert_eq!(input_error(parse(kind, &text)).0, "probe[0].bogus");
+        let text = vehicle(name, "", "").replace("[load]\n", "[load]\nbogus = 1\n");
+        assert_eq!(input_error(parse(kind, &text)).0, "load.bogus");
+        let text = vehicle(
+            name,
+            "",
+            "[[stress.constraints]]\nset = 'a'\ncomponent = 'x'\nbogus = 1\n",
+        );
+        assert_eq!(
+            input_error(parse(kind, &text)).0,
+            "stress.constraints[0].bogus"
+        );
+    }
+}
+
+/// A keyword typo lists the allowed values.
+#[test]
+fn enum_typos_list_the_allowed_values() {
+    let cases: &[(&str, &str, &str, &[&str])] = &[
+        (
+            "geometry = 'planer'",
+            "",
+            "geometry",
+            &["planar", "axisymmetric"],
+        ),
+        (
+            "",
+            "[time]\nscheme = 'bdf3'",
+            "time.scheme",
+            &["bdf2", "theta"],
+        ),
+        (
+            "",
+            "[time]\nend = 'stopp'",
+            "time.end",
+            &["\"stop\"", "seconds"],
+        ),
+        (
+            "",
+            "[solver]\nlinear = 'lu'",
+            "solver.linear",
+            &["auto", "cholesky", "pcg"],
+        ),
+        (
+            "",
+            "[stress]\nidealisation = 'shell'",
+            "stress.idealisation",
+            &["plane_stress", "plane_strain", "axisymmetric", "solid"],
+        ),
+        (
+            "",
+            "[stress]\ntimes = ['peak', 'end']",
+            "stress.times[1]",
+            &["\"peak\"", "\"stop\"", "\"all\""],
+        ),
+        (
+            "",
+            "[[stress.constraints]]\nset = 'a'\ncomponent = 'w'",
+            "stress.constraints[0].component",
+            &["radial", "axial", "z"],
+        ),
+    ];
+    for (top, extra, key, allowed) in cases {
+        let (k, reason) = input_error(parse(ThermalKind::Strip, &vehicle("strip2d", top, extra)));
+        assert_eq!(&k, key, "{reason}");
+        for a in *allowed {
+            assert!(reason.contains(a), "{key}: `{a}` not in {reason}");
+        }
+    }
+    let load: &[(&str, &str, &str)] = &[
+        (
+            "deceleration = 'rear'",
+            "load.deceleration",
+            "\"rear_wheel\"",
+        ),
+        ("k1 = 'wheels'", "load.k1", "\"wheel\""),
+        ("partition = 'automatic'", "load.partition", "\"auto\""),
+    ];
+    for (line, key, allowed) in load {
+        let text = vehicle("strip2d", "", "").replace("[load]\n", &format!("[load]\n{line}\n"));
+        let (k, reason) = input_error(parse(ThermalKind::Strip, &text));
+        assert_eq!(&k, key, "{reason}");
+        assert!(reason.contains(allowed), "{reason}");
+    }
+    let text = doc("strip2d", "model = 'vehicel'", "", "");
+    let (k, reason) = input_error(parse(ThermalKind::Strip, &text));
+    assert!(
+        k == "load.model" && reason.contains("\"vehicle\"") && reason.contains("\"pressure\""),
+        "{reason}"
+    );
+}
+
+#[test]
+fn missing_and_mistyped_values_keep_their_key() {
+    let text = vehicle("strip2d", "", "").replace("mass = 191.0\n", "");
+    let (k, reason) = input_error(parse(ThermalKind::Strip, &text));
+    assert!(
+        k == "load.mass" && reason.contains("missing"),
+        "{k}: {reason}"
+    );
+    let text = vehicle("strip2d", "", "").replace(
+        "[disc]\n",
+        "[disc]\nmaterial = { base = 'cast_iron', densty = 7000.0 }\n",
+    );
+    let (k, reason) = input_error(parse(ThermalKind::Strip, &text));
+    assert!(
+        k == "disc.material.densty" && reason.contains("unknown field `densty`"),
+        "{k}: {reason}"
+    );
+    let text = vehicle("strip2d", "", "").replace(
+        "[disc]\n",
+        "[disc]\nmaterial = { base = 'cast_iron', density = 'heavy' }\n",
+    );
+    let (k, _) = input_error(parse(ThermalKind::Strip, &text));
+    assert_eq!(k, "disc.material.density");
+    let text = vehicle("strip2d", "", "").replace("[disc]\n", "[disc]\ninner_radius = 0.0\n");
+    assert_eq!(
+        input_error(parse(ThermalKind::Strip, &text)).0,
+        "disc.inner_radius"
+    );
+}
+
+/// Every shipped thermal seed case parses and resolves.
+#[test]
+fn seed_cases_parse() {
+    let files = crate::batch::collect(&[crate::batch::seed_dir()]).unwrap();
+    let mut n = 0;
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap();
+        let table = crate::parse::parse_toml(&ctx(), &text).unwrap();
+        if let crate::ModelKind::Thermal(kind) = crate::ModelKind::of(&ctx(), &table).unwrap() {
+            parse(kind, &text).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+            n += 1;
+        }
+    }
+    assert!(n >= 48, "{n} thermal seeds");
+}
+
+/// A NaN or ∞ in a real summary makes the writer refuse, naming the field, and leaves no
+/// result directory behind.
+#[test]
+fn non_finite_summary_is_refused_and_nothing_is_committed() {
+    let text = vehicle(
+        "strip2d",
+        "",
+        "[mesh]\nradial_elements = 8\naxial_elements = 1\n[time]\nsteps = 4\noutput_every = 2\n",
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    type Poison = fn(&mut super::ThermalSummary);
+    let poisons: [(&str, Poison); 3] = [
+        ("energy.stored", |s| s.energy.stored = f64::NAN),
+        ("probes[1].max", |s| s.probes[1].max = f64::INFINITY),
+        ("max_temperature.value", |s| {
+            s.max_temperature.value = f64::NAN
+        }),
+    ];
+    for (field, poison) in poisons {
+        let ctx = CaseContext {
+            file: "case.toml".into(),
+            out_dir: tmp.path().join("t"),
+        };
+        let setup = super::setup(&ctx, &text).unwrap();
+        let result = super::run_thermal(&ctx, &setup).unwrap();
+        let mut summary = super::ThermalSummary::new(&setup, &result, None, None);
+        poison(&mut summary);
+        let e = super::write::write_thermal(&ctx, &setup, &result, None, &summary).unwrap_err();
+        let msg = e.to_string();
+        assert!(matches!(e, CaseError::Output { .. }), "{msg}");
+        assert!(
+            msg.contains(field) && msg.contains("summary.json"),
+            "{field}: {msg}"
+        );
+        assert!(!ctx.out_dir.exists(), "{field}: output directory committed");
+        let left: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().collect();
+        assert!(left.is_empty(), "{field}: staging left behind: {left:?}");
+    }
+}
