@@ -230,33 +230,15 @@ fn describe(c: &Constraint) -> String {
     }
 }
 
-/// Validate the `[stress]` table against the mesh and material, build the constraints
-/// and factorise the stiffness. Nothing is solved or written here.
-pub fn prepare(
+/// The constraints in force: the explicit `constraints`, or the documented defaults for
+/// the idealisation, plus the hub. The returned mesh copy may carry a helper node set
+/// (`inner_rim∩mid_plane`).
+fn constraints(
     ctx: &CaseContext,
     section: &StressSection,
     mesh: &Mesh,
-    geometry: Geometry,
-    material: &Material,
-    initial_temperature: f64,
-) -> Result<StressPlan, CaseError> {
-    let mat = elastic_constants(ctx, material)?;
-    let ideal = idealisation(ctx, section, mesh, geometry)?;
-    let t_ref = section.reference_temperature.unwrap_or(initial_temperature);
-    check_range(ctx, "stress.reference_temperature", t_ref, 0.0, 5000.0, "K")?;
-    let times = section
-        .times
-        .clone()
-        .unwrap_or_else(|| vec![StressTime::All]);
-    for (i, t) in times.iter().enumerate() {
-        if let StressTime::Seconds(s) = t {
-            if !s.is_finite() || *s < 0.0 {
-                let key = format!("stress.times[{i}]");
-                return Err(ctx.input_error(key, format!("{s} s must be a finite time >= 0 s")));
-            }
-        }
-    }
-
+    ideal: Idealisation,
+) -> Result<(Mesh, Vec<Constraint>), CaseError> {
     let dim = mesh.dim();
     let axial = if dim == 2 { 1 } else { 2 };
     let mut mesh = mesh.clone();
@@ -322,6 +304,37 @@ pub fn prepare(
         need_set(ctx, &mesh, "stress.hub_constraint", "inner_rim")?;
         list.push(Constraint::radial("inner_rim", 0.0));
     }
+    Ok((mesh, list))
+}
+
+/// Validate the `[stress]` table against the mesh and material, build the constraints
+/// and factorise the stiffness. Nothing is solved or written here.
+pub fn prepare(
+    ctx: &CaseContext,
+    section: &StressSection,
+    mesh: &Mesh,
+    geometry: Geometry,
+    material: &Material,
+    initial_temperature: f64,
+) -> Result<StressPlan, CaseError> {
+    let mat = elastic_constants(ctx, material)?;
+    let ideal = idealisation(ctx, section, mesh, geometry)?;
+    let t_ref = section.reference_temperature.unwrap_or(initial_temperature);
+    check_range(ctx, "stress.reference_temperature", t_ref, 0.0, 5000.0, "K")?;
+    let times = section
+        .times
+        .clone()
+        .unwrap_or_else(|| vec![StressTime::All]);
+    for (i, t) in times.iter().enumerate() {
+        if let StressTime::Seconds(s) = t {
+            if !s.is_finite() || *s < 0.0 {
+                let key = format!("stress.times[{i}]");
+                return Err(ctx.input_error(key, format!("{s} s must be a finite time >= 0 s")));
+            }
+        }
+    }
+
+    let (mesh, list) = constraints(ctx, section, mesh, ideal)?;
     let solver = ElasticSolver::new(&mesh, ideal, mat, &list, 3).map_err(|e| match e {
         SolverError::NotPositiveDefinite(reason) => ctx.input_error("stress.constraints", reason),
         SolverError::UnknownSet(set) => ctx.input_error(

@@ -69,8 +69,8 @@ pub enum MeshInfo {
         quality: mesh::quality::QualityReport,
     },
     Sector {
-        spec: SectorSpec,
-        report: SectorReport,
+        spec: Box<SectorSpec>,
+        report: Box<SectorReport>,
     },
 }
 
@@ -389,7 +389,10 @@ fn mesh_sector(ctx: &CaseContext, s: &SectorModel, r: &Resolved) -> Result<Meshe
         mesh,
         geometry: Geometry::Solid,
         seconds: report.mesh_seconds,
-        info: MeshInfo::Sector { spec, report },
+        info: MeshInfo::Sector {
+            spec: Box::new(spec),
+            report: Box::new(report),
+        },
         default_sets: &["friction_face_free", "inner_rim", "outer_rim", "hole_walls"],
         cell_points: m.cell_points,
         face_points: m.face_points,
