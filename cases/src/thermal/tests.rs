@@ -327,3 +327,28 @@ fn non_finite_summary_is_refused_and_nothing_is_committed() {
         assert!(left.is_empty(), "{field}: staging left behind: {left:?}");
     }
 }
+
+/// A case run end to end commits its directory, and `timing.total` (the whole case) is at
+/// least the meshing plus the transient.
+#[test]
+fn run_case_commits_and_total_covers_the_stages() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("t.toml");
+    let text = vehicle(
+        "strip2d",
+        "",
+        "[mesh]\nradial_elements = 8\naxial_elements = 1\n[time]\nsteps = 4\noutput_every = 2\n",
+    );
+    std::fs::write(&file, text).unwrap();
+    let out = tmp.path().join("out");
+    let o = crate::run_case(&file, &out).unwrap();
+    assert_eq!(o.model, "strip2d");
+    let names: Vec<&str> = o.metrics.iter().map(|(k, _)| k.as_str()).collect();
+    assert_eq!(names[..2], ["max_temperature", "max_temperature_time"]);
+    assert!(names.contains(&"seed_delta_t_avg") && names.contains(&"balance_residual"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let t = &summary["timing"];
+    let f = |k: &str| t[k].as_f64().unwrap();
+    assert!(f("total") >= f("mesh") + f("solve"), "{t}");
+}
