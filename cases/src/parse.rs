@@ -25,7 +25,17 @@ pub fn from_table<T: DeserializeOwned>(
     prefix: &str,
     table: toml::Table,
 ) -> Result<T, CaseError> {
-    serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+    from_value(ctx, prefix, toml::Value::Table(table))
+}
+
+/// [`from_table`] for any TOML value (an array entry, a table already taken out of its
+/// document).
+pub fn from_value<T: DeserializeOwned>(
+    ctx: &CaseContext,
+    prefix: &str,
+    value: toml::Value,
+) -> Result<T, CaseError> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
         let path = e.path().to_string();
         let reason = e.into_inner().message().to_string();
         let mut key = match (prefix, path.as_str()) {

@@ -10,36 +10,10 @@
 //! deserialized into the variant's own struct with the full prefix.
 
 use crate::{CaseContext, CaseError};
-use serde::de::DeserializeOwned;
 
 /// Deserialize `value` into `T`, reporting a failure under `prefix` + the path inside
-/// `value` (`prefix` empty: the document itself, whose root is called `(top level)`).
-pub fn deserialize_at<T: DeserializeOwned>(
-    ctx: &CaseContext,
-    prefix: &str,
-    value: toml::Value,
-) -> Result<T, CaseError> {
-    serde_path_to_error::deserialize(value).map_err(|e| {
-        let inner = e.path().to_string();
-        let key = join_key(prefix, if inner == "." { "" } else { &inner });
-        let key = if key.is_empty() {
-            "(top level)".to_string()
-        } else {
-            key
-        };
-        ctx.input_error(key, e.into_inner().message().to_string())
-    })
-}
-
-/// `prefix.inner`, without a dot before an index (`a` + `[0]` = `a[0]`) or around an empty part.
-fn join_key(prefix: &str, inner: &str) -> String {
-    match (prefix.is_empty(), inner.is_empty()) {
-        (_, true) => prefix.to_string(),
-        (true, false) => inner.to_string(),
-        (false, false) if inner.starts_with('[') => format!("{prefix}{inner}"),
-        (false, false) => format!("{prefix}.{inner}"),
-    }
-}
+/// `value` (the shared case-file rule of [`crate::parse::from_value`]).
+pub use crate::parse::from_value as deserialize_at;
 
 /// Remove the array of tables `key` from `doc` (absent: empty) and turn each entry into a
 /// `T` by `variant(ctx, "key[i]", tag value, rest of the table)`, where the tag is the
@@ -161,6 +135,7 @@ mod tests {
         let msg = deserialize_at::<Mass>(&ctx(), "", toml::Value::Table(toml::Table::new()))
             .unwrap_err()
             .to_string();
-        assert!(msg.contains("(top level)"), "{msg}");
+        // a missing field of the document itself is named as its key
+        assert!(msg.contains("`mass`") && msg.contains("missing"), "{msg}");
     }
 }
