@@ -1,5 +1,7 @@
 //! Meshes for brakefe: the data structure shared by every crate, the structured strip
-//! mesher, the vented-sector mesher and quality metrics.
+//! mesher, the vented-sector mesher, quality metrics, and the element-geometry layer:
+//! reference shapes ([`shape`]), Gauss rules ([`quadrature`]), the isoparametric map
+//! ([`mapping`]) and its inverse, point location ([`locate`]).
 //!
 //! Glossary
 //! - `dim`: spatial dimension (2 for the r–x strip, 3 for the sector).
@@ -12,6 +14,9 @@
 //! - set: a named list of nodes (`node_sets`) or faces (`face_sets`); boundary conditions
 //!   are data on these names.
 
+pub mod locate;
+pub mod mapping;
+pub mod quadrature;
 pub mod quality;
 pub mod sector;
 pub mod shape;

@@ -2,9 +2,11 @@
 //!
 //! Glossary
 //! - J(ξ) = ∂x/∂ξ = Σᵢ xᵢ ⊗ ∂Nᵢ/∂ξ: the Jacobian of the isoparametric map, 2×2 for Quad8
-//!   (coordinates 0 and 1), 3×3 for Hex20; det J > 0 everywhere means a valid cell.
+//!   (coordinates 0 and 1), 3×3 for Hex20 ([`crate::mapping::Jacobian`]); det J > 0
+//!   everywhere means a valid cell.
 //! - sample points: the cell's own nodes and the 3-point Gauss–Legendre points per
-//!   direction (3×3 or 3×3×3), the points where the solver integrates.
+//!   direction (3×3 or 3×3×3) of [`crate::quadrature::Rule::gauss`], the points where the
+//!   solver integrates.
 //! - Jacobian ratio: min det J / max |det J| over the sample points, in [−1, 1]; 1 for an
 //!   affine cell, ≤ 0 for an inverted one.
 //! - aspect ratio: longest / shortest corner-to-corner edge (4 edges, or the 12 of a hex).
@@ -12,7 +14,9 @@
 //!   oriented counter-clockwise (so a re-entrant corner reads > 180°); Hex20: the 24
 //!   angles at the corners of its 6 faces (unsigned, 0°–180°).
 
-use crate::shape::{cell_shape, HEX20_FACES};
+use crate::mapping::{face_jacobian, face_tangents, Jacobian, ShapeTable};
+use crate::quadrature::Rule;
+use crate::shape::{cell_shape, face_shape, HEX20_FACES};
 use crate::{CellKind, Mesh, MeshError};
 use serde::Serialize;
 
@@ -60,58 +64,39 @@ impl std::fmt::Display for QualityReport {
     }
 }
 
-const GAUSS3: [f64; 3] = [-0.774_596_669_241_483_4, 0.0, 0.774_596_669_241_483_4];
-
+/// The sample points of a cell kind: its nodes, then the 3-point Gauss points.
 fn sample_points(kind: CellKind) -> Vec<[f64; 3]> {
     let shape = cell_shape(kind);
     let mut pts: Vec<[f64; 3]> = (0..shape.nnode()).map(|i| shape.node(i)).collect();
-    match kind {
-        CellKind::Quad8 => {
-            for a in GAUSS3 {
-                for b in GAUSS3 {
-                    pts.push([a, b, 0.0]);
-                }
-            }
-        }
-        CellKind::Hex20 => {
-            for a in GAUSS3 {
-                for b in GAUSS3 {
-                    for c in GAUSS3 {
-                        pts.push([a, b, c]);
-                    }
-                }
-            }
-        }
-    }
+    pts.extend(Rule::gauss(shape, 3).points);
     pts
+}
+
+/// The node coordinates of `cell`, gathered for the mapping.
+fn gather(mesh: &Mesh, cell: &[usize], nodes: &mut [[f64; 3]; 20]) {
+    for (p, &i) in nodes.iter_mut().zip(cell) {
+        *p = mesh.coords[i];
+    }
 }
 
 /// det J of cell `e` at reference point `xi`.
 pub fn det_j(mesh: &Mesh, e: usize, xi: [f64; 3]) -> f64 {
     let mut dn = [[0.0; 3]; 20];
-    det_j_with(mesh, mesh.cell(e), xi, &mut dn)
+    let mut nodes = [[0.0; 3]; 20];
+    gather(mesh, mesh.cell(e), &mut nodes);
+    det_j_with(mesh.kind, &nodes, xi, &mut dn)
 }
 
-fn det_j_with(mesh: &Mesh, cell: &[usize], xi: [f64; 3], dn: &mut [[f64; 3]; 20]) -> f64 {
-    let shape = cell_shape(mesh.kind);
-    shape.gradients(xi, dn);
-    let mut j = [[0.0; 3]; 3];
-    for (i, &n) in cell.iter().enumerate() {
-        let x = mesh.coords[n];
-        for (a, row) in j.iter_mut().enumerate() {
-            for (b, v) in row.iter_mut().enumerate() {
-                *v += x[a] * dn[i][b];
-            }
-        }
-    }
-    match mesh.kind {
-        CellKind::Quad8 => j[0][0] * j[1][1] - j[0][1] * j[1][0],
-        CellKind::Hex20 => {
-            j[0][0] * (j[1][1] * j[2][2] - j[1][2] * j[2][1])
-                - j[0][1] * (j[1][0] * j[2][2] - j[1][2] * j[2][0])
-                + j[0][2] * (j[1][0] * j[2][1] - j[1][1] * j[2][0])
-        }
-    }
+fn det_j_with(
+    kind: CellKind,
+    nodes: &[[f64; 3]; 20],
+    xi: [f64; 3],
+    dn: &mut [[f64; 3]; 20],
+) -> f64 {
+    let shape = cell_shape(kind);
+    let nn = shape.nnode();
+    shape.gradients(xi, &mut dn[..nn]);
+    Jacobian::new(shape.dim(), &nodes[..nn], &dn[..nn]).det()
 }
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -151,9 +136,11 @@ const HEX20_EDGES: [[usize; 2]; 12] = [
 pub fn cell_quality(mesh: &Mesh, e: usize) -> CellQuality {
     let cell = mesh.cell(e);
     let mut dn = [[0.0; 3]; 20];
+    let mut nodes = [[0.0; 3]; 20];
+    gather(mesh, cell, &mut nodes);
     let (mut lo, mut hi, mut hi_abs) = (f64::INFINITY, f64::NEG_INFINITY, 0.0_f64);
     for xi in sample_points(mesh.kind) {
-        let d = det_j_with(mesh, cell, xi, &mut dn);
+        let d = det_j_with(mesh.kind, &nodes, xi, &mut dn);
         lo = lo.min(d);
         hi = hi.max(d);
         hi_abs = hi_abs.max(d.abs());
@@ -250,10 +237,12 @@ pub fn quality(mesh: &Mesh) -> QualityReport {
 pub fn check_not_inverted(mesh: &Mesh) -> Result<(), MeshError> {
     let pts = sample_points(mesh.kind);
     let mut dn = [[0.0; 3]; 20];
+    let mut nodes = [[0.0; 3]; 20];
     for (e, cell) in mesh.cell_iter().enumerate() {
+        gather(mesh, cell, &mut nodes);
         let min_det = pts
             .iter()
-            .map(|&xi| det_j_with(mesh, cell, xi, &mut dn))
+            .map(|&xi| det_j_with(mesh.kind, &nodes, xi, &mut dn))
             .fold(f64::INFINITY, f64::min);
         if min_det.is_nan() || min_det <= 0.0 {
             return Err(MeshError::Inverted {
@@ -265,73 +254,40 @@ pub fn check_not_inverted(mesh: &Mesh) -> Result<(), MeshError> {
     Ok(())
 }
 
-const GAUSS3_W: [f64; 3] = [5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0];
-
 /// Σ_e ∫ dΩ over all cells: area of a Quad8 mesh (in the plane of coordinates 0, 1),
-/// volume of a Hex20 mesh; 3-point Gauss per direction.
+/// volume of a Hex20 mesh; `Σ_q w_q det J(ξ_q)` with 3-point Gauss per direction (signed:
+/// an inverted cell counts negative).
 pub fn total_measure(mesh: &Mesh) -> f64 {
-    let mut dn = [[0.0; 3]; 20];
+    let shape = cell_shape(mesh.kind);
+    let (nn, dim) = (shape.nnode(), shape.dim());
+    let table = ShapeTable::new(shape, Rule::gauss(shape, 3));
+    let mut nodes = [[0.0; 3]; 20];
     let mut sum = 0.0;
     for cell in mesh.cell_iter() {
-        for (a, wa) in GAUSS3.iter().zip(GAUSS3_W) {
-            for (b, wb) in GAUSS3.iter().zip(GAUSS3_W) {
-                match mesh.kind {
-                    CellKind::Quad8 => {
-                        sum += wa * wb * det_j_with(mesh, cell, [*a, *b, 0.0], &mut dn);
-                    }
-                    CellKind::Hex20 => {
-                        for (c, wc) in GAUSS3.iter().zip(GAUSS3_W) {
-                            sum += wa * wb * wc * det_j_with(mesh, cell, [*a, *b, *c], &mut dn);
-                        }
-                    }
-                }
-            }
+        gather(mesh, cell, &mut nodes);
+        for (q, w) in table.rule.weights.iter().enumerate() {
+            sum += w * Jacobian::new(dim, &nodes[..nn], table.gradients(q)).det();
         }
     }
     sum
 }
 
 /// Σ ∫ dΓ over the faces of set `name`: length of Line3 faces, area of Quad8 faces (in
-/// 3D); `None` if the set does not exist. 3-point Gauss per direction.
+/// 3D); `None` if the set does not exist. `Σ_q w_q |∂x/∂ξ|` (or `|∂x/∂ξ × ∂x/∂η|`) with
+/// 3-point Gauss per direction, no geometry factor.
 pub fn face_set_measure(mesh: &Mesh, name: &str) -> Option<f64> {
     let kind = mesh.face_kind();
     let set = mesh.face_sets.get(name)?;
-    let shape = crate::shape::face_shape(kind);
-    let mut dn = [[0.0; 3]; 20];
+    let shape = face_shape(kind);
+    let nn = shape.nnode();
+    let table = ShapeTable::new(shape, Rule::gauss(shape, 3));
+    let mut nodes = [[0.0; 3]; 20];
     let mut sum = 0.0;
     for face in set.iter(kind) {
-        let pts: Vec<[f64; 3]> = match kind {
-            crate::FaceKind::Line3 => GAUSS3.iter().map(|&a| [a, 0.0, 0.0]).collect(),
-            crate::FaceKind::Quad8 => GAUSS3
-                .iter()
-                .flat_map(|&a| GAUSS3.iter().map(move |&b| [a, b, 0.0]))
-                .collect(),
-        };
-        let ws: Vec<f64> = match kind {
-            crate::FaceKind::Line3 => GAUSS3_W.to_vec(),
-            crate::FaceKind::Quad8 => GAUSS3_W
-                .iter()
-                .flat_map(|&a| GAUSS3_W.iter().map(move |&b| a * b))
-                .collect(),
-        };
-        for (xi, w) in pts.iter().zip(ws) {
-            shape.gradients(*xi, &mut dn);
-            let (mut t1, mut t2) = ([0.0; 3], [0.0; 3]);
-            for (i, &n) in face.iter().enumerate() {
-                for d in 0..3 {
-                    t1[d] += mesh.coords[n][d] * dn[i][0];
-                    t2[d] += mesh.coords[n][d] * dn[i][1];
-                }
-            }
-            let j = match kind {
-                crate::FaceKind::Line3 => norm(t1),
-                crate::FaceKind::Quad8 => norm([
-                    t1[1] * t2[2] - t1[2] * t2[1],
-                    t1[2] * t2[0] - t1[0] * t2[2],
-                    t1[0] * t2[1] - t1[1] * t2[0],
-                ]),
-            };
-            sum += w * j;
+        gather(mesh, face, &mut nodes);
+        for (q, w) in table.rule.weights.iter().enumerate() {
+            let (t1, t2) = face_tangents(&nodes[..nn], table.gradients(q));
+            sum += w * face_jacobian(shape.dim(), &t1, &t2);
         }
     }
     Some(sum)

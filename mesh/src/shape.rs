@@ -4,8 +4,8 @@
 //! Glossary: ξ, η, ζ ∈ [−1, 1] are the reference coordinates; `nnode` the node count.
 //! Node order is the one documented on [`crate::CellKind`] (VTK order).
 //!
-//! The geometry mapping x(ξ) = Σ N_i(ξ) x_i and the physics live in the solver; this
-//! module only knows the reference cell.
+//! The geometry mapping x(ξ) = Σ N_i(ξ) x_i built on these shapes is
+//! [`crate::mapping`]; this module only knows the reference cell.
 
 /// A reference shape: `Line3`, `Quad8` or `Hex20`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
