@@ -38,6 +38,8 @@ pub enum SolverError {
     NotPositiveDefinite(String),
     #[error("invalid input: {0}")]
     Input(String),
+    #[error("out of memory: {0}")]
+    OutOfMemory(String),
     #[error("non-finite value in the solution at step {step} (t = {time} s)")]
     NonFinite { step: usize, time: f64 },
 }

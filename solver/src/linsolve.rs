@@ -4,14 +4,16 @@
 //! ordering, elimination tree) is done once per pattern and reused for every numeric
 //! factorisation; each time step is then one forward/back substitution.
 //!
-//! Determinism: faer runs with `Par::Seq` here so that dense kernels inside the
-//! factorisation do not split their sums by thread count.
+//! Determinism: every faer call here is given `Par::Seq` explicitly, so the dense kernels
+//! inside the factorisation never split their sums by thread count, and the solver has no
+//! process-wide side effect (faer's global parallelism setting is left alone).
 
-use crate::sparse::SymMatrix;
+use crate::sparse::{SparsePattern, SymMatrix};
 use crate::SolverError;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::{MatMut, Side};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky};
+use faer::{Conj, MatMut, Par, Side};
+use std::sync::Arc;
 
 /// A solver for symmetric positive-definite systems A x = b.
 pub trait LinearSolver: Send {
@@ -22,46 +24,109 @@ pub trait LinearSolver: Send {
     fn name(&self) -> &'static str;
 }
 
+/// The parallelism of every faer call: sequential, for results independent of the
+/// thread count.
+const PAR: Par = Par::Seq;
+
 /// Sparse Cholesky LLᵀ (faer), symbolic analysis cached across factorisations.
+///
+/// The cache holds the `Arc` of the pattern it was computed for and is reused only for
+/// the same `Arc` (`Arc::ptr_eq`): holding it keeps the pattern alive, so a new pattern
+/// can never be mistaken for it by sharing its address.
 #[derive(Default)]
 pub struct Cholesky {
-    symbolic: Option<(usize, SymbolicLlt<usize>)>,
-    factor: Option<Llt<usize, f64>>,
+    symbolic: Option<(Arc<SparsePattern>, SymbolicCholesky<usize>)>,
+    /// Numeric values of L on the symbolic structure, valid when `factored`.
+    values: Vec<f64>,
+    factored: bool,
 }
 
 impl Cholesky {
     pub fn new() -> Self {
         Self::default()
     }
+
+    /// The symbolic factor of `pattern`: the cached one if computed for this very pattern,
+    /// else a new AMD analysis (which replaces the cache).
+    fn symbolic_for(
+        &mut self,
+        pattern: &Arc<SparsePattern>,
+    ) -> Result<&SymbolicCholesky<usize>, SolverError> {
+        let cached = matches!(&self.symbolic, Some((p, _)) if Arc::ptr_eq(p, pattern));
+        if !cached {
+            self.symbolic = None;
+            let s = factorize_symbolic_cholesky(
+                pattern.symbolic().as_ref(),
+                Side::Lower,
+                Default::default(),
+                Default::default(),
+            )
+            .map_err(|e| SolverError::NotPositiveDefinite(format!("symbolic analysis: {e:?}")))?;
+            return Ok(&self.symbolic.insert((pattern.clone(), s)).1);
+        }
+        self.symbolic
+            .as_ref()
+            .map(|(_, s)| s)
+            .ok_or_else(|| SolverError::Input("no symbolic factor".into()))
+    }
+}
+
+fn scratch(req: faer::dyn_stack::StackReq) -> Result<MemBuffer, SolverError> {
+    MemBuffer::try_new(req).map_err(|_| {
+        SolverError::OutOfMemory(format!("{} bytes of Cholesky workspace", req.size_bytes()))
+    })
 }
 
 impl LinearSolver for Cholesky {
     fn factorize(&mut self, a: &SymMatrix) -> Result<(), SolverError> {
-        faer::set_global_parallelism(faer::Par::Seq);
-        let key = std::sync::Arc::as_ptr(&a.pattern) as usize;
-        let sym = match &self.symbolic {
-            Some((k, s)) if *k == key => s.clone(),
-            _ => {
-                let s = SymbolicLlt::try_new(a.pattern.symbolic().as_ref(), Side::Lower).map_err(
-                    |e| SolverError::NotPositiveDefinite(format!("symbolic analysis: {e:?}")),
-                )?;
-                self.symbolic = Some((key, s.clone()));
-                s
-            }
-        };
-        let llt = Llt::try_new_with_symbolic(sym, a.as_faer(), Side::Lower)
-            .map_err(|e| SolverError::NotPositiveDefinite(format!("{e:?}")))?;
-        self.factor = Some(llt);
+        self.factored = false;
+        let mut values = std::mem::take(&mut self.values);
+        let sym = self.symbolic_for(&a.pattern)?;
+        let len = sym.len_val();
+        values.clear();
+        values.try_reserve_exact(len).map_err(|_| {
+            SolverError::OutOfMemory(format!("{len} values of the Cholesky factor"))
+        })?;
+        values.resize(len, 0.0);
+        let mut buf = scratch(sym.factorize_numeric_llt_scratch::<f64>(PAR, Default::default()))?;
+        let result = sym
+            .factorize_numeric_llt(
+                &mut values,
+                a.as_faer(),
+                Side::Lower,
+                Default::default(),
+                PAR,
+                MemStack::new(&mut buf),
+                Default::default(),
+            )
+            .map(|_| ())
+            .map_err(|e| SolverError::NotPositiveDefinite(format!("{e:?}")));
+        self.values = values;
+        result?;
+        self.factored = true;
         Ok(())
     }
 
     fn solve_in_place(&mut self, b: &mut [f64]) -> Result<(), SolverError> {
-        let f = self
-            .factor
-            .as_ref()
-            .ok_or_else(|| SolverError::Input("solve before factorisation".into()))?;
+        let sym = match &self.symbolic {
+            Some((_, s)) if self.factored => s,
+            _ => return Err(SolverError::Input("solve before factorisation".into())),
+        };
         let n = b.len();
-        f.solve_in_place(MatMut::from_column_major_slice_mut(b, n, 1));
+        if n != sym.nrows() {
+            return Err(SolverError::Input(format!(
+                "right-hand side of length {n} for a {} × {} factor",
+                sym.nrows(),
+                sym.ncols()
+            )));
+        }
+        let mut buf = scratch(sym.solve_in_place_scratch::<f64>(1, PAR))?;
+        LltRef::<'_, usize, f64>::new(sym, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(b, n, 1),
+            PAR,
+            MemStack::new(&mut buf),
+        );
         Ok(())
     }
 
@@ -185,5 +250,87 @@ mod tests {
             s.factorize(&a),
             Err(SolverError::NotPositiveDefinite(_))
         ));
+    }
+
+    /// The pattern of a chain of 2-node elements through the nodes in `order`.
+    fn chain_pattern(n: usize, order: &[usize]) -> (ElementDofs, SparsePattern) {
+        let dofs: Vec<usize> = order.windows(2).flat_map(|w| [w[0], w[1]]).collect();
+        let el = ElementDofs::new(2, dofs);
+        let p = SparsePattern::from_elements(n, &el);
+        (el, p)
+    }
+
+    /// Unit springs along the chain, each node also tied to ground by a unit spring (so A
+    /// is positive definite), and a right-hand side.
+    fn chain_matrix(el: &ElementDofs, p: Arc<SparsePattern>) -> (SymMatrix, Vec<f64>) {
+        let n = p.n();
+        let mut a = assemble_matrix::<(), (), _>(&p, el, |_, _, ae| {
+            ae.copy_from_slice(&[1.0, -1.0, -1.0, 1.0]);
+            Ok(())
+        })
+        .unwrap();
+        for i in 0..n {
+            let k = a.pattern.find(i, i).unwrap();
+            a.values[k] += 1.0;
+        }
+        let b = (0..n).map(|i| 1.0 + i as f64).collect();
+        (a, b)
+    }
+
+    fn chain(n: usize, order: &[usize]) -> (SymMatrix, Vec<f64>) {
+        let (el, p) = chain_pattern(n, order);
+        chain_matrix(&el, Arc::new(p))
+    }
+
+    fn residual(a: &SymMatrix, x: &[f64], b: &[f64]) -> f64 {
+        let mut ax = vec![0.0; b.len()];
+        a.mul_vec(x, &mut ax);
+        ax.iter()
+            .zip(b)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// A pattern dropped before the next one is created may get the same address (the
+    /// patterns are built beforehand, so the `Arc` allocation directly follows the drop
+    /// and the allocator tends to hand the freed block out again); the cached symbolic
+    /// factor must not be reused for the new, different pattern.
+    #[test]
+    fn new_pattern_at_a_freed_address_gets_its_own_symbolic_factor() {
+        let n = 12;
+        let straight: Vec<usize> = (0..n).collect();
+        let shuffled: Vec<usize> = (0..n).map(|i| (i * 5) % n).collect();
+        let mut built: Vec<(ElementDofs, SparsePattern)> = (0..6)
+            .map(|r| chain_pattern(n, if r % 2 == 0 { &straight } else { &shuffled }))
+            .collect();
+        built.reverse();
+        let mut s = Cholesky::new();
+        while let Some((el, p)) = built.pop() {
+            let p = Arc::new(p);
+            let (a, b) = chain_matrix(&el, p);
+            let mut x = b.clone();
+            s.factorize(&a).unwrap();
+            s.solve_in_place(&mut x).unwrap();
+            assert!(residual(&a, &x, &b) < 1e-12, "{x:?}");
+            // `a` and its pattern are dropped here, before the next pattern's `Arc`.
+        }
+    }
+
+    /// Refactorising on the same pattern reuses the symbolic factor and solves the new
+    /// values; the solver leaves faer's process-wide parallelism setting alone.
+    #[test]
+    fn same_pattern_new_values_and_no_global_side_effect() {
+        let before = faer::get_global_parallelism();
+        let order: Vec<usize> = (0..8).collect();
+        let (mut a, b) = chain(8, &order);
+        let mut s = Cholesky::new();
+        s.factorize(&a).unwrap();
+        a.values.iter_mut().for_each(|v| *v *= 3.0);
+        s.factorize(&a).unwrap();
+        let mut x = b.clone();
+        s.solve_in_place(&mut x).unwrap();
+        assert!(residual(&a, &x, &b) < 1e-12);
+        assert!(s.solve_in_place(&mut [0.0; 3]).is_err());
+        assert_eq!(faer::get_global_parallelism(), before);
     }
 }
