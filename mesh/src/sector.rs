@@ -1,4 +1,4 @@
-//! Vented 1/6-sector mesher (SPEC §4, issue 4): an annular sector with circular
+//! Vented 1/6-sector mesher (`docs/physics.md#sector`): an annular sector with circular
 //! through-holes, meshed in the plane with spade, converted to quads, elevated to Quad8
 //! and extruded through the half thickness into Hex20 bricks.
 //!
@@ -8,15 +8,15 @@
 //! - r₁, r₂: the pad-band edges (`pad_band`), meshed as constraint curves so the flux
 //!   boundary follows element edges.
 //! - h(p): target element edge length, `size` away from holes, `size · hole_size_ratio` at
-//!   a hole wall, linear in between (see [`geometry`]); τ: `chord_tolerance`.
+//!   a hole wall, linear in between (see module `geometry`); τ: `chord_tolerance`.
 //! - n_l: `layers`, bricks through the half thickness.
 //!
 //! Pipeline
-//! 1. [`geometry`]: rims, cut lines, hole walls and band circles split at their mutual
+//! 1. `geometry`: rims, cut lines, hole walls and band circles split at their mutual
 //!    intersections and discretised with segment length ≤ min(2h, chord with sagitta τ).
-//! 2. [`triangulate`]: spade constrained Delaunay triangulation, refined by our own
+//! 2. `triangulate`: spade constrained Delaunay triangulation, refined by our own
 //!    size-field/angle loop (why not `refine()`: see that module).
-//! 3. [`quads`]: triangle pairs merged, every polygon split through its centroid and edge
+//! 3. `quads`: triangle pairs merged, every polygon split through its centroid and edge
 //!    midpoints into quads, Laplacian smoothing of free vertices with an inversion guard.
 //! 4. Quad8: one mid-side node per edge, on the true arc for curved edges.
 //! 5. Extrusion into Hex20, z-levels k h / n_l, VTK node order, det J > 0.
@@ -78,9 +78,10 @@ pub struct SectorSpec {
 }
 
 impl SectorSpec {
-    /// SPEC §4 default: 60° sector of the 40–125 mm disc, 3 mm half thickness, four
-    /// Ø 6 mm holes at (60 mm, 12°), (75, 24°), (90, 36°), (105, 48°), pad band of the
-    /// unladen VBF case (r_e = 55 mm, w = 25 mm). Mesh sizes are brakefe choices.
+    /// The default of `docs/physics.md#sector`: 60° sector of the 40–125 mm disc, 3 mm
+    /// half thickness, four Ø 6 mm holes at (60 mm, 12°), (75, 24°), (90, 36°),
+    /// (105, 48°), pad band of the unladen VBF case (r_e = 55 mm, w = 25 mm). Mesh sizes
+    /// are brakefe choices.
     pub fn seed_default() -> SectorSpec {
         SectorSpec {
             r_inner: 0.040,

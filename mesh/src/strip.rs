@@ -1,5 +1,5 @@
-//! Structured strip mesher: the radial–axial section of the disc (SPEC §3) as a grid of
-//! 8-node serendipity quads.
+//! Structured strip mesher: the radial–axial section of the disc (`docs/physics.md#strip`)
+//! as a grid of 8-node serendipity quads.
 //!
 //! Glossary
 //! - r: radius, `coords[n][0]`; x: axial position, `coords[n][1]` (0 = friction face,

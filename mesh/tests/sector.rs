@@ -1,4 +1,4 @@
-//! Vented-sector mesher checks (issue 4, meshing part).
+//! Vented-sector mesher checks (meshing part).
 //!
 //! Area bounds: the section's boundary arcs are represented by Quad8 edges with their
 //! mid-side node on the arc. The segments satisfy sagitta ≤ τ, so even a *polygonal*

@@ -6,7 +6,8 @@
 //!   crossings; the pad-band circles are interior constraint curves, so the band region
 //!   (reachable from outside across a cut line with one crossing, or from the inner region
 //!   with two) is classified inconsistently; without `exclude_outer_faces` spade refines
-//!   holes and the outside and can panic (CRATES.md).
+//!   holes and the outside, and refining with an angle limit but without
+//!   `exclude_outer_faces` panicked inside spade.
 //! - spade splits constraint edges on the chord; we split them on the true curve.
 //! - spade's area bound is uniform; we need the graded size field around the holes.
 //!
