@@ -26,7 +26,7 @@ const INSIDE_TOL: f64 = 1e-9;
 /// ξ is within this distance outside.
 const NEAR_TOL: f64 = 1e-6;
 /// Buckets per axis of the locator's grid at most.
-const MAX_BUCKETS: usize = 128;
+const MAX_BUCKETS: usize = 256;
 
 /// Reference coordinates ξ of the physical point `x` in the cell with `nodes` (Newton,
 /// from the cell centre ξ = 0). The result may lie outside the reference cell when x is
@@ -117,19 +117,20 @@ impl Grid {
         let mut origin = [0.0; 3];
         let mut step = [1.0; 3];
         let mut count = [1; 3];
-        let per_axis = (boxes.len() as f64).powf(1.0 / dim as f64).ceil() as usize;
-        let per_axis = per_axis.clamp(1, MAX_BUCKETS);
         for a in 0..dim {
             let lo = boxes.iter().map(|b| b[a][0]).fold(f64::INFINITY, f64::min);
             let hi = boxes
                 .iter()
                 .map(|b| b[a][1])
                 .fold(f64::NEG_INFINITY, f64::max);
-            let h = (hi - lo) / per_axis as f64;
-            if h.is_finite() && h > 0.0 {
+            // Buckets about as large as the mean cell box, so that a cell overlaps about
+            // two per axis (a thin mesh gets few buckets across its thickness).
+            let mean = boxes.iter().map(|b| b[a][1] - b[a][0]).sum::<f64>() / boxes.len() as f64;
+            let c = ((hi - lo) / mean).floor();
+            if c.is_finite() && c >= 2.0 {
+                count[a] = (c as usize).min(MAX_BUCKETS);
                 origin[a] = lo;
-                step[a] = h;
-                count[a] = per_axis;
+                step[a] = (hi - lo) / count[a] as f64;
             }
         }
         let mut grid = Grid {
