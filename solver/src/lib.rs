@@ -1,7 +1,8 @@
 //! brakefe solver: finite-element machinery that knows nothing about brakes.
 //!
 //! - [`quadrature`]: Gauss–Legendre rules; [`mapping`]: isoparametric mapping and the
-//!   geometric measure (planar, axisymmetric, solid);
+//!   geometric measure (planar, axisymmetric, solid); both re-export the element-geometry
+//!   layer of the `mesh` crate, which also does point location (see [`heat::locate`]);
 //! - [`sparse`]: shared sparsity pattern, symmetric matrices, deterministic parallel
 //!   assembly; [`linsolve`]: the linear-solver trait and the faer Cholesky behind it;
 //! - [`heat`]: heat-conduction kernels and assembly of the semi-discrete system
