@@ -1,6 +1,6 @@
 //! Material library and derived properties.
 //!
-//! Values are those of SPEC §1 (reconstructed from the seed thesis): the pad friction
+//! Values are those of docs/physics.md#materials (reconstructed from the source study): the pad friction
 //! material, grey cast iron and stainless steel discs. Poisson's ratio 0.3 is *assumed*
 //! (not in the seed); cast-iron conductivity 48 W/(m K) is *derived* (it reproduces the
 //! seed's σ = 0.83, diffusivity 0.057 m²/h and penetration time 0.1137 s). Case files
@@ -149,7 +149,7 @@ pub fn library(name: &str) -> Option<Material> {
 mod tests {
     use super::*;
 
-    /// The seed's derived numbers (SPEC §1): σ 0.83 / 0.80, diffusivity 0.057 / 0.025 m²/h,
+    /// The source study's derived numbers (docs/physics.md#materials): σ 0.83 / 0.80, diffusivity 0.057 / 0.025 m²/h,
     /// penetration time 0.1137 / 0.2592 s for L = 3 mm.
     #[test]
     fn seed_derived_values() {

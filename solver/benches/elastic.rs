@@ -1,4 +1,4 @@
-//! Thermal-stress solve benchmarks (issue 3): the default strip (57 × 2 Quad8,
+//! Thermal-stress solve benchmarks: the default strip (57 × 2 Quad8,
 //! axisymmetric) and a thin Hex20 block of ~49k nodes (50 × 50 × 4 bricks, 147k dofs).
 //! Each case measures the one-off setup (assembly + Cholesky factorisation, reported
 //! separately from [`ElasticSolver::timings`]) and one solve per temperature field

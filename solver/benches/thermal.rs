@@ -1,4 +1,4 @@
-//! Thermal benchmarks of the vented sector (issue 4, "Performance"): mesh generation,
+//! Thermal benchmarks of the vented sector: mesh generation,
 //! assembly of C, K and the loads, the Cholesky factorisation of the BDF2 step matrix
 //! A = 1.5 C/Δt + K, and one step's solve A Tⁿ⁺¹ = C (2Tⁿ − ½Tⁿ⁻¹)/Δt + fⁿ⁺¹ with Cholesky
 //! and with warm-started PCG (SGS and Jacobi, initial guess Tⁿ).

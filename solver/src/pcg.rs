@@ -20,7 +20,7 @@
 //!
 //! Why a hand-written loop: faer's `conjugate_gradient` with `InitialGuessStatus::Zero`
 //! never loads b into the residual and can report convergence after one iteration
-//! (/work/shared/CRATES.md); a loop on [`SymMatrix::mul_vec`] is short and lets us control
+//! (found with faer 0.24.4); a loop on [`SymMatrix::mul_vec`] is short and lets us control
 //! the summation order. Every dot product and sweep is sequential in index order, so the
 //! result is bit-identical for any thread count.
 //!

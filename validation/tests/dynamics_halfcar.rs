@@ -1,4 +1,4 @@
-//! The lab manual's half-car demo (seed 000 Exp. 6 / docs/physics.md#dynamics), shipped as
+//! The lab manual's half-car demo (Exp. 6; docs/physics.md#dynamics), shipped as
 //! `cases/seeds/dynamics/halfcar_matlab_demo.toml`, against an independent integration.
 //!
 //! Reference: the demo's equations written out here directly (not through the solver):

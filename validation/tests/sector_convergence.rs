@@ -1,5 +1,5 @@
-//! Mesh convergence of the vented default sector (issue 4: "the peak temperature
-//! converges (report the observed order and the extrapolated value)").
+//! Mesh convergence of the vented default sector: the peak temperature
+//! converges; the test reports the observed order and the extrapolated value.
 //!
 //! Source: Richardson extrapolation (Roache, *Verification and Validation in Computational
 //! Science and Engineering*, §5.4) of a quantity computed on three meshes refined by a
@@ -15,7 +15,7 @@
 //!
 //! Time: the same 20 BDF2 steps to the stop on every level (fixed Δt), so the differences
 //! are spatial only.
-//! Case: SPEC §4 default sector (60°, four Ø 6 mm holes), cast iron, VBF unladen 191 kg
+//! Case: the default sector of docs/physics.md#sector (60°, four Ø 6 mm holes), cast iron, VBF unladen 191 kg
 //! from 60 km/h, r_e = 55 mm (the hole at 60 mm lies in the band).
 //!
 //! What it measures: the peak nodal temperature over the run (at the friction face,

@@ -1,4 +1,4 @@
-//! Energy balance of the vented sector (issue 4, "Energy balance residual below 1e-8").
+//! Energy balance of the vented sector: the balance residual stays below 1e-8 (docs/physics.md#time-integration).
 //!
 //! Source: the discrete energy balance of the time schemes (`solver::transient` module
 //! docs) closes to round-off, and the heat through `pad_band` is the exact integral of

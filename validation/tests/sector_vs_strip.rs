@@ -1,10 +1,9 @@
-//! A hole-free sector equals the axisymmetric strip of the same section (issue 4, "How it
-//! must be verified").
+//! A hole-free sector equals the axisymmetric strip of the same section (docs/physics.md#sector).
 //!
 //! Source: with no holes, a uniform flux on the band r₁ ≤ r ≤ r₂ and convection on rims
 //! and the free friction face, the 3D problem on the sector is axisymmetric: the cut faces
 //! θ = 0, Θ are planes of symmetry (adiabatic), so T(r, θ, z) = T(r, z) solves the same
-//! problem as the axisymmetric strip (SPEC §3, §4).
+//! problem as the axisymmetric strip (docs/physics.md#strip, docs/physics.md#sector).
 //!
 //! What it checks:
 //! - the temperature histories at the three default probes at r_e (x = 0, h/2, h) and at

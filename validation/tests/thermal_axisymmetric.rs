@@ -1,4 +1,4 @@
-//! Axisymmetric heat conduction against closed forms (issue 2, "Axisymmetric").
+//! Axisymmetric heat conduction against closed forms.
 //!
 //! Source: steady radial conduction in a hollow cylinder, T = A + B ln r (Carslaw &
 //! Jaeger, *Conduction of Heat in Solids*, 2nd ed., ch. VII; Incropera, the cylindrical

@@ -1,5 +1,5 @@
-//! Every shipped case runs and its outputs parse (issue 2, "Every shipped case runs in
-//! CI"; STYLE.md item 10, after scikit-fem's `test_examples.py`).
+//! Every shipped case runs and its outputs parse (after scikit-fem's
+//! `test_examples.py`).
 //!
 //! What it checks: every `*.toml` under `cases/seeds/` (all models: `strip2d` and the
 //! `frame2d`/`bounce_pitch` dynamics cases, `sector3d` when it lands), as shipped, run by

@@ -1,5 +1,4 @@
-//! Convergence rates of the heat solver, fitted and asserted (issue 2, "Convergence rates
-//! asserted"; STYLE.md item 9).
+//! Convergence rates of the heat solver, fitted and asserted.
 //!
 //! Sources: the manufactured fields of `validation::analytic::manufactured` (separation of
 //! variables, Carslaw & Jaeger ch. V); the a-priori rates of Lagrange/serendipity elements

@@ -1,4 +1,4 @@
-//! Determinism of the thermal path across thread counts (issue 2, "Determinism").
+//! Determinism of the thermal path across thread counts.
 //!
 //! Source: the assembly design of `solver::sparse` (element matrices computed in parallel,
 //! scattered sequentially in element order) and `solver::linsolve` (faer with `Par::Seq`),

@@ -1,5 +1,5 @@
-//! Element and kernel checks of the heat-conduction discretisation (issue 2, "Element
-//! tests"), on assembled systems rather than single shape functions (those are unit-tested
+//! Element and kernel checks of the heat-conduction discretisation, on assembled
+//! systems rather than single shape functions (those are unit-tested
 //! in `mesh::shape`).
 //!
 //! Source: the standard consistency requirements of isoparametric elements (Zienkiewicz,

@@ -1,4 +1,4 @@
-//! Energy bookkeeping of the transient thermal runs (issue 2, "Energy").
+//! Energy bookkeeping of the transient thermal runs (docs/physics.md#time-integration).
 //!
 //! Source: the discrete energy balance of each scheme (module docs of
 //! `solver::transient`): summing the discrete equations over all dofs, with 1ᵀK_cond = 0,
@@ -8,7 +8,7 @@
 //! What it checks:
 //! - every shipped `strip2d` case under `cases/seeds/` (as shipped: 2 × 57 Quad8, 200
 //!   steps) run through `cases::thermal::setup` + `cases::thermal::run_thermal`: balance
-//!   residual < 1e-8 (issue 2) and the trapezoidal heat in equal to the exact load integral
+//!   residual < 1e-8 and the trapezoidal heat in equal to the exact load integral
 //!   `heat_in_exact` to 1e-10 relative (the flux is uniform or linear in r over a band
 //!   bounded by exact mesh lines and linear in time, so both quadratures are exact);
 //! - the same for temporary cases covering what the seeds do not: the pressure load model

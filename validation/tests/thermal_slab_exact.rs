@@ -1,5 +1,5 @@
 //! 1D slab with a linearly decaying surface flux: the strip against the exact series
-//! solution (issue 2, "1D slab exact solution").
+//! solution.
 //!
 //! Source: Carslaw & Jaeger, *Conduction of Heat in Solids*, 2nd ed., ch. III (slab with
 //! prescribed surface flux) and ch. II (semi-infinite solid, flux ∝ tⁿ/²), as implemented
@@ -16,9 +16,9 @@
 //! BCs: flux over the WHOLE friction face (pad band = [0.040, 0.125] m), every other edge
 //! adiabatic (film coefficient 0), planar geometry.
 //! Parameters: cast iron k = 48 W/(m K), ρ = 7228 kg/m³, c = 419 J/(kg K); q₀ = 528 117
-//! W/m², t_s = 5.128 s (SPEC §1 worked example: 191 kg, r_e 55 mm, 60 km/h); T₀ = 300 K;
+//! W/m², t_s = 5.128 s (worked example of docs/physics.md#braking-load: 191 kg, r_e 55 mm, 60 km/h); T₀ = 300 K;
 //! BDF2 with 200 steps to t_s.
-//! Tolerance: 0.05 K at x = 0, 1.5 and 3 mm at every step (issue 2). The peak surface rise
+//! Tolerance: 0.05 K at x = 0, 1.5 and 3 mm at every step. The peak surface rise
 //! is ≈ 75 K, so this is ~7e-4 of the rise; the error is dominated by the √t start of the
 //! flux over the first steps, where two quadratic elements resolve the thin heated layer
 //! poorly. Energy: heat in must equal q₀ w t_s/2 to 1e-10 (the flux is linear in time).

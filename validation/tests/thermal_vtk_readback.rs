@@ -1,5 +1,4 @@
-//! The written `.pvd`/`.vtu` of a strip run read back by an independent reader (issue 2,
-//! "A test that reads the written .vtu/.pvd back"; STYLE.md item 11).
+//! The written `.pvd`/`.vtu` of a strip run read back by an independent reader.
 //!
 //! Reader: meshio (Python) through `validation/py/read_vtk.py`, which prints a JSON summary.
 //! Runs when `CI=true` or `BRAKEFE_PY_CHECK=1` (then a missing python3/meshio fails the

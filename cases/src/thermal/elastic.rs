@@ -1,5 +1,5 @@
 //! The `[stress]` table: one-way coupled thermal stress after the thermal transient
-//! (SPEC §5), the glue between a case file and [`solver::elastic`].
+//! (docs/physics.md#stress), the glue between a case file and [`solver::elastic`].
 //!
 //! For each selected time the static problem K u = f_th(T(t)) is solved with the
 //! temperature field of that time and ε_th = α (T − T_ref); K is assembled and factorised

@@ -1,4 +1,4 @@
-//! Braking load → heat flux on the friction face (SPEC §1, seed eqs. 6.15–6.23).
+//! Braking load → heat flux on the friction face (docs/physics.md#braking-load; source eqs. 6.15–6.23).
 //!
 //! Vehicle model (`[load] model = "vehicle"`):
 //!
@@ -208,7 +208,7 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
-    /// The flux load of the vehicle model (SPEC §1).
+    /// The flux load of the vehicle model (docs/physics.md#braking-load).
     pub fn flux(&self) -> FluxLoad {
         let ts = self.speed / self.deceleration;
         let p0 = self.k1 * self.mass * self.deceleration * self.speed;
@@ -237,7 +237,7 @@ impl Vehicle {
     }
 }
 
-/// The seed's own energy check (SPEC §2): ΔT_avg = ½(½ K1 m V₁²)/(ρ_d c_d A_p L_total).
+/// The seed's own energy check (docs/physics.md#seed-check): ΔT_avg = ½(½ K1 m V₁²)/(ρ_d c_d A_p L_total).
 pub fn seed_average_rise(
     k1: f64,
     mass: f64,
@@ -256,7 +256,7 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
-    /// SPEC §1 worked example: cast iron, 191 kg, r_e 55 mm, 60 km/h:
+    /// Worked example of docs/physics.md#braking-load: cast iron, 191 kg, r_e 55 mm, 60 km/h:
     /// a = 3.2502, t_s = 5.128 s, A_p = 8.6394e-3 m², q(0) = 528 117 W/m².
     #[test]
     fn spec_worked_example() {
@@ -286,13 +286,13 @@ mod tests {
         // total heat of one face = σ K E / 2
         let expect = 0.5 * v.partition * 0.5 * k1 * 191.0 * v.speed * v.speed;
         assert!((f.summary.total_heat_face - expect).abs() / expect < 1e-12);
-        // laden deceleration 3.6961 (SPEC §1), 40 km/h stop in 3.42 s for the unladen bike
+        // laden deceleration 3.6961 (docs/physics.md#braking-load), 40 km/h stop in 3.42 s for the unladen bike
         let al = rear_wheel_deceleration(9.81, 0.7145, 0.62218, 1.33, 0.7);
         assert!((al - 3.6961).abs() < 2e-4, "{al}");
         assert!(((40.0 / 3.6) / a - 3.42).abs() < 5e-3);
     }
 
-    /// SPEC §2: cast iron, 191 kg, r = 110 mm, 40 km/h, K1 = 1.1 → 20.65 K.
+    /// docs/physics.md#seed-check: cast iron, 191 kg, r = 110 mm, 40 km/h, K1 = 1.1 → 20.65 K.
     #[test]
     fn seed_average_rise_reproduces_the_surviving_row() {
         let dt = seed_average_rise(

@@ -1,4 +1,4 @@
-//! The seed thesis' own validation (SPEC §2, Tables 6.7, 6.8): average disc temperature
+//! The seed thesis' own validation (docs/physics.md#seed-check; source Tables 6.7, 6.8): average disc temperature
 //! rise from the kinetic energy of the stop.
 //!
 //! The vehicle's kinetic energy including the rotating wheel is ½ K₁ m V₁²

@@ -1,6 +1,6 @@
 //! 1D slab heated at one face by a linearly decaying flux, adiabatic at the other.
 //!
-//! This is the through-thickness problem of a braking disc (SPEC §1, §3): x from the
+//! This is the through-thickness problem of a braking disc (docs/physics.md#braking-load, docs/physics.md#strip): x from the
 //! friction face (x = 0) to the mid-plane (x = L), flux q(t) = q₀(1 − t/t_s) during the stop.
 //!
 //! ```text
@@ -202,7 +202,7 @@ mod tests {
     use super::super::special::integrate_gauss;
     use super::*;
 
-    /// Cast-iron disc, 191 kg, r_e 55 mm, 60 km/h (SPEC §1): half thickness 3 mm.
+    /// Cast-iron disc, 191 kg, r_e 55 mm, 60 km/h (docs/physics.md#braking-load): half thickness 3 mm.
     fn brake() -> SlabDecayingFlux {
         SlabDecayingFlux {
             conductivity: 48.0,

@@ -128,7 +128,7 @@ impl<F: Fn(f64) -> f64> ThinDiscField<'_, F> {
 mod tests {
     use super::*;
 
-    /// Cast-iron disc, assumed radii 40/125 mm (SPEC §3), ν = 0.3 assumed.
+    /// Cast-iron disc, assumed radii 40/125 mm (docs/physics.md#assumed-values), ν = 0.3 assumed.
     fn disc() -> ThinDiscThermalStress {
         ThinDiscThermalStress {
             inner_radius: 0.040,

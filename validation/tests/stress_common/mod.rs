@@ -6,7 +6,7 @@ use mesh::{CellKind, Mesh};
 use solver::elastic::ElasticMaterial;
 use std::collections::BTreeMap;
 
-/// Cast iron (SPEC §1; ν = 0.3 assumed).
+/// Cast iron (docs/physics.md#materials; ν = 0.3 assumed).
 pub const CAST_IRON: ElasticMaterial = ElasticMaterial {
     young: 1.0e11,
     poisson: 0.3,
