@@ -7,7 +7,7 @@ use super::elastic::{extra_fields, ElementMaximum, ExtraFields, StressPlan};
 use super::model::{Location, ThermalSetup};
 use crate::{CaseContext, CaseError};
 use serde::Serialize;
-use solver::elastic::StressField;
+use solver::elastic::{Idealisation, StressField};
 use std::time::Instant;
 
 /// One stress solve in `summary.json` (`stress.times[i]`).
@@ -59,7 +59,8 @@ pub struct StressSummary {
 pub struct StressOutputs {
     /// Point data per index of `ThermalResult::fields`.
     pub extra: Vec<(usize, ExtraFields)>,
-    /// Probe stress columns for history.csv, and their values at the solved steps.
+    /// Probe stress columns for `stress_history.csv`, and their values at each solved
+    /// step (in time order).
     pub columns: Vec<String>,
     pub rows: Vec<(usize, Vec<f64>)>,
     pub summary: StressSummary,
@@ -162,6 +163,60 @@ fn at_time(s: &ThermalSetup, field: &StressField, time: f64) -> StressAtTime {
     }
 }
 
+/// The stress components as named scalars for the `.vtu` (Pa).
+///
+/// Strip: the tensor slots xx, yy, zz, xy hold σ_rr, σ_axial, σ_hoop (axisymmetric) or
+/// σ_zz (plane stress/strain, out of plane), σ_rx; they are written as `stress_rr`,
+/// `stress_axial`, `stress_hoop`/`stress_zz`, `stress_rx`. Sector (x, y, z with the disc
+/// axis along z through the origin): the in-plane polar components at each node, at
+/// θ = atan2(y, x),
+/// σ_radial = c²σ_xx + s²σ_yy + 2cs σ_xy and σ_hoop = s²σ_xx + c²σ_yy − 2cs σ_xy
+/// (c = cos θ, s = sin θ); at a node on the axis θ = 0.
+fn named_components(
+    idealisation: Idealisation,
+    coords: &[[f64; 3]],
+    field: &StressField,
+) -> Vec<(String, Vec<f64>)> {
+    let slot = |c: usize| {
+        field
+            .nodal_stress
+            .iter()
+            .map(|s| s[c])
+            .collect::<Vec<f64>>()
+    };
+    let strip = |third: &str| {
+        vec![
+            ("stress_rr".to_string(), slot(0)),
+            ("stress_axial".to_string(), slot(1)),
+            (third.to_string(), slot(2)),
+            ("stress_rx".to_string(), slot(3)),
+        ]
+    };
+    match idealisation {
+        Idealisation::Axisymmetric => strip("stress_hoop"),
+        Idealisation::PlaneStress { .. } | Idealisation::PlaneStrain { .. } => strip("stress_zz"),
+        Idealisation::Solid => {
+            let (radial, hoop): (Vec<f64>, Vec<f64>) = field
+                .nodal_stress
+                .iter()
+                .zip(coords)
+                .map(|(s, x)| {
+                    let t = x[1].atan2(x[0]);
+                    let (c, sn) = (t.cos(), t.sin());
+                    (
+                        c * c * s[0] + sn * sn * s[1] + 2.0 * c * sn * s[3],
+                        sn * sn * s[0] + c * c * s[1] - 2.0 * c * sn * s[3],
+                    )
+                })
+                .unzip();
+            vec![
+                ("stress_radial".to_string(), radial),
+                ("stress_hoop".to_string(), hoop),
+            ]
+        }
+    }
+}
+
 /// Solve the stress problem at the requested times.
 pub fn stress_pass(
     ctx: &CaseContext,
@@ -229,7 +284,11 @@ pub fn stress_pass(
         }
         out.columns = names;
         out.rows.push((step, values));
-        out.extra.push((k, extra_fields(&field)));
+        let mut arrays = extra_fields(&field);
+        arrays
+            .scalars
+            .extend(named_components(plan.idealisation, &s.mesh.coords, &field));
+        out.extra.push((k, arrays));
     }
     out.summary.timing.solves = clock.elapsed().as_secs_f64();
     Ok(out)

@@ -75,6 +75,27 @@ pub struct Timing {
     pub total: f64,
 }
 
+/// `outputs`: the result files of the case directory (`null` when not written).
+#[derive(Clone, Debug, Serialize)]
+pub struct OutputFiles {
+    pub result_series: &'static str,
+    pub history: &'static str,
+    pub stress_series: Option<&'static str>,
+    pub stress_history: Option<&'static str>,
+}
+
+impl OutputFiles {
+    fn new(with_stress: bool) -> Self {
+        use super::write::{HISTORY, RESULT_SERIES, STRESS_HISTORY, STRESS_SERIES};
+        OutputFiles {
+            result_series: RESULT_SERIES,
+            history: HISTORY,
+            stress_series: with_stress.then_some(STRESS_SERIES),
+            stress_history: with_stress.then_some(STRESS_HISTORY),
+        }
+    }
+}
+
 /// `summary.json` of a thermal case.
 #[derive(Clone, Debug, Serialize)]
 pub struct ThermalSummary {
@@ -103,6 +124,7 @@ pub struct ThermalSummary {
     pub comparison_2d_3d: Option<Comparison>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stress: Option<StressSummary>,
+    pub outputs: OutputFiles,
     pub timing: Timing,
 }
 
@@ -162,6 +184,7 @@ impl ThermalSummary {
             probes: probes(s, r),
             mesh: s.mesh_info.clone(),
             comparison_2d_3d,
+            outputs: OutputFiles::new(stress.is_some()),
             stress,
             timing: Timing {
                 mesh: s.mesh_seconds,

@@ -1,16 +1,26 @@
-//! Writing a thermal (and stress) run: `result.pvd` over `result_NNNN.vtu`, `history.csv`
-//! and `summary.json`, all into a staging directory that is committed only when every
-//! file is written (a failed case leaves no half-written result directory).
+//! Writing a thermal (and stress) run into a staging directory that is committed only when
+//! every file is written (a failed case leaves no half-written result directory):
+//!
+//! - `result.pvd` over `result_NNNN.vtu`: `temperature`, `temperature_rise` at every kept
+//!   time (the output times and any stress time that is not one, e.g. the peak);
+//! - with stress, `stress.pvd` over `stress_NNNN.vtu` at the stress times only: the
+//!   temperatures again, `displacement`, the `stress` tensor, `von_mises`,
+//!   `principal_1..3` and named components (strip: `stress_rr`, `stress_axial`,
+//!   `stress_hoop`/`stress_zz`, `stress_rx`; sector: `stress_radial`, `stress_hoop`);
+//! - `history.csv` (time and probe temperatures at every step), with stress
+//!   `stress_history.csv` (time and the probe stress columns, one row per stress solve);
+//! - `summary.json`.
+//!
+//! Every `.vtu` carries `TimeValue` (s) and a unit on each array; each series has one
+//! array set in all of its files ([`output::write_series`] checks it before writing).
 
 use super::analysis::ThermalResult;
-use super::elastic::ExtraFields;
 use super::model::ThermalSetup;
 use super::stress::StressOutputs;
 use super::summary::ThermalSummary;
 use crate::{CaseContext, CaseError};
 use mesh::{CellKind, Mesh};
-use output::{CellType, Cells, Field, StagedDir};
-use rayon::prelude::*;
+use output::{CellType, Cells, Field, SeriesStep, StagedDir, VtuOptions};
 use std::path::{Path, PathBuf};
 
 fn out_err(ctx: &CaseContext, e: output::OutputError) -> CaseError {
@@ -63,9 +73,28 @@ pub fn write_mesh_only(ctx: &CaseContext, mesh: &Mesh, name: &str) -> Result<Pat
     Ok(dir.join(format!("{name}_mesh.vtu")))
 }
 
-/// Write all outputs of a thermal run, with the stress fields and probe columns of the
-/// stress pass when there is one (history.csv then leaves the stress cells of steps
-/// without a stress solve empty).
+/// Units of every array a thermal run writes: [`output::STANDARD_UNITS`] and the named
+/// stress components that table lacks.
+fn units() -> Vec<(&'static str, &'static str)> {
+    let extra = [("stress_zz", "Pa"), ("stress_radial", "Pa")];
+    output::STANDARD_UNITS
+        .iter()
+        .copied()
+        .chain(extra)
+        .collect()
+}
+
+/// The file names a thermal run writes (also listed in `summary.json` `outputs`).
+pub const RESULT_SERIES: &str = "result.pvd";
+/// The stress series (stress runs only).
+pub const STRESS_SERIES: &str = "stress.pvd";
+/// The probe temperatures at every step.
+pub const HISTORY: &str = "history.csv";
+/// The probe stresses at every stress solve (stress runs only).
+pub const STRESS_HISTORY: &str = "stress_history.csv";
+
+/// Write all outputs of a thermal run: the thermal series and `history.csv`, with the
+/// stress series and `stress_history.csv` when there is a stress pass, and the summary.
 pub fn write_thermal(
     ctx: &CaseContext,
     setup: &ThermalSetup,
@@ -75,57 +104,109 @@ pub fn write_thermal(
 ) -> Result<PathBuf, CaseError> {
     let staged = StagedDir::new(&ctx.out_dir).map_err(|e| out_err(ctx, e))?;
     let dir = staged.path().to_path_buf();
-    let extra = stress.map(|s| s.extra.as_slice()).unwrap_or(&[]);
-    write_series(ctx, &dir, setup, result, extra)?;
+    write_result_series(&dir, setup, result).map_err(|e| out_err(ctx, e))?;
     let mut header = vec!["time".to_string()];
     header.extend(setup.probes.iter().map(|p| p.name.clone()));
-    let path = dir.join("history.csv");
-    match stress {
-        None => output::write_csv(&path, &header, &result.history),
-        Some(st) => {
-            header.extend(st.columns.iter().cloned());
-            let rows: Vec<Vec<String>> = result
-                .history
-                .iter()
-                .enumerate()
-                .map(|(step, r)| {
-                    let mut v: Vec<String> = r.iter().map(|x| format!("{x}")).collect();
-                    match st.rows.iter().find(|(s, _)| *s == step) {
-                        Some((_, vals)) => v.extend(vals.iter().map(|x| format!("{x}"))),
-                        None => v.extend(st.columns.iter().map(|_| String::new())),
-                    }
-                    v
-                })
-                .collect();
-            output::write_csv_table(&path, &header, &rows)
-        }
+    output::write_csv(&dir.join(HISTORY), &header, &result.history).map_err(|e| out_err(ctx, e))?;
+    if let Some(st) = stress {
+        write_stress_series(ctx, &dir, setup, result, st)?;
+        write_stress_history(ctx, &dir, result, st)?;
     }
-    .map_err(|e| out_err(ctx, e))?;
     output::write_json(&dir.join("summary.json"), summary).map_err(|e| out_err(ctx, e))?;
     staged.commit().map_err(|e| out_err(ctx, e))
 }
 
-fn write_series(
+/// `temperature_rise` = T − T₀ of a nodal field.
+fn rise(setup: &ThermalSetup, temp: &[f64]) -> Vec<f64> {
+    let t0 = setup.inputs.initial_temperature;
+    temp.iter().map(|t| t - t0).collect()
+}
+
+/// `result.pvd` over `result_NNNN.vtu` (NNNN = index in `result.fields`): temperature and
+/// its rise at every kept time.
+fn write_result_series(
+    dir: &Path,
+    setup: &ThermalSetup,
+    result: &ThermalResult,
+) -> Result<(), output::OutputError> {
+    let mesh = &setup.mesh;
+    let rises: Vec<Vec<f64>> = result.fields.iter().map(|f| rise(setup, &f.2)).collect();
+    let files: Vec<String> = (0..result.fields.len())
+        .map(|k| format!("result_{k:04}.vtu"))
+        .collect();
+    let point_data: Vec<[Field; 2]> = result
+        .fields
+        .iter()
+        .zip(&rises)
+        .map(|((_, _, temp), rise)| {
+            [
+                Field::Scalar {
+                    name: "temperature",
+                    values: temp,
+                },
+                Field::Scalar {
+                    name: "temperature_rise",
+                    values: rise,
+                },
+            ]
+        })
+        .collect();
+    let steps: Vec<SeriesStep> = result
+        .fields
+        .iter()
+        .zip(&files)
+        .zip(&point_data)
+        .map(|(((_, time, _), file), pd)| SeriesStep {
+            time: *time,
+            file,
+            point_data: pd,
+            cell_data: &[],
+            field_data: &[],
+        })
+        .collect();
+    let cells = [Cells {
+        cell_type: cell_type(mesh),
+        connectivity: &mesh.cells,
+    }];
+    output::write_series(
+        &dir.join(RESULT_SERIES),
+        &mesh.coords,
+        &cells,
+        &steps,
+        &units(),
+        &VtuOptions::default(),
+    )
+}
+
+/// `stress.pvd` over `stress_NNNN.vtu` (NNNN = index of the stress solve, in time order):
+/// the temperatures and every stress array at each stress time.
+fn write_stress_series(
     ctx: &CaseContext,
     dir: &Path,
     setup: &ThermalSetup,
     result: &ThermalResult,
-    extra: &[(usize, ExtraFields)],
+    st: &StressOutputs,
 ) -> Result<(), CaseError> {
     let mesh = &setup.mesh;
-    let cells = Cells {
-        cell_type: cell_type(mesh),
-        connectivity: &mesh.cells,
+    let field_of = |k: usize| {
+        result.fields.get(k).ok_or_else(|| CaseError::Analysis {
+            file: ctx.file.clone(),
+            reason: format!("internal: stress fields refer to missing output {k}"),
+        })
     };
-    // One file per output time, written in parallel (each file is independent; the
-    // bytes do not depend on the thread count).
-    let entries: Vec<(f64, String)> = result
-        .fields
-        .par_iter()
-        .enumerate()
-        .map(|(k, (_step, time, temp))| {
-            let t0 = setup.inputs.initial_temperature;
-            let rise: Vec<f64> = temp.iter().map(|t| t - t0).collect();
+    let mut temps = Vec::with_capacity(st.extra.len());
+    for (k, _) in &st.extra {
+        let (_, time, temp) = field_of(*k)?;
+        temps.push((*time, temp.as_slice(), rise(setup, temp)));
+    }
+    let files: Vec<String> = (0..st.extra.len())
+        .map(|j| format!("stress_{j:04}.vtu"))
+        .collect();
+    let point_data: Vec<Vec<Field>> = st
+        .extra
+        .iter()
+        .zip(&temps)
+        .map(|((_, x), (_, temp, rise))| {
             let mut fields = vec![
                 Field::Scalar {
                     name: "temperature",
@@ -133,31 +214,74 @@ fn write_series(
                 },
                 Field::Scalar {
                     name: "temperature_rise",
-                    values: &rise,
+                    values: rise,
                 },
             ];
-            if let Some((_, x)) = extra.iter().find(|(i, _)| *i == k) {
-                fields.extend(
-                    x.vectors
-                        .iter()
-                        .map(|(n, v)| Field::Vector { name: n, values: v }),
-                );
-                fields.extend(
-                    x.tensors
-                        .iter()
-                        .map(|(n, v)| Field::Tensor { name: n, values: v }),
-                );
-                fields.extend(
-                    x.scalars
-                        .iter()
-                        .map(|(n, v)| Field::Scalar { name: n, values: v }),
-                );
-            }
-            let file = format!("result_{k:04}.vtu");
-            output::write_vtu(&dir.join(&file), &mesh.coords, &cells, &fields, &[])
-                .map_err(|e| out_err(ctx, e))?;
-            Ok((*time, file))
+            fields.extend(
+                x.vectors
+                    .iter()
+                    .map(|(n, v)| Field::Vector { name: n, values: v }),
+            );
+            fields.extend(
+                x.tensors
+                    .iter()
+                    .map(|(n, v)| Field::Tensor { name: n, values: v }),
+            );
+            fields.extend(
+                x.scalars
+                    .iter()
+                    .map(|(n, v)| Field::Scalar { name: n, values: v }),
+            );
+            fields
         })
-        .collect::<Result<_, CaseError>>()?;
-    output::write_pvd(&dir.join("result.pvd"), &entries).map_err(|e| out_err(ctx, e))
+        .collect();
+    let steps: Vec<SeriesStep> = temps
+        .iter()
+        .zip(&files)
+        .zip(&point_data)
+        .map(|(((time, _, _), file), pd)| SeriesStep {
+            time: *time,
+            file,
+            point_data: pd,
+            cell_data: &[],
+            field_data: &[],
+        })
+        .collect();
+    let cells = [Cells {
+        cell_type: cell_type(mesh),
+        connectivity: &mesh.cells,
+    }];
+    output::write_series(
+        &dir.join(STRESS_SERIES),
+        &mesh.coords,
+        &cells,
+        &steps,
+        &units(),
+        &VtuOptions::default(),
+    )
+    .map_err(|e| out_err(ctx, e))
+}
+
+/// `stress_history.csv`: `time` and the probe stress columns, one row per stress solve.
+fn write_stress_history(
+    ctx: &CaseContext,
+    dir: &Path,
+    result: &ThermalResult,
+    st: &StressOutputs,
+) -> Result<(), CaseError> {
+    let mut header = vec!["time".to_string()];
+    header.extend(st.columns.iter().cloned());
+    let mut rows = Vec::with_capacity(st.rows.len());
+    for (step, values) in &st.rows {
+        let Some((_, time, _)) = result.fields.iter().find(|f| f.0 == *step) else {
+            return Err(CaseError::Analysis {
+                file: ctx.file.clone(),
+                reason: format!("internal: no temperature field kept for stress step {step}"),
+            });
+        };
+        let mut row = vec![*time];
+        row.extend(values);
+        rows.push(row);
+    }
+    output::write_csv(&dir.join(STRESS_HISTORY), &header, &rows).map_err(|e| out_err(ctx, e))
 }

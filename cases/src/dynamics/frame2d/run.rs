@@ -6,14 +6,14 @@ use super::analysis::{analyse_frame, FrameResults};
 use super::model::{build_frame_model, FrameModel};
 use super::schema::{parse_frame2d, Frame2dCase};
 use super::summary::{frame_metrics, frame_summary};
-use super::vtk::write_frame_vtu;
+use super::vtk::{write_frame_series, write_mode_series};
 use crate::{CaseContext, CaseError, CaseOutcome};
 use std::path::Path;
 use std::time::Instant;
 
 /// Run a `frame2d` case from its parsed document: analyse, write `history.csv`
-/// (+ `history_reduced.csv`), `summary.json`, `frame.pvd` + `frame_NNNN.vtu`, `mode_N.vtu`
-/// into a staged directory that replaces `ctx.out_dir` when complete.
+/// (+ `history_reduced.csv`), `summary.json`, `frame.pvd` + `frame_NNNN.vtu`, `modes.pvd` +
+/// `mode_N.vtu` into a staged directory that replaces `ctx.out_dir` when complete.
 pub fn run_frame2d(ctx: &CaseContext, doc: toml::Table) -> Result<CaseOutcome, CaseError> {
     let start = Instant::now();
     let case = parse_frame2d(ctx, doc)?;
@@ -44,8 +44,8 @@ pub fn run_frame2d(ctx: &CaseContext, doc: toml::Table) -> Result<CaseOutcome, C
     })
 }
 
-/// The histories, the displacement series (every `frame_every`-th step) and the mode
-/// shapes of a finished case, into `dir`.
+/// The histories, the displacement series (every `frame_every`-th step, `frame.pvd`) and
+/// the mode shapes (`modes.pvd`, the time of mode N is N) of a finished case, into `dir`.
 fn write_fields(
     dir: &Path,
     case: &Frame2dCase,
@@ -56,15 +56,15 @@ fn write_fields(
     if let Some(p) = primary {
         output::write_csv(&dir.join("history.csv"), &p.history.names, &p.history.rows)?;
         let every = case.transient.as_ref().map_or(0, |t| t.frame_every);
-        if every > 0 {
-            let mut entries = Vec::new();
-            for (k, u) in p.displacements.iter().enumerate().step_by(every) {
-                let file = format!("frame_{:04}.vtu", entries.len());
-                let u_global = model.frame.dofmap().expand_vec(u);
-                write_frame_vtu(&dir.join(&file), &model.frame, &u_global)?;
-                entries.push((p.history.rows[k][0], file));
-            }
-            output::write_pvd(&dir.join("frame.pvd"), &entries)?;
+        if every > 0 && !p.displacements.is_empty() {
+            let states: Vec<(f64, dynamics::Vector)> = p
+                .displacements
+                .iter()
+                .zip(&p.history.rows)
+                .step_by(every)
+                .map(|(u, row)| (row[0], model.frame.dofmap().expand_vec(u)))
+                .collect();
+            write_frame_series(&dir.join("frame.pvd"), &model.frame, &states)?;
         }
     }
     if let (Some(_), Some(r)) = (&res.full, &res.reduced) {
@@ -74,8 +74,13 @@ fn write_fields(
             &r.history.rows,
         )?;
     }
-    for (j, s) in res.shapes.iter().enumerate() {
-        write_frame_vtu(&dir.join(format!("mode_{}.vtu", j + 1)), &model.frame, s)?;
+    if !res.shapes.is_empty() {
+        write_mode_series(
+            &dir.join("modes.pvd"),
+            &model.frame,
+            &res.frequencies_hz,
+            &res.shapes,
+        )?;
     }
     Ok(())
 }
