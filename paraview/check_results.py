@@ -19,9 +19,10 @@ For every RESULT_DIR it runs these checks and prints one line per check,
              ParaView read (inverse map solved to 1e-13) equals history.csv to --tol
              (default 1e-6 K): node order, values and times as ParaView sees them;
   paraview_probe  ProbeLocation at each time and PlotDataOverTime over all times
-             (what a user clicks) agree with history.csv to 1e-2 K. They cannot do
+             (what a user clicks) agree with history.csv to 2e-3 K. They cannot do
              1e-6 K on Hex20: VTK stops the quadratic hexahedron's inverse map at a
-             parametric step of 1e-3 (~1e-3 K here); on Quad8 they agree to ~1e-7 K.
+             parametric step of 1e-3 (measured 9.1e-4 K on the default sector); on
+             Quad8 they agree to ~1e-7 K.
              A probe exactly on the grid's upper boundary is not found by
              ProbeLocation at all and is moved inward by 1e-7 of the extent;
   stress_history  stress_history.csv (when present) has no empty cells;
@@ -231,8 +232,8 @@ def nudged(xyz, bounds):
 
 
 # ProbeLocation's own error bound: VTK's quadratic hexahedron stops its inverse map at a
-# parametric step of 1e-3 (VTK_HEX_CONVERGED), which is ~1e-3 K on the default sector.
-PARAVIEW_PROBE_TOL = 1e-2
+# parametric step of 1e-3 (VTK_HEX_CONVERGED): measured 9.1e-4 K on the default sector.
+PARAVIEW_PROBE_TOL = 2e-3
 
 
 def exact_value(data, xyz, array):

@@ -6,6 +6,7 @@ mod dynamics_halfcar;
 mod dynamics_modal;
 mod dynamics_sdof;
 mod fixtures;
+mod paraview_results;
 mod sector_convergence;
 mod sector_energy;
 mod sector_vs_strip;

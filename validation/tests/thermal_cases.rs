@@ -6,9 +6,12 @@
 //! `cases::run_case` into a temporary directory, in parallel on the current rayon pool.
 //! For each: the run succeeds; `summary.json` parses as a JSON object whose `model` is the
 //! file's `model`; `history.csv` parses with `output::read_csv`, has `time` as its first
-//! column, at least two rows, times non-decreasing and no NaN or infinity (cases without a
-//! time history — the modal `frame2d` cases — may omit it; every other `*.csv` they write
-//! must parse); thermal cases
+//! column, at least two rows, times non-decreasing and no NaN, infinity or empty cell
+//! (cases without a time history — the modal `frame2d` cases — may omit it; every other
+//! `*.csv` they write must parse, without empty cells); every `.pvd` passes
+//! `output::check_series_consistent` (one array set, `TimeValue` = timestep); a thermal
+//! case with stress has `stress.pvd` and a `stress_history.csv` with one row per stress
+//! solve of `summary.json`; thermal cases
 //! (`strip2d`, `sector3d`) also have `result.pvd` whose every `result_NNNN.vtu` exists,
 //! `nodes`/`elements` > 0, a finite `max_temperature.value` ≥ the initial temperature and
 //! a balance residual < 1e-8. Per-case wall time is printed (dev profile) so slow cases
@@ -29,20 +32,14 @@ fn model_of(file: &Path) -> String {
     doc["model"].as_str().unwrap().to_string()
 }
 
-/// A history table: every cell a number, except that stress columns may be empty at the
-/// steps without a stress solve (those cells read as 0 here: only their presence and
-/// parseability are checked).
+/// A history table: every cell a number (no empty cells: ParaView and spreadsheets read
+/// them as 0).
 fn read_history(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
     let (header, rows) = output::read_csv_table(path).map_err(|e| e.to_string())?;
     let mut out = Vec::with_capacity(rows.len());
     for (i, r) in rows.iter().enumerate() {
         let mut v = Vec::with_capacity(r.len());
         for (c, cell) in r.iter().enumerate() {
-            let stress_col = header[c].contains("stress") || header[c].ends_with("von_mises");
-            if cell.is_empty() && stress_col {
-                v.push(0.0);
-                continue;
-            }
             v.push(cell.parse::<f64>().map_err(|_| {
                 format!("row {i} column {:?}: {cell:?} is not a number", header[c])
             })?);
@@ -50,6 +47,21 @@ fn read_history(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
         out.push(v);
     }
     Ok((header, out))
+}
+
+/// Every `.pvd` of `dir` passes `output::check_series_consistent` (one array set, a
+/// `TimeValue` equal to the timestep in each file); returns the number of files.
+fn check_collections(dir: &Path) -> Result<usize, String> {
+    let mut files = 0;
+    for entry in std::fs::read_dir(dir).map_err(|e| e.to_string())? {
+        let p = entry.map_err(|e| e.to_string())?.path();
+        if p.extension().is_some_and(|e| e == "pvd") {
+            let report = output::check_series_consistent(&p)
+                .map_err(|e| format!("{}: {e}", p.display()))?;
+            files += report.entries.len();
+        }
+    }
+    Ok(files)
 }
 
 fn check_outputs(file: &Path, model: &str, dir: &Path) -> Result<String, String> {
@@ -96,6 +108,26 @@ fn check_outputs(file: &Path, model: &str, dir: &Path) -> Result<String, String>
         return Err(ctx("history.csv times decrease".into()));
     }
     let mut note = format!("{} history rows × {} columns", rows.len(), header.len());
+    let series_files = check_collections(dir).map_err(ctx)?;
+    if series_files > 0 {
+        note += &format!(", {series_files} series files consistent");
+    }
+    if thermal && summary["stress"].is_object() {
+        for f in ["stress.pvd", "stress_history.csv"] {
+            if !dir.join(f).is_file() {
+                return Err(ctx(format!("stress run without {f}")));
+            }
+        }
+        let (sh, srows) = read_history(&dir.join("stress_history.csv"))
+            .map_err(|e| ctx(format!("stress_history.csv: {e}")))?;
+        let solves = summary["stress"]["times"].as_array().map_or(0, Vec::len);
+        if sh.first().map(String::as_str) != Some("time") || srows.len() != solves {
+            return Err(ctx(format!(
+                "stress_history.csv: header {sh:?}, {} rows for {solves} stress solves",
+                srows.len()
+            )));
+        }
+    }
     if thermal {
         let pvd = std::fs::read_to_string(dir.join("result.pvd"))
             .map_err(|e| ctx(format!("result.pvd: {e}")))?;

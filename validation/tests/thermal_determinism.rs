@@ -8,8 +8,9 @@
 //! stainless 261 kg r_e 84 mm 40 km/h, axisymmetric; 2 × 57 Quad8, 200 BDF2 steps) run by
 //! `cases::run_case` inside rayon pools of 1 and 4 threads. Asserted: `summary.json`
 //! identical once the `timing` objects (wall-clock seconds) are removed — compared both as
-//! parsed JSON and as the re-serialised bytes — and `history.csv`, `result.pvd` and every
-//! `result_NNNN.vtu` byte-identical. A third, temporary variant of the planar case on a
+//! parsed JSON and as the re-serialised bytes — and every other file byte-identical:
+//! `history.csv`, `result.pvd`, every `result_NNNN.vtu` and, for the axisymmetric case
+//! (stress on), `stress_history.csv`, `stress.pvd` and every `stress_NNNN.vtu`. A third, temporary variant of the planar case on a
 //! 400 × 8 mesh (3200 cells, more than one 2048-element assembly batch) with 20 steps
 //! covers the batched scatter. Tolerance: none (bit-for-bit).
 
@@ -46,14 +47,15 @@ fn strip_timing(v: &mut serde_json::Value) {
     }
 }
 
-fn check_case(name: &str) {
+fn check_case(name: &str, stress: bool) {
     check_file(
         name,
         &seed_dir().join("strip2d").join(format!("{name}.toml")),
+        stress,
     );
 }
 
-fn check_file(name: &str, case: &Path) {
+fn check_file(name: &str, case: &Path, stress: bool) {
     let tmp = tempfile::tempdir().unwrap();
     let (one, four) = (tmp.path().join("one"), tmp.path().join("four"));
     run_in_pool(1, case, &one);
@@ -76,6 +78,9 @@ fn check_file(name: &str, case: &Path) {
     files.sort();
     assert!(files.iter().any(|f| f == "history.csv"));
     assert!(files.iter().any(|f| f == "result.pvd"));
+    for f in ["stress.pvd", "stress_history.csv"] {
+        assert_eq!(files.iter().any(|x| x == f), stress, "{name}: {f}");
+    }
     let vtus = files.iter().filter(|f| f.ends_with(".vtu")).count();
     for f in &files {
         let (a, b) = (
@@ -85,19 +90,19 @@ fn check_file(name: &str, case: &Path) {
         assert!(a == b, "{name}: {f} differs between 1 and 4 threads");
     }
     println!(
-        "{name}: max T {} K, residual {:.2e}; summary (minus timing), history.csv, result.pvd and {vtus} vtu files identical for 1 and 4 threads",
+        "{name}: max T {} K, residual {:.2e}; summary (minus timing), history.csv, the .pvd files and {vtus} vtu files identical for 1 and 4 threads",
         s1["max_temperature"]["value"], s1["energy"]["balance_residual"].as_f64().unwrap()
     );
 }
 
 #[test]
 fn one_and_four_threads_give_identical_outputs_planar() {
-    check_case("strip2d-ci-191kg-r55-60kmph-planar");
+    check_case("strip2d-ci-191kg-r55-60kmph-planar", false);
 }
 
 #[test]
 fn one_and_four_threads_give_identical_outputs_axisymmetric() {
-    check_case("strip2d-ss-261kg-r84-40kmph-axi");
+    check_case("strip2d-ss-261kg-r84-40kmph-axi", true);
 }
 
 #[test]
@@ -112,5 +117,5 @@ fn one_and_four_threads_give_identical_outputs_over_several_assembly_batches() {
     let tmp = tempfile::tempdir().unwrap();
     let case = tmp.path().join("fine.toml");
     std::fs::write(&case, fine).unwrap();
-    check_file("fine 400 x 8", &case);
+    check_file("fine 400 x 8", &case, false);
 }

@@ -8,7 +8,7 @@
 //! Case: the shipped cast-iron 191 kg r_e 55 mm 60 km/h planar strip with 20 steps and
 //! output at every step (so the fields hold every temperature the summary saw).
 //! Asserted, for every collection entry: time steps equal the history times of the
-//! output steps; one cell block, meshio `quad8` = VTK 23, `elements` cells; `nodes`
+//! output steps and the `TimeValue` field data of each file; one cell block, meshio `quad8` = VTK 23, `elements` cells; `nodes`
 //! points; point arrays `temperature` and `temperature_rise` (1 component);
 //! min temperature ≥ initial − 1e-9; first entry uniform at the initial temperature;
 //! max over entries equal to summary `max_temperature.value` to 1e-9 K; temperature_rise
@@ -77,6 +77,11 @@ fn meshio_reads_the_strip_result_collection() {
     for (k, e) in entries.iter().enumerate() {
         assert!((f(&e["timestep"]) - history[k][0]).abs() < 1e-12 * (1.0 + history[k][0]));
         let v = &e["vtu"];
+        assert_eq!(
+            f(&v["field_data"]["TimeValue"][0]),
+            f(&e["timestep"]),
+            "entry {k}: TimeValue field data is the .pvd time"
+        );
         assert_eq!(v["points"].as_u64(), Some(nodes));
         assert_eq!(v["cells"].as_object().unwrap().len(), 1, "{}", v["cells"]);
         assert_eq!(v["cells"]["quad8"].as_u64(), Some(elements));
