@@ -3,7 +3,7 @@
 //! Cases (through `cases::run_case`, into a temporary directory): the laden 60 km/h
 //! axisymmetric strip with stress at every output time, the peak and the stop (20 steps,
 //! output every 5th); the laden 60 km/h sector with stress at the peak and the stop on a
-//! coarse mesh (8 mm cells, one layer, `steps = 10`, `[compare] strip = false`); and the
+//! coarse mesh (8 mm cells, 0.8 mm on the hole walls as in the seed, one layer, `steps = 10`, `[compare] strip = false`); and the
 //! conventional 191 kg motorcycle `frame2d` seed (frame series and two modes).
 //!
 //! Asserted: `xvfb-run -a pvpython paraview/check_results.py <dirs>` exits 0, i.e. every
@@ -84,6 +84,8 @@ fn paraview_reads_strip_sector_and_frame_results_right() {
             ("steps = 200", "steps = 10"),
             ("output_every = 20", "output_every = 5"),
             ("size = 0.004", "size = 0.008"),
+            // the hole walls keep the seed's 0.8 mm cells (clearance to the band edge)
+            ("hole_size_ratio = 0.2", "hole_size_ratio = 0.1"),
             ("layers = 2", "layers = 1"),
         ],
         "\n[compare]\nstrip = false\n",
