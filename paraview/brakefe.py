@@ -11,7 +11,7 @@ RESULT_DIR in the environment: BRAKEFE_RESULT=/path/to/result), or add it as a m
 What it sets up, from the result's summary.json:
   - the `.pvd` series (result.pvd, or stress.pvd with --series stress), at the last time;
   - a Calculator array `temperature_C` = temperature - 273.15, coloured with a colour bar
-    (any other point array with --array);
+    (any other point array with --array; the bar shows the unit stored with the array);
   - NonlinearSubdivisionLevel = 2 on every display, so Quad8/Hex20 edges and the colour
     field are drawn curved/quadratic instead of as straight-sided linear cells;
   - axisymmetric strip (grid (x, y, z) = (r, axial, 0)): Extract Surface, then
@@ -94,6 +94,16 @@ def build_pipeline(result_dir, series, summary):
     return reader, calc, title
 
 
+def array_unit(reader, name):
+    """The UNITS_LABEL brakefe stores with point array `name` (e.g. Pa), or None."""
+    from vtkmodules.vtkCommonCore import vtkDataArray
+
+    a = servermanager.Fetch(reader).GetPointData().GetArray(name)
+    if a is None or not a.GetInformation().Has(vtkDataArray.UNITS_LABEL()):
+        return None
+    return a.GetInformation().Get(vtkDataArray.UNITS_LABEL())
+
+
 # Camera direction (from the focal point) and view-up per model: the friction face is
 # depth 0 (strip y = 0, sector z = 0), so 3D views look at it from the outside.
 CAMERA = {
@@ -123,7 +133,8 @@ def show(reader, src, opts, title, summary):
     lut = simple.GetColorTransferFunction(opts["array"])
     lut.ApplyPreset("Black-Body Radiation", True)
     bar = simple.GetScalarBar(lut, view)
-    bar.Title = opts["array"] + (" [°C]" if opts["array"] == "temperature_C" else "")
+    unit = "°C" if opts["array"] == "temperature_C" else array_unit(reader, opts["array"])
+    bar.Title = opts["array"] + (f" [{unit}]" if unit else "")
     bar.ComponentTitle = ""
     text = simple.Text(registrationName="Title")
     text.Text = f"{title}   t = {t:.4g} s"

@@ -19,7 +19,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const INSTALL: &str = "apt-get install -y --no-install-recommends python3-paraview paraview xvfb xauth";
+const INSTALL: &str =
+    "apt-get install -y --no-install-recommends python3-paraview paraview xvfb xauth";
 
 fn required() -> bool {
     std::env::var("BRAKEFE_PARAVIEW_CHECK").is_ok_and(|v| v == "1")
@@ -73,7 +74,10 @@ fn paraview_reads_strip_sector_and_frame_results_right() {
     let tmp = tempfile::tempdir().unwrap();
     let strip = run_edited(
         "strip2d/strip2d-ci-261kg-r84-60kmph-axi.toml",
-        &[("steps = 200", "steps = 20"), ("output_every = 10", "output_every = 5")],
+        &[
+            ("steps = 200", "steps = 20"),
+            ("output_every = 10", "output_every = 5"),
+        ],
         "",
         tmp.path(),
         "strip",
@@ -100,8 +104,24 @@ fn paraview_reads_strip_sector_and_frame_results_right() {
         "frame",
     );
     for (dir, files) in [
-        (&strip, &["result.pvd", "stress.pvd", "history.csv", "stress_history.csv"][..]),
-        (&sector, &["result.pvd", "stress.pvd", "history.csv", "stress_history.csv"][..]),
+        (
+            &strip,
+            &[
+                "result.pvd",
+                "stress.pvd",
+                "history.csv",
+                "stress_history.csv",
+            ][..],
+        ),
+        (
+            &sector,
+            &[
+                "result.pvd",
+                "stress.pvd",
+                "history.csv",
+                "stress_history.csv",
+            ][..],
+        ),
         (&frame, &["frame.pvd", "modes.pvd", "history.csv"][..]),
     ] {
         for f in files {

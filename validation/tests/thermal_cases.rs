@@ -10,7 +10,8 @@
 //! (cases without a time history — the modal `frame2d` cases — may omit it; every other
 //! `*.csv` they write must parse, without empty cells); every `.pvd` passes
 //! `output::check_series_consistent` (one array set, `TimeValue` = timestep); a thermal
-//! case with stress has `stress.pvd` and a `stress_history.csv` with one row per stress
+//! case with stress has `stress.pvd` (with `temperature`, `displacement`, `stress`,
+//! `von_mises`, `principal_1`) and a `stress_history.csv` with one row per stress
 //! solve of `summary.json`; thermal cases
 //! (`strip2d`, `sector3d`) also have `result.pvd` whose every `result_NNNN.vtu` exists,
 //! `nodes`/`elements` > 0, a finite `max_temperature.value` ≥ the initial temperature and
@@ -56,8 +57,8 @@ fn check_collections(dir: &Path) -> Result<usize, String> {
     for entry in std::fs::read_dir(dir).map_err(|e| e.to_string())? {
         let p = entry.map_err(|e| e.to_string())?.path();
         if p.extension().is_some_and(|e| e == "pvd") {
-            let report = output::check_series_consistent(&p)
-                .map_err(|e| format!("{}: {e}", p.display()))?;
+            let report =
+                output::check_series_consistent(&p).map_err(|e| format!("{}: {e}", p.display()))?;
             files += report.entries.len();
         }
     }
@@ -116,6 +117,25 @@ fn check_outputs(file: &Path, model: &str, dir: &Path) -> Result<String, String>
         for f in ["stress.pvd", "stress_history.csv"] {
             if !dir.join(f).is_file() {
                 return Err(ctx(format!("stress run without {f}")));
+            }
+        }
+        let series = output::check_series_consistent(&dir.join("stress.pvd"))
+            .map_err(|e| ctx(format!("stress.pvd: {e}")))?;
+        let names: Vec<&str> = series
+            .first
+            .point_arrays
+            .iter()
+            .map(|a| a.name.as_str())
+            .collect();
+        for want in [
+            "temperature",
+            "displacement",
+            "stress",
+            "von_mises",
+            "principal_1",
+        ] {
+            if !names.contains(&want) {
+                return Err(ctx(format!("stress.pvd files have no {want}: {names:?}")));
             }
         }
         let (sh, srows) = read_history(&dir.join("stress_history.csv"))
