@@ -8,7 +8,7 @@
 //!
 //! - [`frame2d`]: planar frame (beam, spring_damper, mass), load steps, Newmark on the full
 //!   model and/or Guyan-reduced, modal analysis, `history.csv`, `summary.json`,
-//!   `frame.pvd` + `frame_NNNN.vtu`, `mode_N.vtu`.
+//!   `frame.pvd` + `frame_NNNN.vtu`, `modes.pvd` + `mode_N.vtu`.
 //! - [`bounce_pitch`]: the 2-DOF ODE model, same time grid and integrator.
 //! - [`common`]: load values, integrator choice, history bookkeeping, shared checks.
 //! - [`summary`]: the typed pieces of `summary.json` shared by both.

@@ -276,7 +276,7 @@ fn one() -> f64 {
 /// `[modal]`: `modes` (1–1000, default 6): number of undamped modes reported. Damping
 /// ratios come from the quadratic eigenproblem of the Guyan-reduced system when
 /// `transient.masters` are given, else of the system with its massless DOFs condensed.
-/// Mode shapes are written as `mode_N.vtu` and listed in `summary.json`.
+/// Mode shapes are written as `modes.pvd` over `mode_N.vtu` and listed in `summary.json`.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModalSpec {
