@@ -31,7 +31,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run one case; outputs go to DIR/<case name>/ (default DIR = out).
+    /// Run one case; outputs go to `DIR/<case name>/` (default DIR = out).
     Run {
         case: PathBuf,
         #[arg(long, default_value = "out")]

@@ -1,8 +1,8 @@
 //! The written `.pvd`/`.vtu` of a strip run read back by an independent reader.
 //!
 //! Reader: meshio (Python) through `validation/py/read_vtk.py`, which prints a JSON summary.
-//! Runs when `CI=true` or `BRAKEFE_PY_CHECK=1` (then a missing python3/meshio fails the
-//! test); otherwise it prints a note and passes, as `output/tests/python_check.rs`.
+//! Always runs: a missing python3 or meshio fails the test with the install command
+//! (`python3 -m pip install meshio numpy`), as in `output/tests/python_check.rs`.
 //!
 //! Case: the shipped cast-iron 191 kg r_e 55 mm 60 km/h planar strip with 20 steps and
 //! output at every step (so the fields hold every temperature the summary saw).
@@ -17,10 +17,7 @@
 use std::path::Path;
 use std::process::Command;
 
-fn enabled() -> bool {
-    std::env::var("BRAKEFE_PY_CHECK").is_ok_and(|v| v == "1")
-        || std::env::var("CI").is_ok_and(|v| v == "true")
-}
+const INSTALL: &str = "python3 -m pip install meshio numpy";
 
 fn f(v: &serde_json::Value) -> f64 {
     v.as_f64()
@@ -29,10 +26,6 @@ fn f(v: &serde_json::Value) -> f64 {
 
 #[test]
 fn meshio_reads_the_strip_result_collection() {
-    if !enabled() {
-        println!("note: meshio read-back skipped; set BRAKEFE_PY_CHECK=1 (or CI=true) to run it");
-        return;
-    }
     let seed = cases::batch::seed_dir().join("strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml");
     let text = std::fs::read_to_string(seed)
         .unwrap()
@@ -54,7 +47,13 @@ fn meshio_reads_the_strip_result_collection() {
         .arg(&script)
         .arg(out.join("result.pvd"))
         .output()
-        .expect("python3 must be installed when BRAKEFE_PY_CHECK=1 or CI=true");
+        .unwrap_or_else(|e| panic!("cannot run python3 ({e}); install python3, then: {INSTALL}"));
+    assert_ne!(
+        run.status.code(),
+        Some(3),
+        "meshio/numpy missing: run `{INSTALL}`\n{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     assert!(
         run.status.success(),
         "read_vtk.py failed ({:?}): {}",
