@@ -10,7 +10,14 @@
 //! files of 3 MB) on the build machine, for a result that can simply be recomputed.
 //! - [`StagedDir`]: a whole result set. Files are written into a hidden sibling
 //!   `.<name>.staging-<pid>-<n>` and the directory is moved into place by
-//!   [`StagedDir::commit`].
+//!   [`StagedDir::commit`]. Commits into one parent directory are serialised by an
+//!   exclusive `flock(2)` on the parent directory itself (no lock file is left), so two
+//!   threads or processes publishing the same name at once both succeed, the later one
+//!   winning, instead of one finding the old result already moved aside.
+//! - [`remove_stale`]: the hidden siblings a killed process left behind (staging and old
+//!   directories, temporary files) are removed by the next run, but only those whose
+//!   process id names no live process.
+//! - [`check_writable`]: a probe file created and removed, before any work is done.
 
 use std::fs::{self, File};
 use std::io::{self, Write};
@@ -34,6 +41,9 @@ fn split(path: &Path) -> Result<(PathBuf, String), OutputError> {
     };
     Ok((parent, name.to_string()))
 }
+
+/// The tags of hidden siblings: temporary files, staging and old directories.
+const TAGS: [&str; 3] = ["tmp", "staging", "old"];
 
 /// A fresh sibling name `.<name>.<tag>-<pid>-<n>` in `parent`.
 fn sibling(parent: &Path, name: &str, tag: &str) -> PathBuf {
@@ -129,9 +139,25 @@ impl StagedDir {
     /// is already published; only a hidden `.<name>.old-*` sibling is left behind).
     pub fn commit(mut self) -> Result<PathBuf, OutputError> {
         let (parent, name) = split(&self.final_dir)?;
+        // flock is per open file description: threads of one process exclude each other too
+        let lock = File::open(&parent).map_err(|e| OutputError::io(&parent, "open to lock", e))?;
+        lock.lock()
+            .map_err(|e| OutputError::io(&parent, "lock for commit", e))?;
+        let old = self.swap_in(&parent, &name)?;
+        drop(lock);
+        self.committed = true;
+        if let Some(old) = old {
+            let _ = fs::remove_dir_all(old);
+        }
+        Ok(self.final_dir.clone())
+    }
+
+    /// The two renames of [`StagedDir::commit`] (under its lock): the old result aside
+    /// (returned), the staging directory in.
+    fn swap_in(&self, parent: &Path, name: &str) -> Result<Option<PathBuf>, OutputError> {
         let old = match fs::metadata(&self.final_dir) {
             Ok(meta) if meta.is_dir() => {
-                let old = sibling(&parent, &name, "old");
+                let old = sibling(parent, name, "old");
                 fs::rename(&self.final_dir, &old)
                     .map_err(|e| OutputError::io(&self.final_dir, "move old result aside", e))?;
                 Some(old)
@@ -155,12 +181,83 @@ impl StagedDir {
                 e,
             ));
         }
-        self.committed = true;
-        if let Some(old) = old {
-            let _ = fs::remove_dir_all(old);
-        }
-        Ok(self.final_dir.clone())
+        Ok(old)
     }
+}
+
+/// Whether `name` is `.<anything>.<tag>-<pid>-<n>` with a known tag and decimal pid and
+/// n; returns the pid.
+fn stale_pid(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?;
+    let (head, n) = rest.rsplit_once('-')?;
+    let (head, pid) = head.rsplit_once('-')?;
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    if !digits(n) || !digits(pid) {
+        return None;
+    }
+    let (stem, tag) = head.rsplit_once('.')?;
+    if stem.is_empty() || !TAGS.contains(&tag) {
+        return None;
+    }
+    pid.parse().ok()
+}
+
+/// Whether a process `pid` is alive (Linux: `/proc/<pid>` exists). Our own pid is alive.
+fn pid_alive(pid: u32) -> bool {
+    pid == std::process::id() || Path::new("/proc").join(pid.to_string()).exists()
+}
+
+/// Remove the hidden temporary files and staging/old directories
+/// (`.<name>.{tmp,staging,old}-<pid>-<n>`) in `dir` whose process is no longer alive;
+/// returns what was removed. Nothing else is touched: other names, and siblings of a
+/// live process (which may still be writing them), stay. Without `/proc` (not Linux)
+/// nothing is removed. A missing `dir` is not an error.
+pub fn remove_stale(dir: &Path) -> Result<Vec<PathBuf>, OutputError> {
+    if !Path::new("/proc/self").exists() {
+        return Ok(Vec::new());
+    }
+    let entries = match fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(OutputError::io(dir, "list directory", e)),
+    };
+    let mut removed = Vec::new();
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name.to_str().and_then(stale_pid) else {
+            continue;
+        };
+        if pid_alive(pid) {
+            continue;
+        }
+        let path = entry.path();
+        let gone = match entry.file_type() {
+            Ok(t) if t.is_dir() => fs::remove_dir_all(&path),
+            Ok(_) => fs::remove_file(&path),
+            Err(e) => Err(e),
+        };
+        match gone {
+            Ok(()) => removed.push(path),
+            // another run cleaning the same directory got there first
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+            Err(e) => return Err(OutputError::io(&path, "remove stale", e)),
+        }
+    }
+    removed.sort();
+    Ok(removed)
+}
+
+/// Check that files can be created in `dir` (created with its parents if missing): a
+/// probe file `.brakefe-probe.tmp-<pid>-<n>` is created and removed.
+pub fn check_writable(dir: &Path) -> Result<(), OutputError> {
+    fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, "create output directory", e))?;
+    let probe = sibling(dir, "brakefe-probe", "tmp");
+    File::options()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .map_err(|e| OutputError::io(dir, "create a file in output directory", e))?;
+    fs::remove_file(&probe).map_err(|e| OutputError::io(&probe, "remove probe file", e))
 }
 
 impl Drop for StagedDir {

@@ -27,7 +27,7 @@ mod series_write;
 mod vtu;
 mod vtu_xml;
 
-pub use atomic::{atomic_write, StagedDir};
+pub use atomic::{atomic_write, check_writable, remove_stale, StagedDir};
 pub use csv::{read_csv, read_csv_table, write_csv, write_csv_table};
 pub use error::OutputError;
 pub use json::write_json;

@@ -136,3 +136,81 @@ fn two_staged_dirs_get_distinct_names() {
     let b = StagedDir::new(&root.path().join("run")).unwrap();
     assert_ne!(a.path(), b.path());
 }
+
+/// Many threads committing the same result name at once all succeed (commits are
+/// serialised); the result is one complete set and no hidden sibling is left.
+#[test]
+fn concurrent_commits_of_one_name_all_succeed() {
+    let dir = tempfile::tempdir().unwrap();
+    let final_dir = dir.path().join("result");
+    std::thread::scope(|s| {
+        for t in 0..8 {
+            let final_dir = &final_dir;
+            s.spawn(move || {
+                for i in 0..40 {
+                    let staged = StagedDir::new(final_dir).unwrap();
+                    fs::write(staged.path().join("a.txt"), format!("{t}-{i}")).unwrap();
+                    fs::write(staged.path().join("b.txt"), format!("{t}-{i}")).unwrap();
+                    staged
+                        .commit()
+                        .unwrap_or_else(|e| panic!("thread {t} commit {i}: {e}"));
+                }
+            });
+        }
+    });
+    assert_eq!(entries(dir.path()), vec!["result"]);
+    let a = fs::read_to_string(final_dir.join("a.txt")).unwrap();
+    assert_eq!(a, fs::read_to_string(final_dir.join("b.txt")).unwrap());
+}
+
+/// `remove_stale` removes the hidden siblings of dead processes only, and only names of
+/// the exact `.<name>.<tag>-<pid>-<n>` pattern.
+#[test]
+fn remove_stale_keeps_live_and_foreign_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // a pid above the kernel's pid_max (4194304) cannot be alive
+    let dead = 4_999_999u32;
+    let me = std::process::id();
+    for name in [
+        format!(".case.staging-{dead}-0"),
+        format!(".case.old-{dead}-3"),
+        format!(".case.staging-{me}-1"),
+        format!(".case.staging-{dead}-x"),
+        format!(".case.other-{dead}-1"),
+        format!("case.staging-{dead}-1"),
+        "case".to_string(),
+    ] {
+        fs::create_dir(d.join(name)).unwrap();
+    }
+    fs::write(d.join(format!(".a.txt.tmp-{dead}-7")), b"x").unwrap();
+    fs::write(d.join(".keep"), b"x").unwrap();
+    let removed = output::remove_stale(d).unwrap();
+    assert_eq!(removed.len(), 3, "{removed:?}");
+    let mut kept = vec![
+        format!(".case.other-{dead}-1"),
+        format!(".case.staging-{dead}-x"),
+        format!(".case.staging-{me}-1"),
+        ".keep".to_string(),
+        "case".to_string(),
+        format!("case.staging-{dead}-1"),
+    ];
+    kept.sort();
+    assert_eq!(entries(d), kept);
+    assert!(output::remove_stale(&d.join("missing")).unwrap().is_empty());
+}
+
+/// `check_writable` creates the directory, leaves nothing behind, and names the
+/// directory when it cannot write there.
+#[test]
+fn check_writable_probes_and_names_the_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("new/out");
+    output::check_writable(&out).unwrap();
+    assert!(entries(&out).is_empty());
+    let file = dir.path().join("plain");
+    fs::write(&file, b"x").unwrap();
+    let bad = file.join("out");
+    let e = output::check_writable(&bad).unwrap_err();
+    assert!(e.to_string().contains(&bad.display().to_string()), "{e}");
+}
