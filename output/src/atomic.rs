@@ -185,9 +185,9 @@ impl StagedDir {
     }
 }
 
-/// Whether `name` is `.<anything>.<tag>-<pid>-<n>` with a known tag and decimal pid and
-/// n; returns the pid.
-fn stale_pid(name: &str) -> Option<u32> {
+/// Whether `name` is `.<stem>.<tag>-<pid>-<n>` with a known tag and decimal pid and n;
+/// returns (stem, tag, pid).
+fn stale_parts(name: &str) -> Option<(&str, &str, u32)> {
     let rest = name.strip_prefix('.')?;
     let (head, n) = rest.rsplit_once('-')?;
     let (head, pid) = head.rsplit_once('-')?;
@@ -199,7 +199,7 @@ fn stale_pid(name: &str) -> Option<u32> {
     if stem.is_empty() || !TAGS.contains(&tag) {
         return None;
     }
-    pid.parse().ok()
+    Some((stem, tag, pid.parse().ok()?))
 }
 
 /// Whether a process `pid` is alive (Linux: `/proc/<pid>` exists). Our own pid is alive.
@@ -210,8 +210,10 @@ fn pid_alive(pid: u32) -> bool {
 /// Remove the hidden temporary files and staging/old directories
 /// (`.<name>.{tmp,staging,old}-<pid>-<n>`) in `dir` whose process is no longer alive;
 /// returns what was removed. Nothing else is touched: other names, and siblings of a
-/// live process (which may still be writing them), stay. Without `/proc` (not Linux)
-/// nothing is removed. A missing `dir` is not an error.
+/// live process (which may still be writing them), stay. An old result set aside by a
+/// commit that was killed before the new one moved in (`.<name>.old-*` with `<name>`
+/// absent) is put back instead of removed. Without `/proc` (not Linux) nothing is
+/// removed. A missing `dir` is not an error.
 pub fn remove_stale(dir: &Path) -> Result<Vec<PathBuf>, OutputError> {
     if !Path::new("/proc/self").exists() {
         return Ok(Vec::new());
@@ -224,13 +226,17 @@ pub fn remove_stale(dir: &Path) -> Result<Vec<PathBuf>, OutputError> {
     let mut removed = Vec::new();
     for entry in entries.flatten() {
         let name = entry.file_name();
-        let Some(pid) = name.to_str().and_then(stale_pid) else {
+        let Some((stem, tag, pid)) = name.to_str().and_then(stale_parts) else {
             continue;
         };
         if pid_alive(pid) {
             continue;
         }
         let path = entry.path();
+        let published = dir.join(stem);
+        if tag == "old" && !published.exists() && fs::rename(&path, &published).is_ok() {
+            continue;
+        }
         let gone = match entry.file_type() {
             Ok(t) if t.is_dir() => fs::remove_dir_all(&path),
             Ok(_) => fs::remove_file(&path),

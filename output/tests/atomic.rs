@@ -198,6 +198,11 @@ fn remove_stale_keeps_live_and_foreign_names() {
     kept.sort();
     assert_eq!(entries(d), kept);
     assert!(output::remove_stale(&d.join("missing")).unwrap().is_empty());
+    // a commit killed between its two renames: the old result goes back in place
+    fs::create_dir(d.join(format!(".lost.old-{dead}-0"))).unwrap();
+    fs::write(d.join(format!(".lost.old-{dead}-0/a.txt")), b"old").unwrap();
+    assert!(output::remove_stale(d).unwrap().is_empty());
+    assert_eq!(fs::read(d.join("lost/a.txt")).unwrap(), b"old");
 }
 
 /// `check_writable` creates the directory, leaves nothing behind, and names the
