@@ -7,7 +7,7 @@
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -77,8 +77,9 @@ fn real_main() -> Result<ExitCode> {
     let cli = Cli::parse();
     match cli.command {
         Command::Run { case, out } => {
-            let dir = out.join(cases::case_name(&case));
-            let o = cases::run_case(&case, &dir)?;
+            let name = cases::case_name(&case)?;
+            cases::batch::prepare_out(&out)?;
+            let o = cases::run_case(&case, &out.join(name))?;
             say!("{}: {} → {}", o.name, o.model, o.out_dir.display());
             for (k, v) in &o.metrics {
                 say!("  {k:<24} {v}");
@@ -86,7 +87,8 @@ fn real_main() -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Mesh { case, out } => {
-            let dir = out.join(format!("{}-mesh", cases::case_name(&case)));
+            let dir = out.join(format!("{}-mesh", cases::case_name(&case)?));
+            cases::batch::prepare_out(&out)?;
             let path = cases::mesh_case(&case, &dir)?;
             say!("mesh written to {}", path.display());
             Ok(ExitCode::SUCCESS)
@@ -114,30 +116,44 @@ fn real_main() -> Result<ExitCode> {
             } else {
                 inputs
             };
-            let files = cases::batch::collect(&inputs)?;
-            if files.is_empty() {
-                anyhow::bail!("no *.toml case files found in {inputs:?}");
-            }
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(jobs.unwrap_or(0))
                 .build()
                 .context("building the thread pool")?;
-            let bar = ProgressBar::new(files.len() as u64);
-            bar.set_style(
-                ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
-                    .expect("valid template"),
-            );
+            // a bar on a terminal; plain lines (one per case) on a pipe or file
+            let bar = if std::io::stderr().is_terminal() {
+                let (files, errors) = cases::batch::collect_lenient(&inputs);
+                let bar = ProgressBar::new((files.len() + errors.len()) as u64);
+                bar.set_style(
+                    ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
+                        .expect("valid template"),
+                );
+                Some(bar)
+            } else {
+                None
+            };
+            let total = std::sync::atomic::AtomicUsize::new(0);
             let clock = std::time::Instant::now();
             let rows = pool.install(|| {
-                cases::batch::run_batch(&files, &out, &|row| {
-                    if let Err(e) = &row.result {
-                        bar.println(format!("FAILED {}: {e}", row.name));
+                cases::batch::batch(&inputs, &out, &|row| {
+                    let n = total.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                    let line = row_line(n, row);
+                    match &bar {
+                        Some(bar) => {
+                            bar.println(line);
+                            bar.set_message(row.name.clone());
+                            bar.inc(1);
+                        }
+                        None => eprintln!("{line}"),
                     }
-                    bar.set_message(row.name.clone());
-                    bar.inc(1);
                 })
-            });
-            bar.finish_and_clear();
+            })?;
+            if let Some(bar) = &bar {
+                bar.finish_and_clear();
+            }
+            if rows.is_empty() {
+                anyhow::bail!("no *.toml case files found in {inputs:?}");
+            }
             let summary = out.join("summary.csv");
             cases::batch::write_summary(&rows, &summary)?;
             let failed = rows.iter().filter(|r| r.result.is_err()).count();
@@ -158,6 +174,14 @@ fn real_main() -> Result<ExitCode> {
     }
 }
 
+/// The line printed for a finished batch row: `[n] ok NAME (s)` or `[n] FAILED NAME: error`.
+fn row_line(n: usize, row: &cases::batch::BatchRow) -> String {
+    match &row.result {
+        Ok(_) => format!("[{n}] ok {} ({:.2} s)", row.name, row.seconds),
+        Err(e) => format!("[{n}] FAILED {}: {e}", row.name),
+    }
+}
+
 /// Run each case `repeat` times and print the median of every timing stage that the
 /// case's summary.json reports, with the machine's thread count.
 fn bench(files: &[PathBuf], repeat: usize, out: &std::path::Path) -> Result<()> {
@@ -166,7 +190,7 @@ fn bench(files: &[PathBuf], repeat: usize, out: &std::path::Path) -> Result<()> 
         rayon::current_num_threads()
     );
     for f in files {
-        let dir = out.join(cases::case_name(f));
+        let dir = out.join(cases::case_name(f)?);
         let mut stages: Vec<(String, Vec<f64>)> = Vec::new();
         let mut wall = Vec::new();
         let mut info = String::new();

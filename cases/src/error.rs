@@ -12,7 +12,16 @@ pub enum CaseError {
         key: String,
         reason: String,
     },
-    /// The file could not be read or parsed as TOML.
+    /// The file is not valid TOML: the position (1-based line and column, in
+    /// characters) of the offending text and the TOML parser's message.
+    #[error("{file}:{line}:{column}: not valid TOML: {reason}")]
+    Syntax {
+        file: PathBuf,
+        line: usize,
+        column: usize,
+        reason: String,
+    },
+    /// The file could not be read.
     #[error("{file}: {reason}")]
     File { file: PathBuf, reason: String },
     /// The model was valid input but the analysis failed (singular system, bad mesh…).

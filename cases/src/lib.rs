@@ -116,20 +116,25 @@ pub fn mesh_case(file: &Path, out_dir: &Path) -> Result<PathBuf, CaseError> {
     }
 }
 
-/// The case name of a file (the `name` key), or the file stem.
-pub fn case_name(file: &Path) -> String {
-    let stem = file
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "case".into());
-    std::fs::read_to_string(file)
-        .ok()
-        .and_then(|t| t.parse::<toml::Table>().ok())
-        .and_then(|d| d.get("name").and_then(|v| v.as_str()).map(str::to_string))
-        .filter(|n| {
-            !n.is_empty()
-                && n.chars()
-                    .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-        })
-        .unwrap_or(stem)
+/// The validated case name of a file: its `name` key, checked by
+/// [`parse::check_name`] (the output directory is named after it). A file that cannot be
+/// read, is not TOML, or has no valid `name` is an error naming the file (and the key).
+pub fn case_name(file: &Path) -> Result<String, CaseError> {
+    let text = read(file)?;
+    let ctx = CaseContext {
+        file: file.to_path_buf(),
+        out_dir: PathBuf::new(),
+    };
+    let doc = parse::parse_toml(&ctx, &text)?;
+    match doc.get("name") {
+        Some(toml::Value::String(n)) => {
+            parse::check_name(&ctx, n)?;
+            Ok(n.clone())
+        }
+        Some(other) => Err(ctx.input_error(
+            "name",
+            format!("invalid type: {}, expected a string", other.type_str()),
+        )),
+        None => Err(ctx.input_error("name", "missing (the case and output directory name)")),
+    }
 }

@@ -2,14 +2,100 @@
 //! the dotted key path of the offending value and serde's reason.
 
 use crate::{CaseContext, CaseError};
-use serde::de::DeserializeOwned;
+use serde::de::{self, DeserializeOwned, Deserializer, MapAccess, SeqAccess, Visitor};
+use serde::Deserialize;
+use std::fmt;
+use std::marker::PhantomData;
 
-/// The TOML text of a case as a table, parsed once.
+/// The TOML text of a case as a table, parsed once. A syntax error names the file, the
+/// line and column of the offending text and the TOML parser's message; a number that is
+/// not finite (`nan`, `inf`) anywhere in the document is an error naming its dotted key.
 pub fn parse_toml(ctx: &CaseContext, text: &str) -> Result<toml::Table, CaseError> {
-    text.parse().map_err(|e: toml::de::Error| CaseError::File {
-        file: ctx.file.clone(),
-        reason: format!("not valid TOML: {}", e.message()),
-    })
+    let doc: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let (line, column) = e
+            .span()
+            .map_or((1, 1), |span| line_column(text, span.start));
+        CaseError::Syntax {
+            file: ctx.file.clone(),
+            line,
+            column,
+            reason: e.message().trim_end().to_string(),
+        }
+    })?;
+    for (k, v) in &doc {
+        check_finite(ctx, k, v)?;
+    }
+    Ok(doc)
+}
+
+/// 1-based (line, column) of byte `offset` in `text`, the column counted in characters.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, before[start..].chars().count() + 1)
+}
+
+/// Refuse NaN and ±∞ in `value` (at dotted key `key`) and everything inside it.
+fn check_finite(ctx: &CaseContext, key: &str, value: &toml::Value) -> Result<(), CaseError> {
+    match value {
+        toml::Value::Float(x) if !x.is_finite() => Err(ctx.input_error(
+            key,
+            format!("{x} is not a finite number (NaN and infinities are not allowed)"),
+        )),
+        toml::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, v)| check_finite(ctx, &format!("{key}[{i}]"), v)),
+        toml::Value::Table(t) => t
+            .iter()
+            .try_for_each(|(k, v)| check_finite(ctx, &format!("{key}.{k}"), v)),
+        _ => Ok(()),
+    }
+}
+
+/// Largest number of files one case may write (a time-step or output-interval typo
+/// would otherwise fill the disc).
+pub const MAX_FILES: usize = 10_000;
+
+/// Longest case name.
+pub const MAX_NAME_LEN: usize = 100;
+
+/// Names a batch writes into its output directory itself, refused as case names.
+pub const RESERVED_NAMES: [&str; 1] = ["summary.csv"];
+
+/// Check a case `name` (also its output directory name): 1–[`MAX_NAME_LEN`] characters
+/// of `[A-Za-z0-9._-]`, not starting with `.` (hidden; `.` and `..` are directories
+/// already), and not a name the batch writes itself ([`RESERVED_NAMES`]).
+pub fn check_name(ctx: &CaseContext, name: &str) -> Result<(), CaseError> {
+    const RULE: &str = "a case name is 1-100 characters of A-Z a-z 0-9 . _ -, \
+                        not starting with `.`, and not `summary.csv`";
+    let shown: String = name.chars().take(40).collect();
+    let bad = |why: String| Err(ctx.input_error("name", format!("{why}; {RULE}")));
+    if name.is_empty() {
+        return bad("is empty".into());
+    }
+    let len = name.chars().count();
+    if len > MAX_NAME_LEN {
+        return bad(format!("`{shown}…` has {len} characters"));
+    }
+    if let Some(c) = name
+        .chars()
+        .find(|c| !(c.is_ascii_alphanumeric() || "._-".contains(*c)))
+    {
+        return bad(format!("`{name}` contains {c:?}"));
+    }
+    if name.starts_with('.') {
+        return bad(format!("`{name}` starts with `.`"));
+    }
+    if RESERVED_NAMES.contains(&name) {
+        return bad(format!("`{name}` is a file the batch writes itself"));
+    }
+    Ok(())
 }
 
 /// Deserialize a whole case document into `T` (which should use
@@ -83,6 +169,67 @@ pub fn struct_fields<T: DeserializeOwned>() -> &'static [&'static str] {
     fields
 }
 
+/// A struct read only from a table. serde's derive also accepts a sequence and fills the
+/// fields by position, so `disc = [0.04, 0.125, 0.004]` would be taken as a disc and
+/// `disc = []` as the defaults; in a case file an array where a table belongs is a
+/// mistake. Use on sub-table fields: `#[serde(deserialize_with = "crate::parse::table")]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table<T>(pub T);
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Table<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V<T>(PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for V<T> {
+            type Value = Table<T>;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a table")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Table<T>, A::Error> {
+                T::deserialize(de::value::MapAccessDeserializer::new(map)).map(Table)
+            }
+        }
+        d.deserialize_map(V(PhantomData))
+    }
+}
+
+/// `deserialize_with` for a sub-table field: see [`Table`].
+pub fn table<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<T, D::Error> {
+    Table::deserialize(d).map(|t| t.0)
+}
+
+/// `deserialize_with` for an array of tables (`[[probe]]`): each entry must be a table.
+pub fn tables<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<Vec<T>, D::Error> {
+    struct V<T>(PhantomData<T>);
+    impl<'de, T: Deserialize<'de>> Visitor<'de> for V<T> {
+        type Value = Vec<T>;
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("an array of tables")
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<T>, A::Error> {
+            let mut out = Vec::new();
+            while let Some(Table(t)) = seq.next_element::<Table<T>>()? {
+                out.push(t);
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_seq(V(PhantomData))
+}
+
+/// `deserialize_with` for an optional array of tables (use with `#[serde(default)]`).
+pub fn option_tables<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Option<Vec<T>>, D::Error> {
+    tables(d).map(Some)
+}
+
+/// `deserialize_with` for an optional sub-table (use with `#[serde(default)]`).
+pub fn option_table<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Option<T>, D::Error> {
+    table(d).map(Some)
+}
+
 /// " unit", or nothing for a dimensionless value.
 fn with_unit(unit: &str) -> String {
     if unit.is_empty() {
@@ -108,6 +255,25 @@ pub fn check_range(
         Err(ctx.input_error(
             key,
             format!("{value}{u} is outside the allowed range [{lo}, {hi}]{u}"),
+        ))
+    }
+}
+
+/// Check `0 < value <= max`, naming the key and the range otherwise.
+pub fn check_pos_max(
+    ctx: &CaseContext,
+    key: &str,
+    value: f64,
+    max: f64,
+    unit: &str,
+) -> Result<(), CaseError> {
+    if value.is_finite() && value > 0.0 && value <= max {
+        Ok(())
+    } else {
+        let u = with_unit(unit);
+        Err(ctx.input_error(
+            key,
+            format!("{value}{u} is outside the allowed range (0, {max}]{u}"),
         ))
     }
 }
@@ -150,6 +316,104 @@ mod tests {
         CaseContext {
             file: "c.toml".into(),
             out_dir: "out".into(),
+        }
+    }
+
+    #[test]
+    fn syntax_errors_give_line_column_and_message() {
+        let e = parse_toml(&ctx(), "name = 'a'\n[disc]\nr = 1\nr = 2\n").unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.starts_with("c.toml:4:1: "), "{msg}");
+        assert!(msg.contains("duplicate key"), "{msg}");
+        let e = parse_toml(&ctx(), "name = 'é'\nx = = 1\n").unwrap_err();
+        assert!(e.to_string().starts_with("c.toml:2:5: "), "{e}");
+        assert_eq!(line_column("ab\ncdé\nf", 8), (3, 1));
+        assert_eq!(line_column("ab\ncdé", 6), (2, 3));
+    }
+
+    #[test]
+    fn non_finite_numbers_are_refused_with_their_key() {
+        for (text, key) in [
+            ("[[probe]]\nname = 'p'\nr = nan\n", "`probe[0].r`"),
+            ("[disc]\nouter_radius = inf\n", "`disc.outer_radius`"),
+            ("t = [[0.0, 1.0], [1.0, -inf]]\n", "`t[1][1]`"),
+        ] {
+            let msg = parse_toml(&ctx(), text).unwrap_err().to_string();
+            assert!(msg.contains(key) && msg.contains("finite"), "{msg}");
+        }
+        assert!(parse_toml(&ctx(), "x = 1e300\n").is_ok());
+    }
+
+    #[derive(Debug, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)]
+    struct Strict {
+        #[serde(default, deserialize_with = "table")]
+        disc: Option2,
+        #[serde(default, deserialize_with = "tables")]
+        probe: Vec<Disc>,
+    }
+    #[derive(Debug, Default, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)]
+    struct Option2 {
+        #[serde(default)]
+        inner_radius: f64,
+        #[serde(default)]
+        outer_radius: f64,
+    }
+
+    /// Arrays where a table belongs are refused with the key (serde's derive would take
+    /// them positionally); tables still work, errors inside keep their full key.
+    #[test]
+    fn arrays_are_not_tables() {
+        for (text, key) in [
+            ("disc = []\n", "`disc`"),
+            ("disc = [0.04, 0.125]\n", "`disc`"),
+            ("probe = [[0.1]]\n", "`probe[0]`"),
+            ("probe = [{ inner_radius = 1.0 }, [2.0]]\n", "`probe[1]`"),
+        ] {
+            let msg = parse_case::<Strict>(&ctx(), text).unwrap_err().to_string();
+            assert!(msg.contains(key) && msg.contains("table"), "{text}: {msg}");
+        }
+        let ok: Strict = parse_case(
+            &ctx(),
+            "[disc]\nouter_radius = 2.0\n[[probe]]\ninner_radius = 1.0\n",
+        )
+        .unwrap();
+        assert_eq!((ok.disc.outer_radius, ok.probe.len()), (2.0, 1));
+        let msg = parse_case::<Strict>(&ctx(), "[disc]\nouter_radius = 'x'\n")
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("`disc.outer_radius`"), "{msg}");
+        let msg = parse_case::<Strict>(&ctx(), "[[probe]]\ninner = 1.0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("`probe[0].inner`"), "{msg}");
+    }
+
+    #[test]
+    fn names_are_checked() {
+        let (long, too_long) = ("x".repeat(100), "x".repeat(101));
+        for ok in ["a", "strip2d-ci-191kg_r55.v2", long.as_str()] {
+            check_name(&ctx(), ok).unwrap();
+        }
+        for bad in [
+            "",
+            ".",
+            "..",
+            ".hidden",
+            "a/b",
+            "a b",
+            "é",
+            "summary.csv",
+            &too_long,
+        ] {
+            let msg = check_name(&ctx(), bad).unwrap_err().to_string();
+            assert!(
+                msg.contains("`name`") && msg.contains("1-100"),
+                "{bad}: {msg}"
+            );
         }
     }
 

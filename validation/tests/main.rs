@@ -1,6 +1,7 @@
 //! All integration tests of this crate in one binary (one link instead of one per file).
 
 mod dynamics_bad_input;
+mod dynamics_bad_input_budget;
 mod dynamics_frame_vs_ode;
 mod dynamics_halfcar;
 mod dynamics_modal;

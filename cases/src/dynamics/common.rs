@@ -209,21 +209,63 @@ pub fn check_model(ctx: &CaseContext, model: &str, expected: &str) -> Result<(),
     }
 }
 
-/// Upper bound on the number of time steps of one run (guards against a Δt typo).
+/// Upper bound on the number of time steps of one run (guards against a Δt typo: the
+/// run keeps a state per step, ~100 B per DOF and step).
 pub const MAX_STEPS: usize = 2_000_000;
 
-/// Check the grid size.
-pub fn check_grid_len(ctx: &CaseContext, n: usize) -> Result<(), CaseError> {
-    if n > MAX_STEPS + 1 {
-        Err(ctx.input_error(
-            "load_steps",
-            format!(
-                "{} time steps requested; at most {MAX_STEPS} are allowed (check time_step)",
-                n - 1
-            ),
-        ))
-    } else {
+pub use crate::parse::MAX_FILES;
+
+/// The number of time steps of `steps` (each load step is cut into
+/// n = ⌈(t_end − t_prev)/Δt⌉ ≥ 1 equal substeps, as the time grid does), counted in
+/// floating point without building the grid; with the index of the load step that
+/// contributes most.
+pub fn count_steps(steps: &[LoadStep]) -> (f64, usize) {
+    let mut t0 = 0.0;
+    let (mut total, mut worst, mut worst_n) = (0.0, 0, 0.0);
+    for (i, s) in steps.iter().enumerate() {
+        let n = ((s.end_time - t0) / s.time_step - 1e-9).ceil().max(1.0);
+        if n > worst_n {
+            (worst, worst_n) = (i, n);
+        }
+        total += n;
+        t0 = s.end_time;
+    }
+    (total, worst)
+}
+
+/// Refuse more than [`MAX_STEPS`] time steps before anything is allocated, naming the
+/// load step whose `time_step` (or `end_time`) makes the most.
+pub fn check_step_budget(ctx: &CaseContext, steps: &[LoadStep]) -> Result<usize, CaseError> {
+    let (total, worst) = count_steps(steps);
+    if total.is_finite() && total <= MAX_STEPS as f64 {
+        return Ok(total as usize);
+    }
+    let s = &steps[worst];
+    Err(ctx.input_error(
+        format!("load_steps[{worst}].time_step"),
+        format!(
+            "{total:.3e} time steps requested (this load step: end_time {} s, time_step {} s); \
+             at most {MAX_STEPS} are allowed: raise time_step or shorten end_time",
+            s.end_time, s.time_step
+        ),
+    ))
+}
+
+/// Refuse a case that would write more than [`MAX_FILES`] files; `key` is the input
+/// that drives the count.
+pub fn check_file_budget(
+    ctx: &CaseContext,
+    key: &str,
+    files: f64,
+    why: &str,
+) -> Result<(), CaseError> {
+    if files <= MAX_FILES as f64 {
         Ok(())
+    } else {
+        Err(ctx.input_error(
+            key,
+            format!("would write {files:.0} files ({why}); at most {MAX_FILES} per case"),
+        ))
     }
 }
 
@@ -264,12 +306,14 @@ pub fn load_history(
     nchannels: usize,
     steps: Vec<LoadStep>,
 ) -> Result<LoadHistory, CaseError> {
+    // the history's own checks (increasing times, Δt > 0), then the step budget; the
+    // time grid is built later, by the runner
     let history = LoadHistory::new(nchannels, steps).map_err(|e| match e {
         DynError::BadLoadStep { step, reason } => {
             ctx.input_error(format!("load_steps[{}]", step.saturating_sub(1)), reason)
         }
         other => dyn_err(ctx, "load_steps", other),
     })?;
-    check_grid_len(ctx, history.grid().len())?;
+    check_step_budget(ctx, history.steps())?;
     Ok(history)
 }

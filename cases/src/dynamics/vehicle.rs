@@ -94,6 +94,7 @@ pub struct BrakingSpec {
     #[serde(default = "default_g")]
     pub gravity: f64,
     pub effective_radius: Option<f64>,
+    #[serde(default, deserialize_with = "crate::parse::option_table")]
     pub hydraulics: Option<HydraulicSpec>,
 }
 

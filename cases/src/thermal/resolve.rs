@@ -8,7 +8,7 @@ use super::schema::{
     MaterialSpec, Pad, Partition, PressureLoad, ProbeSpec, SchemeName, SeedCheck, SolverSpec,
     StressSection, TimeSpec, VehicleLoad, K1,
 };
-use crate::parse::{check_positive, check_range};
+use crate::parse::{check_pos_max, check_positive, check_range};
 use crate::{CaseContext, CaseError};
 use materials::Material;
 use solver::transient::Scheme;
@@ -61,6 +61,14 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
     let load = resolve_load(ctx, &c.load, &band, &disc, &pad)?;
     let (end_time, scheme) = resolve_time(ctx, &c.time, load.summary.stop_time)?;
     check_convection(ctx, &c.convection)?;
+    check_range(ctx, "seed_check.k1", c.seed_check.k1, 1.0, 3.0, "")?;
+    check_pos_max(
+        ctx,
+        "seed_check.thickness",
+        c.seed_check.thickness,
+        1.0,
+        "m",
+    )?;
     check_range(
         ctx,
         "solver.pcg_tolerance",

@@ -10,7 +10,7 @@
 //! would buffer the table and lose the path). A `[load]` key of another load model is an
 //! error naming the model it belongs to.
 
-use crate::parse::from_table;
+use crate::parse::{from_table, option_tables, table, tables};
 use crate::{CaseContext, CaseError};
 use serde::de::{self, Deserializer, Unexpected, Visitor};
 use serde::Deserialize;
@@ -391,6 +391,55 @@ impl Default for TimeSpec {
     }
 }
 
+/// Largest estimated size of one case's output files, bytes.
+pub const MAX_OUTPUT_BYTES: f64 = 1e10;
+
+impl TimeSpec {
+    /// Refuse a run that would write more than [`crate::parse::MAX_FILES`] files
+    /// (⌈steps / output_every⌉ + 1 field files, the stress times, `result.pvd`,
+    /// `history.csv`, `summary.json`) or, when the node count is known before meshing (the
+    /// strip), more than [`MAX_OUTPUT_BYTES`]: files × nodes × (3 coordinates + `arrays`
+    /// values) × 8 B × 2 (base64 and connectivity), before anything is solved.
+    pub fn check_output_budget(
+        &self,
+        ctx: &CaseContext,
+        stress_times: usize,
+        nodes: Option<f64>,
+        arrays: usize,
+    ) -> Result<(), CaseError> {
+        if self.output_every == 0 || self.steps == 0 {
+            return Ok(()); // out of range: resolve names it
+        }
+        let fields = self.steps.div_ceil(self.output_every) as f64 + 1.0;
+        let files = fields + stress_times as f64 + 3.0;
+        let limit = crate::parse::MAX_FILES;
+        if files > limit as f64 {
+            return Err(ctx.input_error(
+                "time.output_every",
+                format!(
+                    "{} steps written every {} steps make {files:.0} files; at most {limit} per \
+                     case: raise time.output_every or lower time.steps",
+                    self.steps, self.output_every
+                ),
+            ));
+        }
+        let Some(nodes) = nodes else { return Ok(()) };
+        let bytes = fields * nodes * (3 + arrays) as f64 * 16.0;
+        if bytes > MAX_OUTPUT_BYTES {
+            return Err(ctx.input_error(
+                "time.output_every",
+                format!(
+                    "{fields:.0} field files of ~{nodes:.0} nodes make ~{:.1} GB; at most {:.0} GB \
+                     per case: raise time.output_every or coarsen the mesh",
+                    bytes / 1e9,
+                    MAX_OUTPUT_BYTES / 1e9
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// `[[probe]]`: a point where the temperature history is recorded (interpolated).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -561,7 +610,7 @@ pub struct StressSection {
     #[serde(default)]
     pub times: Option<Vec<StressTime>>,
     /// Displacement constraints; absent → the documented defaults.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "option_tables")]
     pub constraints: Option<Vec<ConstraintSpec>>,
     /// T_ref in K (default: the initial temperature).
     #[serde(default)]
@@ -631,15 +680,79 @@ impl Default for StripMesh {
     }
 }
 
+/// Largest strip mesh, in elements. A Quad8 strip has ~3 nodes per element; at the
+/// limit one output file holds ~3e6 nodes × 2 arrays × 8 B ≈ 50 MB and the Cholesky factor
+/// of a 2D mesh (fill ~ n log n) about 1 GB.
+pub const MAX_STRIP_ELEMENTS: usize = 1_000_000;
+
+impl StripMesh {
+    /// The element count of one direction as the mesher will make it: the count given,
+    /// or ⌈length / size⌉ (+ 2 for the pad-band edges radially), or the default; `None`
+    /// for a size that is not a positive number (the mesher names that error).
+    fn direction(
+        count: Option<usize>,
+        size: Option<f64>,
+        length: f64,
+        extra: f64,
+        default: usize,
+    ) -> Option<f64> {
+        match (count, size) {
+            (Some(n), _) => Some(n as f64),
+            (None, Some(h)) if h.is_finite() && h > 0.0 => Some((length / h).ceil() + extra),
+            (None, Some(_)) => None,
+            (None, None) => Some(default as f64),
+        }
+    }
+
+    /// Refuse a strip mesh of more than [`MAX_STRIP_ELEMENTS`] elements before anything is
+    /// allocated, naming the key (`mesh.radial_elements`/`_size` or the axial one) of the
+    /// larger count.
+    /// Returns the estimated node count, (2n_r + 1)(2n_a + 1) − n_r n_a, when known.
+    pub fn check_budget(&self, ctx: &CaseContext, disc: &Disc) -> Result<Option<f64>, CaseError> {
+        let length = (disc.outer_radius - disc.inner_radius).abs();
+        let radial = Self::direction(self.radial_elements, self.radial_size, length, 2.0, 57);
+        let axial = Self::direction(
+            self.axial_elements,
+            self.axial_size,
+            disc.half_thickness.abs(),
+            0.0,
+            2,
+        );
+        let (Some(nr), Some(na)) = (radial, axial) else {
+            return Ok(None);
+        };
+        let total = nr * na;
+        if !total.is_finite() || total <= MAX_STRIP_ELEMENTS as f64 {
+            return Ok(Some((2.0 * nr + 1.0) * (2.0 * na + 1.0) - total));
+        }
+        let (dir, given_size) = if nr >= na {
+            ("radial", self.radial_size.is_some())
+        } else {
+            ("axial", self.axial_size.is_some())
+        };
+        let key = format!(
+            "mesh.{dir}_{}",
+            if given_size { "size" } else { "elements" }
+        );
+        Err(ctx.input_error(
+            key,
+            format!(
+                "the strip mesh would have {nr:.0} × {na:.0} = {total:.3e} elements; \
+                 at most {MAX_STRIP_ELEMENTS} are allowed"
+            ),
+        ))
+    }
+}
+
 /// `[sector]`: the angle and the holes.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SectorGeometry {
-    /// degrees, (0, 360], default 60
+    /// degrees, [1, 360], default 60
     #[serde(default = "d_angle")]
     pub angle_deg: f64,
     /// default: four Ø 6 mm holes at (60 mm, 12°), (75, 24°), (90, 36°), (105, 48°) (assumed)
-    #[serde(default = "d_holes")]
+    #[serde(default = "d_holes", deserialize_with = "tables")]
     pub holes: Vec<HoleSpec>,
 }
 fn d_angle() -> f64 {
@@ -766,21 +879,23 @@ pub struct StripDoc {
     /// K, default 300
     #[serde(default = "d_t0")]
     pub initial_temperature: f64,
+    #[serde(deserialize_with = "table")]
     pub disc: Disc,
+    #[serde(deserialize_with = "table")]
     pub pad: Pad,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub convection: ConvectionSpec,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub time: TimeSpec,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub mesh: StripMesh,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "tables")]
     pub probe: Vec<ProbeSpec>,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub seed_check: SeedCheck,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub stress: StressSection,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub solver: SolverSpec,
 }
 
@@ -792,25 +907,27 @@ pub struct SectorDoc {
     /// K, default 300
     #[serde(default = "d_t0")]
     pub initial_temperature: f64,
+    #[serde(deserialize_with = "table")]
     pub disc: Disc,
+    #[serde(deserialize_with = "table")]
     pub pad: Pad,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub convection: ConvectionSpec,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub time: TimeSpec,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub sector: SectorGeometry,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub mesh: SectorMesh,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "tables")]
     pub probe: Vec<ProbeSpec>,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub seed_check: SeedCheck,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub compare: Compare,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub stress: StressSection,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub solver: SolverSpec,
 }
 
@@ -844,6 +961,24 @@ pub enum ModelSpec {
     },
 }
 
+/// Extra field files of the stress pass: one per named stress time at most.
+fn stress_files(s: &StressSection) -> usize {
+    match (&s.enabled, &s.times) {
+        (true, Some(t)) => t.len(),
+        _ => 0,
+    }
+}
+
+/// Values per node in a field file: temperature and its rise; with stress also the
+/// displacement (3), stress (6), von Mises (1) and principal stresses (3).
+fn arrays(s: &StressSection) -> usize {
+    if s.enabled {
+        15
+    } else {
+        2
+    }
+}
+
 /// A parsed thermal case.
 #[derive(Clone, Debug)]
 pub struct ThermalCase {
@@ -874,6 +1009,14 @@ impl ThermalCase {
         Ok(match kind {
             ThermalKind::Strip => {
                 let d: StripDoc = from_table(ctx, "", doc)?;
+                crate::parse::check_name(ctx, &d.name)?;
+                let nodes = d.mesh.check_budget(ctx, &d.disc)?;
+                d.time.check_output_budget(
+                    ctx,
+                    stress_files(&d.stress),
+                    nodes,
+                    arrays(&d.stress),
+                )?;
                 ThermalCase {
                     common: Common {
                         name: d.name,
@@ -896,6 +1039,16 @@ impl ThermalCase {
             }
             ThermalKind::Sector => {
                 let d: SectorDoc = from_table(ctx, "", doc)?;
+                crate::parse::check_name(ctx, &d.name)?;
+                // below ~1° the sector is a sliver the mesher cannot resolve
+                let angle = d.sector.angle_deg;
+                crate::parse::check_range(ctx, "sector.angle_deg", angle, 1.0, 360.0, "°")?;
+                d.time.check_output_budget(
+                    ctx,
+                    stress_files(&d.stress),
+                    None,
+                    arrays(&d.stress),
+                )?;
                 ThermalCase {
                     common: Common {
                         name: d.name,

@@ -352,3 +352,107 @@ fn run_case_commits_and_total_covers_the_stages() {
     let f = |k: &str| t[k].as_f64().unwrap();
     assert!(f("total") >= f("mesh") + f("solve"), "{t}");
 }
+
+/// Budgets checked at parse time, before anything is allocated or solved: strip element
+/// count, output files, output bytes; each error names the key that drives it.
+#[test]
+fn budgets_are_refused_with_their_key() {
+    let s = ThermalKind::Strip;
+    for (extra, key, part) in [
+        (
+            "[mesh]\nradial_elements = 100000\naxial_elements = 100000\n",
+            "mesh.radial_elements",
+            "1000000",
+        ),
+        ("[mesh]\nradial_size = 1e-8\n", "mesh.radial_size", "1000000"),
+        ("[mesh]\naxial_size = 1e-9\n", "mesh.axial_size", "1000000"),
+        ("[time]\nsteps = 1000000\n", "time.output_every", "10000"),
+        (
+            "[time]\nsteps = 10000\noutput_every = 2\n[mesh]\nradial_elements = 2000\naxial_elements = 100\n",
+            "time.output_every",
+            "GB",
+        ),
+    ] {
+        let (k, reason) = input_error(parse(s, &vehicle("strip2d", "", extra)));
+        assert_eq!(k, key, "{extra}: {reason}");
+        assert!(reason.contains(part), "{extra}: {reason}");
+    }
+    let (k, _) = input_error(parse(
+        ThermalKind::Sector,
+        &vehicle("sector3d", "", "[time]\nsteps = 1000000\n"),
+    ));
+    assert_eq!(k, "time.output_every");
+    // at the limits: accepted
+    parse(
+        s,
+        &vehicle(
+            "strip2d",
+            "",
+            "[mesh]\nradial_elements = 1000\naxial_elements = 1000\n",
+        ),
+    )
+    .unwrap();
+    parse(s, &vehicle("strip2d", "", "[time]\nsteps = 99960\n")).unwrap();
+}
+
+/// Values that used to be accepted: NaN and ∞ anywhere, arrays where a table belongs
+/// (empty or positional), zero or negative seed-check values, a 1e-6° sector.
+#[test]
+fn accepted_nonsense_is_refused() {
+    let s = ThermalKind::Strip;
+    let probe = "[[probe]]\nname = 'p'\nr = nan\nx = 0.0\n";
+    let (k, reason) = input_error(parse(s, &vehicle("strip2d", "", probe)));
+    assert_eq!(k, "probe[0].r", "{reason}");
+    assert!(reason.contains("finite"), "{reason}");
+    let (k, _) = input_error(parse(
+        s,
+        &vehicle("strip2d", "initial_temperature = inf", ""),
+    ));
+    assert_eq!(k, "initial_temperature");
+    for (top, key) in [
+        ("disc = []", "disc"),
+        ("disc = [0.04, 0.125, 0.004]", "disc"),
+        ("probe = [['p', 0.05, 0.0]]", "probe[0]"),
+        ("time = [100]", "time"),
+        (
+            "stress = { enabled = true, constraints = [['mid_plane', 'axial']] }",
+            "stress.constraints[0]",
+        ),
+    ] {
+        let mut text = vehicle("strip2d", top, "");
+        if key == "disc" {
+            text = text.replacen("[disc]\n", "", 1);
+        }
+        let r =
+            crate::parse::parse_toml(&ctx(), &text).and_then(|t| ThermalCase::parse(&ctx(), s, t));
+        let (k, reason) = input_error(r);
+        assert_eq!(k, key, "{top}: {reason}");
+        assert!(reason.contains("table"), "{top}: {reason}");
+    }
+    for (extra, key) in [
+        ("[seed_check]\nk1 = 0.0\n", "seed_check.k1"),
+        ("[seed_check]\nthickness = -0.006\n", "seed_check.thickness"),
+        ("[seed_check]\nthickness = 0.0\n", "seed_check.thickness"),
+    ] {
+        let (k, _) = input_error(parse(s, &vehicle("strip2d", "", extra)));
+        assert_eq!(k, key, "{extra}");
+    }
+    let (k, reason) = input_error(parse(
+        ThermalKind::Sector,
+        &vehicle("sector3d", "", "[sector]\nangle_deg = 1e-6\n"),
+    ));
+    assert_eq!(k, "sector.angle_deg");
+    assert!(reason.contains("[1, 360]"), "{reason}");
+}
+
+/// Case names are checked at parse time, naming `name` and the rule.
+#[test]
+fn bad_names_are_refused() {
+    let long = "x".repeat(300);
+    for name in [".", "..", "a/b", "summary.csv", "x y", long.as_str()] {
+        let text = vehicle("strip2d", "", "").replace("name = 't'", &format!("name = '{name}'"));
+        let (k, reason) = input_error(parse(ThermalKind::Strip, &text));
+        assert_eq!(k, "name", "{name}");
+        assert!(reason.contains("1-100"), "{reason}");
+    }
+}

@@ -4,6 +4,7 @@
 use super::super::common::*;
 use super::super::table::deserialize_at;
 use super::super::vehicle::BrakingSpec;
+use crate::parse::{option_table, table, tables};
 use crate::{CaseContext, CaseError};
 use serde::Deserialize;
 
@@ -34,11 +35,17 @@ pub struct BouncePitchCase {
     pub description: Option<String>,
     #[serde(default)]
     pub gravity: f64,
+    #[serde(deserialize_with = "table")]
     pub body: BodySpec,
+    #[serde(deserialize_with = "tables")]
     pub supports: Vec<SupportSpec>,
+    #[serde(default, deserialize_with = "option_table")]
     pub braking: Option<BrakingSpec>,
+    #[serde(default, deserialize_with = "option_table")]
     pub curb: Option<CurbSpec>,
+    #[serde(deserialize_with = "tables")]
     pub load_steps: Vec<BpLoadStepSpec>,
+    #[serde(default, deserialize_with = "option_table")]
     pub transient: Option<BpTransientSpec>,
 }
 
@@ -114,5 +121,6 @@ pub fn parse_bounce_pitch(
 ) -> Result<BouncePitchCase, CaseError> {
     let case: BouncePitchCase = deserialize_at(ctx, "", toml::Value::Table(doc))?;
     check_model(ctx, &case.model, "bounce_pitch")?;
+    crate::parse::check_name(ctx, &case.name)?;
     Ok(case)
 }

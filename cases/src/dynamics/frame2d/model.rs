@@ -72,6 +72,7 @@ pub fn build_frame_model(ctx: &CaseContext, case: &Frame2dCase) -> Result<FrameM
     let f_gravity = frame.gravity_load(&global.m, case.gravity);
     let (braking, derived) = derived_inputs(ctx, case, &frame)?;
     let (history, channels) = load_steps_of(ctx, case, &frame, &derived)?;
+    check_frame_files(ctx, case, history.as_ref())?;
     let outputs = output_defs(ctx, case, &frame)?;
     Ok(FrameModel {
         frame,
@@ -87,6 +88,30 @@ pub fn build_frame_model(ctx: &CaseContext, case: &Frame2dCase) -> Result<FrameM
         braking,
         derived,
     })
+}
+
+/// Refuse a `frame_every` that would write more than [`MAX_FILES`] files: ⌈(n+1)/k⌉
+/// `frame_NNNN.vtu` for n steps, plus `frame.pvd`, the mode shapes and the tables.
+fn check_frame_files(
+    ctx: &CaseContext,
+    case: &Frame2dCase,
+    history: Option<&LoadHistory>,
+) -> Result<(), CaseError> {
+    let (Some(t), Some(h)) = (&case.transient, history) else {
+        return Ok(());
+    };
+    if t.frame_every == 0 {
+        return Ok(());
+    }
+    let (steps, _) = count_steps(h.steps());
+    let frames = ((steps + 1.0) / t.frame_every as f64).ceil();
+    let modes = case.modal.as_ref().map_or(0, |m| m.modes) as f64;
+    let why = format!(
+        "{frames:.0} frame_NNNN.vtu for {steps:.0} steps every {} steps, plus {modes:.0} mode shapes; \
+         raise frame_every, or 0 for no series",
+        t.frame_every
+    );
+    check_file_budget(ctx, "transient.frame_every", frames + modes + 4.0, &why)
 }
 
 /// Nodes, elements and constraints of a case as a validated [`Frame`] with at least one

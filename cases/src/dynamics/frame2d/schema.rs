@@ -5,6 +5,7 @@
 use super::super::common::*;
 use super::super::table::{deserialize_at, take_tagged};
 use super::super::vehicle::BrakingSpec;
+use crate::parse::{option_table, tables};
 use crate::{CaseContext, CaseError};
 use dynamics::Dof;
 use serde::{Deserialize, Serialize};
@@ -36,24 +37,29 @@ pub struct Frame2dCase {
     pub description: Option<String>,
     #[serde(default)]
     pub gravity: f64,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "tables")]
     pub nodes: Vec<NodeSpec>,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "tables")]
     pub beam_lines: Vec<BeamLineSpec>,
     /// Read by hand before the rest of the document (see [`parse_frame2d`]).
     #[serde(skip)]
     pub elements: Vec<ElementSpec>,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "tables")]
     pub constraints: Vec<ConstraintSpec>,
+    #[serde(default, deserialize_with = "option_table")]
     pub braking: Option<BrakingSpec>,
+    #[serde(default, deserialize_with = "option_table")]
     pub curb: Option<CurbSpec>,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "tables")]
     pub load_steps: Vec<FrameLoadStepSpec>,
+    #[serde(default, deserialize_with = "option_table")]
     pub transient: Option<FrameTransientSpec>,
+    #[serde(default, deserialize_with = "option_table")]
     pub modal: Option<ModalSpec>,
     /// Read by hand before the rest of the document (see [`parse_frame2d`]).
     #[serde(skip)]
     pub outputs: Vec<OutputSpec>,
+    #[serde(default, deserialize_with = "option_table")]
     pub lab_reference: Option<LabReferenceSpec>,
 }
 
@@ -201,7 +207,7 @@ pub struct FrameLoadStepSpec {
     pub time_step: f64,
     #[serde(default)]
     pub application: ApplicationSpec,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "tables")]
     pub loads: Vec<NodalLoadSpec>,
 }
 
@@ -250,7 +256,7 @@ pub enum Method {
 pub struct FrameTransientSpec {
     #[serde(default)]
     pub method: Method,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "tables")]
     pub masters: Vec<DofRef>,
     #[serde(default)]
     pub integrator: IntegratorKind,
@@ -479,6 +485,7 @@ pub fn parse_frame2d(ctx: &CaseContext, mut doc: toml::Table) -> Result<Frame2dC
     )?;
     let mut case: Frame2dCase = deserialize_at(ctx, "", toml::Value::Table(doc))?;
     check_model(ctx, &case.model, "frame2d")?;
+    crate::parse::check_name(ctx, &case.name)?;
     case.elements = elements;
     case.outputs = outputs;
     Ok(case)

@@ -1,0 +1,125 @@
+//! The command line as a user (or a script) meets it: `batch` with stderr not a terminal,
+//! inputs that do not exist, bad and duplicate names, stale staging directories of killed
+//! runs, and an output directory that cannot be written.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const STRIP: &str = "cases/seeds/strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml";
+
+/// A fresh scratch directory under the target directory's tmp.
+fn scratch(tag: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{tag}"));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn brakefe(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_brakefe"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// A seed case copied with another `name`.
+fn renamed(dir: &Path, file: &str, name: &str) -> PathBuf {
+    let src = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(STRIP)).unwrap();
+    let mut lines: Vec<String> = src.lines().map(str::to_string).collect();
+    let at = lines.iter().position(|l| l.starts_with("name =")).unwrap();
+    lines[at] = format!("name = \"{name}\"");
+    let path = dir.join(file);
+    fs::write(&path, lines.join("\n")).unwrap();
+    path
+}
+
+/// Piped stderr: one line per finished case, failures with their message; a missing
+/// input, a bad name and a duplicate name are failed rows of summary.csv and the rest
+/// runs; stale staging directories of dead processes are removed first.
+#[test]
+fn batch_reports_every_case_and_keeps_going() {
+    let dir = scratch("batch");
+    let cases = dir.join("cases");
+    fs::create_dir_all(&cases).unwrap();
+    let a = renamed(&cases, "a.toml", "one");
+    let b = renamed(&cases, "b.toml", "one");
+    let c = renamed(&cases, "c.toml", "summary.csv");
+    let d = renamed(&cases, "d.toml", "../escape");
+    let out = dir.join("out");
+    fs::create_dir_all(out.join(".one.staging-4999999-0/sub")).unwrap();
+    fs::create_dir_all(out.join(".keep.staging-x")).unwrap();
+    let missing = dir.join("missing.toml");
+    let o = brakefe(&[
+        "batch",
+        cases.to_str().unwrap(),
+        missing.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 5, "{err}");
+    assert_eq!(
+        lines.iter().filter(|l| l.contains("] ok one")).count(),
+        1,
+        "{err}"
+    );
+    for (what, needle) in [
+        ("duplicate", "already the name of"),
+        ("reserved", "summary.csv"),
+        ("slash", "contains '/'"),
+        ("missing", "missing.toml: no such file"),
+    ] {
+        assert!(
+            lines
+                .iter()
+                .any(|l| l.contains("FAILED") && l.contains(needle)),
+            "{what}: {err}"
+        );
+    }
+    let summary = fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert_eq!(summary.lines().count(), 6, "{summary}");
+    for f in [&a, &b, &c, &d, &missing] {
+        assert!(summary.contains(&f.display().to_string()), "{summary}");
+    }
+    assert!(out.join("one/summary.json").exists());
+    assert!(!out.join(".one.staging-4999999-0").exists());
+    assert!(out.join(".keep.staging-x").exists());
+}
+
+/// An output directory that cannot be written is refused before any case runs, naming
+/// the directory.
+#[test]
+fn batch_into_unwritable_output_fails_first() {
+    let dir = scratch("unwritable");
+    let file = dir.join("plain-file");
+    fs::write(&file, b"x").unwrap();
+    let out = file.join("out");
+    let o = brakefe(&["batch", STRIP, "--out", out.to_str().unwrap()]);
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(&out.display().to_string()), "{err}");
+    assert!(!err.contains("] ok") && !err.contains("FAILED"), "{err}");
+    let o = brakefe(&["run", STRIP, "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains(&out.display().to_string()));
+}
+
+/// `run` refuses an invalid name before computing, naming the key and the rule.
+#[test]
+fn run_refuses_a_bad_name() {
+    let dir = scratch("name");
+    let f = renamed(&dir, "dot.toml", "..");
+    let out = dir.join("out");
+    let o = brakefe(&["run", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("`name`") && err.contains("1-100"), "{err}");
+}
