@@ -110,68 +110,72 @@ fn real_main() -> Result<ExitCode> {
             bench(&files, repeat.max(1), &out)?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Batch { inputs, out, jobs } => {
-            let inputs = if inputs.is_empty() {
-                vec![cases::batch::seed_dir()]
-            } else {
-                inputs
-            };
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(jobs.unwrap_or(0))
-                .build()
-                .context("building the thread pool")?;
-            // a bar on a terminal; plain lines (one per case) on a pipe or file
-            let bar = if std::io::stderr().is_terminal() {
-                let (files, errors) = cases::batch::collect_lenient(&inputs);
-                let bar = ProgressBar::new((files.len() + errors.len()) as u64);
-                bar.set_style(
-                    ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
-                        .expect("valid template"),
-                );
-                Some(bar)
-            } else {
-                None
-            };
-            let total = std::sync::atomic::AtomicUsize::new(0);
-            let clock = std::time::Instant::now();
-            let rows = pool.install(|| {
-                cases::batch::batch(&inputs, &out, &|row| {
-                    let n = total.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                    let line = row_line(n, row);
-                    match &bar {
-                        Some(bar) => {
-                            bar.println(line);
-                            bar.set_message(row.name.clone());
-                            bar.inc(1);
-                        }
-                        None => eprintln!("{line}"),
-                    }
-                })
-            })?;
-            if let Some(bar) = &bar {
-                bar.finish_and_clear();
-            }
-            if rows.is_empty() {
-                anyhow::bail!("no *.toml case files found in {inputs:?}");
-            }
-            let summary = out.join("summary.csv");
-            cases::batch::write_summary(&rows, &summary)?;
-            let failed = rows.iter().filter(|r| r.result.is_err()).count();
-            say!(
-                "{} cases, {} ok, {} failed in {:.2} s; summary: {}",
-                rows.len(),
-                rows.len() - failed,
-                failed,
-                clock.elapsed().as_secs_f64(),
-                summary.display()
-            );
-            Ok(if failed == 0 {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(1)
-            })
-        }
+        Command::Batch { inputs, out, jobs } => batch(inputs, &out, jobs),
     }
+}
+
+/// `brakefe batch`: every case of `inputs` (default: the seed cases) into `out`, one line
+/// per finished case on stderr (with a progress bar on a terminal), then `summary.csv`.
+fn batch(inputs: Vec<PathBuf>, out: &std::path::Path, jobs: Option<usize>) -> Result<ExitCode> {
+    let inputs = if inputs.is_empty() {
+        vec![cases::batch::seed_dir()]
+    } else {
+        inputs
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+        .context("building the thread pool")?;
+    // a bar on a terminal; plain lines (one per case) on a pipe or file
+    let bar = if std::io::stderr().is_terminal() {
+        let (files, errors) = cases::batch::collect_lenient(&inputs);
+        let bar = ProgressBar::new((files.len() + errors.len()) as u64);
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
+                .expect("valid template"),
+        );
+        Some(bar)
+    } else {
+        None
+    };
+    let total = std::sync::atomic::AtomicUsize::new(0);
+    let clock = std::time::Instant::now();
+    let rows = pool.install(|| {
+        cases::batch::batch(&inputs, out, &|row| {
+            let n = total.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            let line = row_line(n, row);
+            match &bar {
+                Some(bar) => {
+                    bar.println(line);
+                    bar.set_message(row.name.clone());
+                    bar.inc(1);
+                }
+                None => eprintln!("{line}"),
+            }
+        })
+    })?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    if rows.is_empty() {
+        anyhow::bail!("no *.toml case files found in {inputs:?}");
+    }
+    let summary = out.join("summary.csv");
+    cases::batch::write_summary(&rows, &summary)?;
+    let failed = rows.iter().filter(|r| r.result.is_err()).count();
+    say!(
+        "{} cases, {} ok, {} failed in {:.2} s; summary: {}",
+        rows.len(),
+        rows.len() - failed,
+        failed,
+        clock.elapsed().as_secs_f64(),
+        summary.display()
+    );
+    Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
 
 /// The line printed for a finished batch row: `[n] ok NAME (s)` or `[n] FAILED NAME: error`.
