@@ -123,3 +123,27 @@ fn run_refuses_a_bad_name() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("`name`") && err.contains("1-100"), "{err}");
 }
+
+/// Two processes publishing the same result name over and over both always succeed
+/// (commits into one directory take turns) and leave one complete result.
+#[test]
+fn racing_runs_of_one_case_all_succeed() {
+    let dir = scratch("race");
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                for _ in 0..8 {
+                    let o = brakefe(&["run", STRIP, "--out", out]);
+                    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+                }
+            });
+        }
+    });
+    let names: Vec<String> = fs::read_dir(out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(names, vec!["strip2d-ci-191kg-r55-60kmph-planar"]);
+}
