@@ -159,6 +159,11 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Integrate from `initial` over `grid` with `scheme`.
+///
+/// The loop reads as the algorithm: check the inputs, set up the step matrices and the
+/// ledger, report the initial state, then per step: factorise the step matrix (once per
+/// coefficient pair; BDF2's first step is its own backward-Euler start), build the
+/// right-hand side, solve, update the energy ledger, and hand the state to the observer.
 pub fn solve_transient(
     sys: &HeatSystem,
     initial: &[f64],
@@ -168,7 +173,63 @@ pub fn solve_transient(
     solver: &mut dyn LinearSolver,
     observer: &mut dyn FnMut(&StepState) -> Result<(), SolverError>,
 ) -> Result<TransientReport, SolverError> {
-    let n = sys.n();
+    check_transient_inputs(sys.n(), initial, scheme, grid)?;
+    let dt = grid.dt;
+    let mut matrices = StepMatrices::new(sys, prescribed);
+    let clock = std::time::Instant::now();
+    let (mut book, mut ledger) = LedgerBook::new(sys, initial);
+    let mut state = StepVectors::new(sys, initial, grid.time(0));
+    observer(&StepState {
+        step: 0,
+        time: grid.time(0),
+        temperature: &state.t_cur,
+        energy: &ledger,
+    })?;
+    let mut max_residual: f64 = 0.0;
+
+    for step in 1..=grid.steps {
+        let (t_old, t_new) = (grid.time(step - 1), grid.time(step));
+        sys.load_at(t_new, &mut state.f_next);
+        let this = step_scheme(scheme, step);
+        matrices.ensure_factored(step_coefficients(this, dt), solver)?;
+        state.assemble_rhs(sys, this, dt);
+        matrices.bc.apply_to_rhs(&mut state.b, &matrices.bc_values);
+        solver.solve_in_place(&mut state.b)?;
+        if state.b.iter().any(|v| !v.is_finite()) {
+            return Err(SolverError::NonFinite { step, time: t_new });
+        }
+        book.record_step(&matrices, this, dt, (t_old, t_new), &mut state, &mut ledger);
+        if step == 1 {
+            book.bdf2_offset = 0.5 * (dot(&book.c1, &state.b) - book.c1t0);
+        }
+        state.advance();
+        book.update_stored(scheme, &state, &mut ledger);
+        max_residual = max_residual.max(ledger.residual());
+        observer(&StepState {
+            step,
+            time: t_new,
+            temperature: &state.t_cur,
+            energy: &ledger,
+        })?;
+    }
+    let factor_seconds = matrices.factor_seconds;
+    Ok(TransientReport {
+        energy: ledger,
+        max_residual,
+        factorizations: matrices.factorizations,
+        factor_seconds,
+        step_seconds: clock.elapsed().as_secs_f64() - factor_seconds,
+    })
+}
+
+/// Reject an initial field of the wrong length, a time grid without steps or with
+/// Δt ≤ 0, and θ outside [½, 1].
+fn check_transient_inputs(
+    n: usize,
+    initial: &[f64],
+    scheme: Scheme,
+    grid: TimeGrid,
+) -> Result<(), SolverError> {
     if initial.len() != n {
         return Err(SolverError::Input(format!(
             "initial field has {} values for {n} dofs",
@@ -181,7 +242,6 @@ pub fn solve_transient(
             grid.dt, grid.steps
         )));
     }
-    let dt = grid.dt;
     if let Scheme::Theta { theta } = scheme {
         if !(0.5..=1.0).contains(&theta) {
             return Err(SolverError::Input(format!(
@@ -189,193 +249,304 @@ pub fn solve_transient(
             )));
         }
     }
-    // Step matrix coefficients (of C and K) and the scheme used at each step.
-    let step_scheme = |step: usize| match scheme {
+    Ok(())
+}
+
+/// The scheme used at `step`: BDF2 starts with one backward-Euler step.
+fn step_scheme(scheme: Scheme, step: usize) -> Scheme {
+    match scheme {
         Scheme::Bdf2 if step == 1 => Scheme::Theta { theta: 1.0 },
         s => s,
-    };
-    let coefficients = |s: Scheme| match s {
+    }
+}
+
+/// Coefficients (a, b) of the step matrix a·C + b·K: (1/Δt, θ) for the θ-method,
+/// (3/(2Δt), 1) for BDF2.
+fn step_coefficients(s: Scheme, dt: f64) -> (f64, f64) {
+    match s {
         Scheme::Theta { theta } => (1.0 / dt, theta),
         Scheme::Bdf2 => (1.5 / dt, 1.0),
-    };
-    let mut bc = Dirichlet::new(n, prescribed.map(|p| p.dofs.clone()).unwrap_or_default());
-    let bc_values: Vec<f64> = match prescribed {
-        Some(p) => {
-            let mut pairs: Vec<(usize, f64)> = p
-                .dofs
-                .iter()
-                .copied()
-                .zip(p.values.iter().copied())
-                .collect();
-            pairs.sort_by_key(|x| x.0);
-            pairs.dedup_by_key(|x| x.0);
-            pairs.into_iter().map(|x| x.1).collect()
+    }
+}
+
+/// Weights (wₙ₊₁, wₙ) with which a scheme samples the loads and the boundary exchange
+/// between tⁿ⁺¹ and tⁿ: (θ, 1−θ) for the θ-method, (1, 0) for BDF2.
+fn sample_weights(s: Scheme) -> (f64, f64) {
+    match s {
+        Scheme::Theta { theta } => (theta, 1.0 - theta),
+        Scheme::Bdf2 => (1.0, 0.0),
+    }
+}
+
+/// Prescribed (dof, value) pairs sorted by dof, the first value kept for a repeated dof.
+fn sorted_prescribed(p: &Prescribed) -> Vec<(usize, f64)> {
+    let mut pairs: Vec<(usize, f64)> = p
+        .dofs
+        .iter()
+        .copied()
+        .zip(p.values.iter().copied())
+        .collect();
+    pairs.sort_by_key(|x| x.0);
+    pairs.dedup_by_key(|x| x.0);
+    pairs
+}
+
+/// The step matrix a·C + b·K with the prescribed dofs eliminated, factorised once per
+/// coefficient pair (a, b).
+struct StepMatrices<'s> {
+    sys: &'s HeatSystem,
+    bc: Dirichlet,
+    /// Prescribed values in the order of `bc.dofs` (sorted).
+    bc_values: Vec<f64>,
+    factored: Option<(f64, f64)>,
+    factorizations: usize,
+    factor_seconds: f64,
+}
+
+impl<'s> StepMatrices<'s> {
+    fn new(sys: &'s HeatSystem, prescribed: Option<&Prescribed>) -> Self {
+        let bc = Dirichlet::new(
+            sys.n(),
+            prescribed.map(|p| p.dofs.clone()).unwrap_or_default(),
+        );
+        let bc_values = match prescribed {
+            Some(p) => sorted_prescribed(p).into_iter().map(|x| x.1).collect(),
+            None => Vec::new(),
+        };
+        StepMatrices {
+            sys,
+            bc,
+            bc_values,
+            factored: None,
+            factorizations: 0,
+            factor_seconds: 0.0,
         }
-        None => Vec::new(),
-    };
-    let mut factored: Option<(f64, f64)> = None;
-    let mut factorizations = 0;
-    let mut factor_seconds = 0.0;
-    let mut factorize = |coef: (f64, f64),
-                         bc: &mut Dirichlet,
-                         solver: &mut dyn LinearSolver|
-     -> Result<(), SolverError> {
-        if factored == Some(coef) {
+    }
+
+    /// Factorise a·C + b·K (with the prescribed dofs eliminated) unless the solver
+    /// already holds the factorisation for `coef` = (a, b).
+    fn ensure_factored(
+        &mut self,
+        coef: (f64, f64),
+        solver: &mut dyn LinearSolver,
+    ) -> Result<(), SolverError> {
+        if self.factored == Some(coef) {
             return Ok(());
         }
         let clock = std::time::Instant::now();
-        let mut a = SymMatrix::combine(coef.0, &sys.capacity, coef.1, &sys.stiffness);
-        bc.apply_to_matrix(&mut a);
+        let mut a = SymMatrix::combine(coef.0, &self.sys.capacity, coef.1, &self.sys.stiffness);
+        self.bc.apply_to_matrix(&mut a);
         solver.factorize(&a)?;
-        factored = Some(coef);
-        factorizations += 1;
-        factor_seconds += clock.elapsed().as_secs_f64();
+        self.factored = Some(coef);
+        self.factorizations += 1;
+        self.factor_seconds += clock.elapsed().as_secs_f64();
         Ok(())
-    };
-    let clock = std::time::Instant::now();
-
-    let c1 = sys.capacity.row_sums();
-    let k1 = sys.stiffness.row_sums();
-    let load_sums: Vec<f64> = sys.loads.iter().map(|l| l.vector.iter().sum()).collect();
-    let mut ledger = EnergyLedger {
-        accounts: Vec::new(),
-        ..Default::default()
-    };
-    for l in &sys.loads {
-        if !ledger.accounts.iter().any(|(n, _)| *n == l.account) {
-            ledger.accounts.push((l.account.clone(), 0.0));
-            ledger.accounts_trapezoid.push((l.account.clone(), 0.0));
-        }
     }
-    let account_of: Vec<usize> = sys
-        .loads
-        .iter()
-        .map(|l| {
-            ledger
-                .accounts
-                .iter()
-                .position(|(n, _)| *n == l.account)
-                .unwrap()
-        })
-        .collect();
+}
 
-    let t0: Vec<f64> = initial.to_vec();
-    let c1t0 = dot(&c1, &t0);
-    let mut t_prev = t0.clone(); // Tⁿ⁻¹ (BDF2)
-    let mut t_cur = t0.clone(); // Tⁿ
-    let mut f_cur = vec![0.0; n];
-    let mut f_next = vec![0.0; n];
-    let mut b = vec![0.0; n];
-    let mut tmp = vec![0.0; n];
-    let mut tmp2 = vec![0.0; n];
-    sys.load_at(grid.time(0), &mut f_cur);
-    observer(&StepState {
-        step: 0,
-        time: grid.time(0),
-        temperature: &t_cur,
-        energy: &ledger,
-    })?;
-    let mut max_residual: f64 = 0.0;
-    let mut bdf2_offset = 0.0;
+/// The stepping state: Tⁿ⁻¹, Tⁿ, fⁿ, fⁿ⁺¹, the right-hand side / new solution `b` and
+/// two scratch vectors.
+struct StepVectors {
+    /// Tⁿ⁻¹ (BDF2).
+    t_prev: Vec<f64>,
+    /// Tⁿ.
+    t_cur: Vec<f64>,
+    f_cur: Vec<f64>,
+    f_next: Vec<f64>,
+    b: Vec<f64>,
+    tmp: Vec<f64>,
+    tmp2: Vec<f64>,
+}
 
-    for step in 1..=grid.steps {
-        let (t_old, t_new) = (grid.time(step - 1), grid.time(step));
-        sys.load_at(t_new, &mut f_next);
-        let this = step_scheme(step);
-        factorize(coefficients(this), &mut bc, solver)?;
-        // right-hand side
+impl StepVectors {
+    /// T⁻¹ = T⁰ = `initial`, f⁰ = f(t⁰).
+    fn new(sys: &HeatSystem, initial: &[f64], t0: f64) -> Self {
+        let n = sys.n();
+        let mut state = StepVectors {
+            t_prev: initial.to_vec(),
+            t_cur: initial.to_vec(),
+            f_cur: vec![0.0; n],
+            f_next: vec![0.0; n],
+            b: vec![0.0; n],
+            tmp: vec![0.0; n],
+            tmp2: vec![0.0; n],
+        };
+        sys.load_at(t0, &mut state.f_cur);
+        state
+    }
+
+    /// Right-hand side into `b`: (C/Δt − (1−θ)K) Tⁿ + θ fⁿ⁺¹ + (1−θ) fⁿ for the
+    /// θ-method, C (4Tⁿ − Tⁿ⁻¹)/(2Δt) + fⁿ⁺¹ for BDF2.
+    fn assemble_rhs(&mut self, sys: &HeatSystem, this: Scheme, dt: f64) {
+        let n = self.b.len();
+        let (b, tmp, tmp2) = (&mut self.b, &mut self.tmp, &mut self.tmp2);
         match this {
             Scheme::Theta { theta } => {
-                sys.capacity.mul_vec(&t_cur, &mut tmp);
-                sys.stiffness.mul_vec(&t_cur, &mut tmp2);
+                sys.capacity.mul_vec(&self.t_cur, tmp);
+                sys.stiffness.mul_vec(&self.t_cur, tmp2);
                 for i in 0..n {
                     b[i] = tmp[i] / dt - (1.0 - theta) * tmp2[i]
-                        + theta * f_next[i]
-                        + (1.0 - theta) * f_cur[i];
+                        + theta * self.f_next[i]
+                        + (1.0 - theta) * self.f_cur[i];
                 }
             }
             Scheme::Bdf2 => {
                 for i in 0..n {
-                    tmp2[i] = 2.0 * t_cur[i] - 0.5 * t_prev[i];
+                    tmp2[i] = 2.0 * self.t_cur[i] - 0.5 * self.t_prev[i];
                 }
-                sys.capacity.mul_vec(&tmp2, &mut tmp);
+                sys.capacity.mul_vec(tmp2, tmp);
                 for i in 0..n {
-                    b[i] = tmp[i] / dt + f_next[i];
+                    b[i] = tmp[i] / dt + self.f_next[i];
                 }
             }
         }
-        bc.apply_to_rhs(&mut b, &bc_values);
-        solver.solve_in_place(&mut b)?;
-        if b.iter().any(|v| !v.is_finite()) {
-            return Err(SolverError::NonFinite { step, time: t_new });
-        }
-        // energy bookkeeping, sampled as the scheme samples
-        let (wn, wo) = match this {
-            Scheme::Theta { theta } => (theta, 1.0 - theta),
-            Scheme::Bdf2 => (1.0, 0.0),
+    }
+
+    /// Tⁿ⁻¹ ← Tⁿ, Tⁿ ← Tⁿ⁺¹ (held in `b`), fⁿ ← fⁿ⁺¹.
+    fn advance(&mut self) {
+        self.t_prev.copy_from_slice(&self.t_cur);
+        self.t_cur.copy_from_slice(&self.b);
+        std::mem::swap(&mut self.f_cur, &mut self.f_next);
+    }
+}
+
+/// What the energy ledger needs besides the ledger itself: c1 = C·1, k1 = K·1, the
+/// sum 1ᵀf_l of each load vector, the ledger account of each load, T⁰ and c1ᵀT⁰.
+struct LedgerBook {
+    c1: Vec<f64>,
+    k1: Vec<f64>,
+    load_sums: Vec<f64>,
+    account_of: Vec<usize>,
+    t0: Vec<f64>,
+    c1t0: f64,
+    /// ½ c1ᵀ(T¹ − T⁰), the offset of BDF2's functional after its backward-Euler start.
+    bdf2_offset: f64,
+}
+
+impl LedgerBook {
+    /// The book and an empty ledger with one account per distinct load account name,
+    /// in order of first appearance.
+    fn new(sys: &HeatSystem, initial: &[f64]) -> (Self, EnergyLedger) {
+        let c1 = sys.capacity.row_sums();
+        let k1 = sys.stiffness.row_sums();
+        let load_sums: Vec<f64> = sys.loads.iter().map(|l| l.vector.iter().sum()).collect();
+        let mut ledger = EnergyLedger {
+            accounts: Vec::new(),
+            ..Default::default()
         };
+        for l in &sys.loads {
+            if !ledger.accounts.iter().any(|(n, _)| *n == l.account) {
+                ledger.accounts.push((l.account.clone(), 0.0));
+                ledger.accounts_trapezoid.push((l.account.clone(), 0.0));
+            }
+        }
+        let account_of: Vec<usize> = sys
+            .loads
+            .iter()
+            .map(|l| {
+                ledger
+                    .accounts
+                    .iter()
+                    .position(|(n, _)| *n == l.account)
+                    .unwrap()
+            })
+            .collect();
+        let t0: Vec<f64> = initial.to_vec();
+        let c1t0 = dot(&c1, &t0);
+        let book = LedgerBook {
+            c1,
+            k1,
+            load_sums,
+            account_of,
+            t0,
+            c1t0,
+            bdf2_offset: 0.0,
+        };
+        (book, ledger)
+    }
+
+    /// Add one step's heat, sampled as the scheme samples: each load account
+    /// Δt (wₙ₊₁ g(tⁿ⁺¹) + wₙ g(tⁿ)) 1ᵀf_l (and its trapezoidal twin), the boundary
+    /// exchange Δt (wₙ₊₁ k1ᵀTⁿ⁺¹ + wₙ k1ᵀTⁿ), and the reaction heat at prescribed dofs.
+    /// Tⁿ⁺¹ is in `state.b`.
+    fn record_step(
+        &self,
+        matrices: &StepMatrices,
+        this: Scheme,
+        dt: f64,
+        (t_old, t_new): (f64, f64),
+        state: &mut StepVectors,
+        ledger: &mut EnergyLedger,
+    ) {
+        let (sys, bc) = (matrices.sys, &matrices.bc);
+        let (wn, wo) = sample_weights(this);
         for (l, load) in sys.loads.iter().enumerate() {
             let g = wn * (load.time)(t_new) + wo * (load.time)(t_old);
-            ledger.accounts[account_of[l]].1 += dt * g * load_sums[l];
+            ledger.accounts[self.account_of[l]].1 += dt * g * self.load_sums[l];
             let gt = 0.5 * ((load.time)(t_new) + (load.time)(t_old));
-            ledger.accounts_trapezoid[account_of[l]].1 += dt * gt * load_sums[l];
+            ledger.accounts_trapezoid[self.account_of[l]].1 += dt * gt * self.load_sums[l];
         }
-        let (k1b, k1t) = (dot(&k1, &b), dot(&k1, &t_cur));
+        let (k1b, k1t) = (dot(&self.k1, &state.b), dot(&self.k1, &state.t_cur));
         ledger.boundary_exchange += dt * (wn * k1b + wo * k1t);
         ledger.boundary_exchange_trapezoid += dt * 0.5 * (k1b + k1t);
         if !bc.is_empty() {
-            // reaction heat: the unconstrained residual at the prescribed dofs
-            for i in 0..n {
-                tmp2[i] = match this {
-                    Scheme::Bdf2 => 1.5 * b[i] - 2.0 * t_cur[i] + 0.5 * t_prev[i],
-                    Scheme::Theta { .. } => b[i] - t_cur[i],
-                };
-            }
-            sys.capacity.mul_vec(&tmp2, &mut tmp);
-            for i in 0..n {
-                tmp2[i] = wn * b[i] + wo * t_cur[i];
-            }
-            let mut kt = vec![0.0; n];
-            sys.stiffness.mul_vec(&tmp2, &mut kt);
-            for &p in &bc.dofs {
-                let r = tmp[p] / dt + kt[p] - (wn * f_next[p] + wo * f_cur[p]);
-                ledger.prescribed += dt * r;
-            }
+            add_reaction_heat(sys, bc, this, dt, state, &mut ledger.prescribed);
         }
-        if step == 1 {
-            bdf2_offset = 0.5 * (dot(&c1, &b) - c1t0);
-        }
-        t_prev.copy_from_slice(&t_cur);
-        t_cur.copy_from_slice(&b);
-        std::mem::swap(&mut f_cur, &mut f_next);
-        let c1t = dot(&c1, &t_cur);
-        ledger.stored = c1t - c1t0;
+    }
+
+    /// Stored energies after the step: the physical c1ᵀ(Tⁿ − T⁰), its scale
+    /// Σ|c1_i (Tⁿ_i − T⁰_i)|, and the scheme's functional.
+    fn update_stored(&self, scheme: Scheme, state: &StepVectors, ledger: &mut EnergyLedger) {
+        let c1 = &self.c1;
+        let c1t = dot(c1, &state.t_cur);
+        ledger.stored = c1t - self.c1t0;
         let magnitude: f64 = c1
             .iter()
-            .zip(&t_cur)
-            .zip(&t0)
+            .zip(&state.t_cur)
+            .zip(&self.t0)
             .map(|((c, t), z)| (c * (t - z)).abs())
             .sum();
         ledger.stored_magnitude = ledger.stored_magnitude.max(magnitude);
         ledger.stored_scheme = match scheme {
             Scheme::Theta { .. } => ledger.stored,
-            Scheme::Bdf2 => 1.5 * c1t - 0.5 * dot(&c1, &t_prev) - c1t0 - bdf2_offset,
+            Scheme::Bdf2 => 1.5 * c1t - 0.5 * dot(c1, &state.t_prev) - self.c1t0 - self.bdf2_offset,
         };
-        max_residual = max_residual.max(ledger.residual());
-        observer(&StepState {
-            step,
-            time: t_new,
-            temperature: &t_cur,
-            energy: &ledger,
-        })?;
     }
-    Ok(TransientReport {
-        energy: ledger,
-        max_residual,
-        factorizations,
-        factor_seconds,
-        step_seconds: clock.elapsed().as_secs_f64() - factor_seconds,
-    })
+}
+
+/// Add the heat supplied at the prescribed dofs during one step, Δt r_p for each
+/// prescribed dof p in turn, to `total`. r is the unconstrained residual of the step
+/// equation, C(Tⁿ⁺¹ − Tⁿ)/Δt + K(wₙ₊₁Tⁿ⁺¹ + wₙTⁿ) − (wₙ₊₁fⁿ⁺¹ + wₙfⁿ) for the θ-method,
+/// with C(1.5Tⁿ⁺¹ − 2Tⁿ + 0.5Tⁿ⁻¹)/Δt as the capacity term for BDF2. Tⁿ⁺¹ is in
+/// `state.b`; the scratch vectors are overwritten.
+fn add_reaction_heat(
+    sys: &HeatSystem,
+    bc: &Dirichlet,
+    this: Scheme,
+    dt: f64,
+    state: &mut StepVectors,
+    total: &mut f64,
+) {
+    let n = state.b.len();
+    let (wn, wo) = sample_weights(this);
+    let (b, t_cur, t_prev) = (&state.b, &state.t_cur, &state.t_prev);
+    let (tmp, tmp2) = (&mut state.tmp, &mut state.tmp2);
+    for i in 0..n {
+        tmp2[i] = match this {
+            Scheme::Bdf2 => 1.5 * b[i] - 2.0 * t_cur[i] + 0.5 * t_prev[i],
+            Scheme::Theta { .. } => b[i] - t_cur[i],
+        };
+    }
+    sys.capacity.mul_vec(tmp2, tmp);
+    for i in 0..n {
+        tmp2[i] = wn * b[i] + wo * t_cur[i];
+    }
+    let mut kt = vec![0.0; n];
+    sys.stiffness.mul_vec(tmp2, &mut kt);
+    for &p in &bc.dofs {
+        let r = tmp[p] / dt + kt[p] - (wn * state.f_next[p] + wo * state.f_cur[p]);
+        *total += dt * r;
+    }
 }
 
 /// Steady state K·T = f(t_eval), with optional prescribed temperatures.
@@ -390,14 +561,7 @@ pub fn solve_steady(
     let mut b = vec![0.0; n];
     sys.load_at(t_eval, &mut b);
     if let Some(p) = prescribed {
-        let mut pairs: Vec<(usize, f64)> = p
-            .dofs
-            .iter()
-            .copied()
-            .zip(p.values.iter().copied())
-            .collect();
-        pairs.sort_by_key(|x| x.0);
-        pairs.dedup_by_key(|x| x.0);
+        let pairs = sorted_prescribed(p);
         let mut bc = Dirichlet::new(n, pairs.iter().map(|x| x.0).collect());
         bc.apply_to_matrix(&mut a);
         let vals: Vec<f64> = pairs.iter().map(|x| x.1).collect();
