@@ -26,7 +26,7 @@ use crate::linsolve::{Cholesky, Dirichlet, LinearSolver};
 use crate::mapping::{map_cell, Mapped, ShapeTable};
 use crate::quadrature::Rule;
 use crate::recovery::{average_to_nodes, principal, von_mises, Extrapolation};
-use crate::sparse::{assemble_matrix, assemble_vector, ElementDofs, SparsePattern};
+use crate::sparse::{assemble_matrix, assemble_vector, ElementDofs, SparsePattern, SymMatrix};
 use crate::SolverError;
 use constraints::ConstrainedDofs;
 use mesh::shape::cell_shape;
@@ -109,23 +109,7 @@ impl ElasticSolver {
         constraints: &[Constraint],
         cell_points: usize,
     ) -> Result<Self, SolverError> {
-        let m = material;
-        let valid = m.young.is_finite()
-            && m.young > 0.0
-            && m.poisson > -1.0
-            && m.poisson < 0.5
-            && m.expansion.is_finite();
-        if !valid {
-            return Err(SolverError::Input(format!(
-                "elastic constants E = {} Pa, ν = {}, α = {} 1/K: need E > 0, −1 < ν < 0.5, finite α",
-                m.young, m.poisson, m.expansion
-            )));
-        }
-        if !(1..=5).contains(&cell_points) {
-            return Err(SolverError::Input(format!(
-                "cell_points = {cell_points}, allowed 1..=5"
-            )));
-        }
+        check_setup(&material, cell_points)?;
         let start = std::time::Instant::now();
         let law = Law::new(idealisation, material);
         let constrained = constraints::resolve(mesh, idealisation, constraints)?;
@@ -134,51 +118,16 @@ impl ElasticSolver {
         let shape = cell_shape(mesh.kind);
         let table = ShapeTable::new(shape, Rule::gauss(shape, cell_points));
         let extrapolation = Extrapolation::new(&table);
-        let dofs: Vec<usize> = mesh
-            .cells
-            .iter()
-            .flat_map(|&p| (0..dim).map(move |c| p * dim + c))
-            .collect();
-        let cells = ElementDofs::new(mesh.kind.nodes() * dim, dofs);
+        let cells = element_dofs(mesh, dim);
         let n = mesh.num_nodes() * dim;
         let pattern = Arc::new(SparsePattern::from_elements(n, &cells));
-        let geometry = idealisation.geometry();
-        let mut k = assemble_matrix(&pattern, &cells, |s: &mut Scratch, e, ke| {
-            let ids = mesh.cell(e);
-            s.nodes.clear();
-            s.nodes.extend(ids.iter().map(|&i| mesh.coords[i]));
-            map_cell(&table, &s.nodes, geometry, &mut s.mapped)
-                .map_err(|det| SolverError::InvertedElement { element: e, det })?;
-            if idealisation == Idealisation::Axisymmetric {
-                if let Some(q) = s.mapped.x.iter().position(|x| x[0] <= 0.0) {
-                    return Err(SolverError::Input(format!(
-                        "axisymmetric element {e} reaches r = {} ≤ 0 at Gauss point {q}",
-                        s.mapped.x[q][0]
-                    )));
-                }
-            }
-            kernel::stiffness_kernel(&law, &table, &s.mapped, ke);
-            rotate_matrix(&constrained, ids, dim, ke);
-            Ok(())
-        })?;
+        let mut k = assemble_stiffness(mesh, &law, &table, &constrained, &pattern, &cells)?;
         let assembled = std::time::Instant::now();
         let (dof_list, values): (Vec<usize>, Vec<f64>) = constrained.dofs.iter().copied().unzip();
-        let cp = pattern.col_ptr();
-        let ri = pattern.row_idx();
-        let reaction_columns = dof_list
-            .iter()
-            .map(|&p| (cp[p]..cp[p + 1]).map(|i| (ri[i], k.values[i])).collect())
-            .collect();
+        let reaction_columns = reaction_columns(&pattern, &k, &dof_list);
         let mut dirichlet = Dirichlet::new(n, dof_list);
         dirichlet.apply_to_matrix(&mut k);
-        let mut solver = Cholesky::new();
-        solver.factorize(&k).map_err(|e| match e {
-            SolverError::NotPositiveDefinite(msg) => SolverError::NotPositiveDefinite(format!(
-                "elastic stiffness: {msg}; likely a mechanism (zero-energy mode of reduced integration) or a \
-                 rigid-body mode left free"
-            )),
-            other => other,
-        })?;
+        let solver = factorise_stiffness(&k)?;
         let timings = SetupTimings {
             assembly: assembled - start,
             factorisation: assembled.elapsed(),
@@ -212,45 +161,9 @@ impl ElasticSolver {
     /// Solve for the nodal temperatures `temperature` (K) with ε_th = α (T − t_ref):
     /// one load assembly, one forward/back substitution, stress recovery.
     pub fn solve(&mut self, temperature: &[f64], t_ref: f64) -> Result<StressField, SolverError> {
-        let mesh = &self.mesh;
-        let nn_total = mesh.num_nodes();
-        if temperature.len() != nn_total {
-            return Err(SolverError::Input(format!(
-                "temperature field has {} values for {} nodes",
-                temperature.len(),
-                nn_total
-            )));
-        }
-        if let Some(p) = temperature.iter().position(|t| !t.is_finite()) {
-            return Err(SolverError::Input(format!(
-                "temperature at node {p} is not finite"
-            )));
-        }
-        if !t_ref.is_finite() {
-            return Err(SolverError::Input(format!(
-                "reference temperature {t_ref} is not finite"
-            )));
-        }
-        let (law, table, constrained) = (&self.law, &self.table, &self.constrained);
-        let dim = law.dim;
-        let geometry = law.idealisation.geometry();
-        let prepare = |s: &mut Scratch, e: usize| -> Result<(), SolverError> {
-            let ids = mesh.cell(e);
-            s.nodes.clear();
-            s.nodes.extend(ids.iter().map(|&i| mesh.coords[i]));
-            s.temps.clear();
-            s.temps.extend(ids.iter().map(|&i| temperature[i]));
-            map_cell(table, &s.nodes, geometry, &mut s.mapped)
-                .map_err(|det| SolverError::InvertedElement { element: e, det })?;
-            kernel::point_rise(table, &s.temps, t_ref, &mut s.rise);
-            Ok(())
-        };
-        let f = assemble_vector(self.num_dofs(), &self.cells, |s: &mut Scratch, e, fe| {
-            prepare(s, e)?;
-            kernel::thermal_load_kernel(law, table, &s.mapped, &s.rise, fe);
-            rotate_vector(constrained, mesh.cell(e), dim, fe);
-            Ok(())
-        })?;
+        check_temperature(self.mesh.num_nodes(), temperature, t_ref)?;
+        let f = self.thermal_load(temperature, t_ref)?;
+        let dim = self.law.dim;
         let mut u = f.clone();
         self.dirichlet.apply_to_rhs(&mut u, &self.values);
         self.solver.solve_in_place(&mut u)?;
@@ -260,35 +173,106 @@ impl ElasticSolver {
                 i / dim
             )));
         }
+        let reaction_sum = self.reaction_sum(&u, &f);
+        let displacement = self.global_displacement(&u);
+        let (element_nodal, max) = self.element_stresses(temperature, t_ref, &displacement)?;
+        let nn = self.table.nnode();
+        let nodal_stress =
+            average_to_nodes(self.mesh.num_nodes(), &self.mesh.cells, nn, &element_nodal);
+        let von_mises = nodal_stress.iter().map(von_mises).collect();
+        let principal = nodal_stress.iter().map(principal).collect();
+        Ok(StressField {
+            displacement,
+            nodal_stress,
+            von_mises,
+            principal,
+            max_element_von_mises: max,
+            reaction_sum,
+        })
+    }
 
-        // reactions r_p = Σ_i K_ip u_i − f_p at the constrained (local) dofs → global
+    /// Cell `e` into the scratch: node coordinates, the mapping at the Gauss points and
+    /// the temperature rise T − t_ref interpolated there.
+    fn prepare_cell(
+        &self,
+        s: &mut Scratch,
+        e: usize,
+        temperature: &[f64],
+        t_ref: f64,
+    ) -> Result<(), SolverError> {
+        let mesh = &self.mesh;
+        let ids = mesh.cell(e);
+        s.nodes.clear();
+        s.nodes.extend(ids.iter().map(|&i| mesh.coords[i]));
+        s.temps.clear();
+        s.temps.extend(ids.iter().map(|&i| temperature[i]));
+        map_cell(
+            &self.table,
+            &s.nodes,
+            self.law.idealisation.geometry(),
+            &mut s.mapped,
+        )
+        .map_err(|det| SolverError::InvertedElement { element: e, det })?;
+        kernel::point_rise(&self.table, &s.temps, t_ref, &mut s.rise);
+        Ok(())
+    }
+
+    /// The thermal load f_th = Σ_e ∫ Bᵀ D ε_th dΩ, in the constrained nodes' local frames.
+    fn thermal_load(&self, temperature: &[f64], t_ref: f64) -> Result<Vec<f64>, SolverError> {
+        let (law, table, constrained) = (&self.law, &self.table, &self.constrained);
+        assemble_vector(self.num_dofs(), &self.cells, |s: &mut Scratch, e, fe| {
+            self.prepare_cell(s, e, temperature, t_ref)?;
+            kernel::thermal_load_kernel(law, table, &s.mapped, &s.rise, fe);
+            rotate_vector(constrained, self.mesh.cell(e), law.dim, fe);
+            Ok(())
+        })
+    }
+
+    /// Sum of the reactions r_p = Σ_i K_ip u_i − f_p at the constrained (local) dofs,
+    /// rotated to the global axes.
+    fn reaction_sum(&self, u: &[f64], f: &[f64]) -> [f64; 3] {
+        let dim = self.law.dim;
         let mut reaction_sum = [0.0; 3];
         for (col, &p) in self.reaction_columns.iter().zip(&self.dirichlet.dofs) {
             let r: f64 = col.iter().map(|&(i, k)| k * u[i]).sum::<f64>() - f[p];
             let (node, l) = (p / dim, p % dim);
-            match constrained.rotation(node) {
+            match self.constrained.rotation(node) {
                 Some(rot) => (0..3).for_each(|g| reaction_sum[g] += rot[g][l] * r),
                 None => reaction_sum[l] += r,
             }
         }
+        reaction_sum
+    }
 
-        // displacement in global axes
-        let mut displacement = vec![[0.0; 3]; nn_total];
+    /// Nodal displacement in global axes: u_global = R u_local at rotated nodes.
+    fn global_displacement(&self, u: &[f64]) -> Vec<[f64; 3]> {
+        let dim = self.law.dim;
+        let mut displacement = vec![[0.0; 3]; self.mesh.num_nodes()];
         for (p, d) in displacement.iter_mut().enumerate() {
             let loc = &u[p * dim..(p + 1) * dim];
-            match constrained.rotation(p) {
+            match self.constrained.rotation(p) {
                 Some(rot) => (0..3).for_each(|g| d[g] = (0..dim).map(|l| rot[g][l] * loc[l]).sum()),
                 None => d[..dim].copy_from_slice(loc),
             }
         }
+        displacement
+    }
 
-        // Gauss-point stresses, extrapolated per element (parallel), averaged (sequential)
+    /// Gauss-point stresses σ = D (B u − ε_th) per element (parallel), extrapolated to
+    /// the element's nodes (`nnode` rows per element), and the largest Gauss-point von
+    /// Mises stress (first element wins a tie).
+    fn element_stresses(
+        &self,
+        temperature: &[f64],
+        t_ref: f64,
+        displacement: &[[f64; 3]],
+    ) -> Result<(Vec<[f64; 6]>, PointMaximum), SolverError> {
+        let (law, table, mesh) = (&self.law, &self.table, &self.mesh);
         let nn = table.nnode();
         let ncell = mesh.num_cells();
         let mut element_nodal = vec![[0.0; 6]; ncell * nn];
         let mut maxima = vec![(f64::NEG_INFINITY, [0.0; 3]); ncell];
         let ext = &self.extrapolation;
-        let disp = &displacement;
         element_nodal
             .par_chunks_mut(nn)
             .zip(maxima.par_iter_mut())
@@ -296,9 +280,9 @@ impl ElasticSolver {
             .try_for_each_init(
                 Scratch::default,
                 |s, (e, (out, mx))| -> Result<(), SolverError> {
-                    prepare(s, e)?;
+                    self.prepare_cell(s, e, temperature, t_ref)?;
                     s.u.clear();
-                    s.u.extend(mesh.cell(e).iter().map(|&i| disp[i]));
+                    s.u.extend(mesh.cell(e).iter().map(|&i| displacement[i]));
                     kernel::point_stress(law, table, &s.mapped, &s.u, &s.rise, &mut s.gauss);
                     for (q, g) in s.gauss.iter().enumerate() {
                         let vm = von_mises(g);
@@ -324,18 +308,122 @@ impl ElasticSolver {
                 };
             }
         }
-        let nodal_stress = average_to_nodes(nn_total, &mesh.cells, nn, &element_nodal);
-        let von_mises = nodal_stress.iter().map(von_mises).collect();
-        let principal = nodal_stress.iter().map(principal).collect();
-        Ok(StressField {
-            displacement,
-            nodal_stress,
-            von_mises,
-            principal,
-            max_element_von_mises: max,
-            reaction_sum,
-        })
+        Ok((element_nodal, max))
     }
+}
+
+/// Reject E ≤ 0, ν outside (−1, ½), non-finite α and `cell_points` outside 1..=5.
+fn check_setup(m: &ElasticMaterial, cell_points: usize) -> Result<(), SolverError> {
+    let valid = m.young.is_finite()
+        && m.young > 0.0
+        && m.poisson > -1.0
+        && m.poisson < 0.5
+        && m.expansion.is_finite();
+    if !valid {
+        return Err(SolverError::Input(format!(
+            "elastic constants E = {} Pa, ν = {}, α = {} 1/K: need E > 0, −1 < ν < 0.5, finite α",
+            m.young, m.poisson, m.expansion
+        )));
+    }
+    if !(1..=5).contains(&cell_points) {
+        return Err(SolverError::Input(format!(
+            "cell_points = {cell_points}, allowed 1..=5"
+        )));
+    }
+    Ok(())
+}
+
+/// Reject a temperature field of the wrong length, non-finite temperatures and a
+/// non-finite reference temperature.
+fn check_temperature(nodes: usize, temperature: &[f64], t_ref: f64) -> Result<(), SolverError> {
+    if temperature.len() != nodes {
+        return Err(SolverError::Input(format!(
+            "temperature field has {} values for {} nodes",
+            temperature.len(),
+            nodes
+        )));
+    }
+    if let Some(p) = temperature.iter().position(|t| !t.is_finite()) {
+        return Err(SolverError::Input(format!(
+            "temperature at node {p} is not finite"
+        )));
+    }
+    if !t_ref.is_finite() {
+        return Err(SolverError::Input(format!(
+            "reference temperature {t_ref} is not finite"
+        )));
+    }
+    Ok(())
+}
+
+/// Dofs of each cell, node-major: dof = node · dim + component.
+fn element_dofs(mesh: &Mesh, dim: usize) -> ElementDofs {
+    let dofs: Vec<usize> = mesh
+        .cells
+        .iter()
+        .flat_map(|&p| (0..dim).map(move |c| p * dim + c))
+        .collect();
+    ElementDofs::new(mesh.kind.nodes() * dim, dofs)
+}
+
+/// K = Σ_e Tᵀ (∫ Bᵀ D B dΩ) T, with T the rotation of skew-constrained nodes; rejects
+/// inverted elements and axisymmetric Gauss points at r ≤ 0.
+fn assemble_stiffness(
+    mesh: &Mesh,
+    law: &Law,
+    table: &ShapeTable,
+    constrained: &ConstrainedDofs,
+    pattern: &Arc<SparsePattern>,
+    cells: &ElementDofs,
+) -> Result<SymMatrix, SolverError> {
+    let idealisation = law.idealisation;
+    let geometry = idealisation.geometry();
+    let dim = law.dim;
+    assemble_matrix(pattern, cells, |s: &mut Scratch, e, ke| {
+        let ids = mesh.cell(e);
+        s.nodes.clear();
+        s.nodes.extend(ids.iter().map(|&i| mesh.coords[i]));
+        map_cell(table, &s.nodes, geometry, &mut s.mapped)
+            .map_err(|det| SolverError::InvertedElement { element: e, det })?;
+        if idealisation == Idealisation::Axisymmetric {
+            if let Some(q) = s.mapped.x.iter().position(|x| x[0] <= 0.0) {
+                return Err(SolverError::Input(format!(
+                    "axisymmetric element {e} reaches r = {} ≤ 0 at Gauss point {q}",
+                    s.mapped.x[q][0]
+                )));
+            }
+        }
+        kernel::stiffness_kernel(law, table, &s.mapped, ke);
+        rotate_matrix(constrained, ids, dim, ke);
+        Ok(())
+    })
+}
+
+/// The column of K (all rows, before elimination) at each constrained dof, for the
+/// reactions.
+fn reaction_columns(
+    pattern: &SparsePattern,
+    k: &SymMatrix,
+    dofs: &[usize],
+) -> Vec<Vec<(usize, f64)>> {
+    let cp = pattern.col_ptr();
+    let ri = pattern.row_idx();
+    dofs.iter()
+        .map(|&p| (cp[p]..cp[p + 1]).map(|i| (ri[i], k.values[i])).collect())
+        .collect()
+}
+
+/// Cholesky factorisation of the constrained K; a failure names the likely cause.
+fn factorise_stiffness(k: &SymMatrix) -> Result<Cholesky, SolverError> {
+    let mut solver = Cholesky::new();
+    solver.factorize(k).map_err(|e| match e {
+        SolverError::NotPositiveDefinite(msg) => SolverError::NotPositiveDefinite(format!(
+            "elastic stiffness: {msg}; likely a mechanism (zero-energy mode of reduced integration) or a \
+             rigid-body mode left free"
+        )),
+        other => other,
+    })?;
+    Ok(solver)
 }
 
 /// `Kᵉ ← Tᵀ Kᵉ T` for the rotated nodes of a cell (T = diag(R_a)).
