@@ -119,7 +119,26 @@ pub fn resolve(
             mesh.dim()
         )));
     }
-    // per node: the distinct (direction, value) pairs
+    let per_node = directions_per_node(mesh, dim, constraints)?;
+    let mut out = ConstrainedDofs {
+        frame: vec![usize::MAX; mesh.num_nodes()],
+        ..Default::default()
+    };
+    for (&p, list) in &per_node {
+        add_node_dofs(&mut out, p, list, dim);
+    }
+    out.dofs.sort_by_key(|a| a.0);
+    Ok(out)
+}
+
+/// Per constrained node, the distinct (unit direction, value) pairs of all constraints
+/// on it; parallel duplicates must agree, and directions must be pairwise parallel or
+/// orthogonal.
+fn directions_per_node(
+    mesh: &Mesh,
+    dim: usize,
+    constraints: &[Constraint],
+) -> Result<BTreeMap<usize, Vec<([f64; 3], f64)>>, SolverError> {
     let mut per_node: BTreeMap<usize, Vec<([f64; 3], f64)>> = BTreeMap::new();
     for (ci, c) in constraints.iter().enumerate() {
         let nodes = mesh
@@ -133,97 +152,122 @@ pub fn resolve(
             )));
         }
         for &p in nodes {
-            let x = mesh.coords[p];
-            let d = match c.direction {
-                Direction::Component(k) if k < dim => {
-                    let mut e = [0.0; 3];
-                    e[k] = 1.0;
-                    e
-                }
-                Direction::Component(k) => {
-                    return Err(SolverError::Input(format!(
-                        "constraint {ci} on `{}`: component {k} does not exist in {dim}D",
-                        c.set
-                    )))
-                }
-                Direction::Normal(n) => match unit(n) {
-                    Some(u) if dim == 3 || u[2] == 0.0 => u,
-                    _ => {
-                        return Err(SolverError::Input(format!(
-                            "constraint {ci} on `{}`: direction {n:?} is zero or out of the {dim}D plane",
-                            c.set
-                        )))
-                    }
-                },
-                Direction::Radial if dim == 2 => [1.0, 0.0, 0.0],
-                Direction::Radial => unit([x[0], x[1], 0.0]).ok_or_else(|| {
-                    SolverError::Input(format!("constraint {ci} on `{}`: node {p} is on the axis, no radial direction", c.set))
-                })?,
-            };
-            let list = per_node.entry(p).or_default();
-            let mut fresh = true;
-            for (e, v) in list.iter() {
-                let cos = dot(&d, e);
-                if cos.abs() > 1.0 - PAR {
-                    let want = c.value * cos.signum();
-                    if (want - v).abs() > 1e-12 * v.abs().max(want.abs()).max(1e-30) {
-                        return Err(SolverError::Input(format!(
-                            "node {p}: constraint {ci} on `{}` prescribes {want} along {d:?}, another constraint {v}",
-                            c.set
-                        )));
-                    }
-                    fresh = false;
-                } else if cos.abs() > PAR {
-                    return Err(SolverError::Input(format!(
-                        "node {p}: constraint {ci} on `{}` along {d:?} is neither parallel nor orthogonal to {e:?}",
-                        c.set
-                    )));
-                }
-            }
-            if fresh {
-                list.push((d, c.value));
-            }
+            let d = constraint_direction(c, ci, p, mesh.coords[p], dim)?;
+            merge_direction(per_node.entry(p).or_default(), d, c, ci, p)?;
         }
     }
+    Ok(per_node)
+}
 
-    let mut out = ConstrainedDofs {
-        frame: vec![usize::MAX; mesh.num_nodes()],
-        ..Default::default()
-    };
-    for (&p, list) in &per_node {
-        let cartesian = list
-            .iter()
-            .all(|(d, _)| d.iter().any(|c| (c.abs() - 1.0).abs() < 1e-14));
-        if cartesian {
-            for (d, v) in list {
-                let k = (0..3)
-                    .find(|&k| (d[k].abs() - 1.0).abs() < 1e-14)
-                    .unwrap_or(0);
-                out.dofs.push((p * dim + k, v * d[k].signum()));
-                out.rows.push((p, *d));
+/// The unit direction of constraint `c` (number `ci`) at node `p` at `x`: a mesh axis,
+/// a given normal (in the plane in 2D) or the radial direction (x in 2D, (x, y)/r in 3D).
+fn constraint_direction(
+    c: &Constraint,
+    ci: usize,
+    p: usize,
+    x: [f64; 3],
+    dim: usize,
+) -> Result<[f64; 3], SolverError> {
+    Ok(match c.direction {
+        Direction::Component(k) if k < dim => {
+            let mut e = [0.0; 3];
+            e[k] = 1.0;
+            e
+        }
+        Direction::Component(k) => {
+            return Err(SolverError::Input(format!(
+                "constraint {ci} on `{}`: component {k} does not exist in {dim}D",
+                c.set
+            )))
+        }
+        Direction::Normal(n) => match unit(n) {
+            Some(u) if dim == 3 || u[2] == 0.0 => u,
+            _ => {
+                return Err(SolverError::Input(format!(
+                    "constraint {ci} on `{}`: direction {n:?} is zero or out of the {dim}D plane",
+                    c.set
+                )))
             }
-            continue;
-        }
-        let mut axes: Vec<[f64; 3]> = list.iter().map(|(d, _)| *d).collect();
-        complete_frame(&mut axes, dim);
-        let mut r = [[0.0; 3]; 3];
-        for (l, a) in axes.iter().enumerate() {
-            for g in 0..3 {
-                r[g][l] = a[g];
+        },
+        Direction::Radial if dim == 2 => [1.0, 0.0, 0.0],
+        Direction::Radial => unit([x[0], x[1], 0.0]).ok_or_else(|| {
+            SolverError::Input(format!(
+                "constraint {ci} on `{}`: node {p} is on the axis, no radial direction",
+                c.set
+            ))
+        })?,
+    })
+}
+
+/// Add direction `d` with the value of constraint `c` to a node's `list` unless a
+/// parallel one is there (whose value, sign-adjusted, must then agree to 1e-12
+/// relative); a direction neither parallel nor orthogonal to an existing one is an error.
+fn merge_direction(
+    list: &mut Vec<([f64; 3], f64)>,
+    d: [f64; 3],
+    c: &Constraint,
+    ci: usize,
+    p: usize,
+) -> Result<(), SolverError> {
+    let mut fresh = true;
+    for (e, v) in list.iter() {
+        let cos = dot(&d, e);
+        if cos.abs() > 1.0 - PAR {
+            let want = c.value * cos.signum();
+            if (want - v).abs() > 1e-12 * v.abs().max(want.abs()).max(1e-30) {
+                return Err(SolverError::Input(format!(
+                    "node {p}: constraint {ci} on `{}` prescribes {want} along {d:?}, another constraint {v}",
+                    c.set
+                )));
             }
+            fresh = false;
+        } else if cos.abs() > PAR {
+            return Err(SolverError::Input(format!(
+                "node {p}: constraint {ci} on `{}` along {d:?} is neither parallel nor orthogonal to {e:?}",
+                c.set
+            )));
         }
-        if dim == 2 {
-            r[2][2] = 1.0;
-        }
-        out.frame[p] = out.rotations.len();
-        out.rotations.push(r);
-        for (l, (d, v)) in list.iter().enumerate() {
-            out.dofs.push((p * dim + l, *v));
+    }
+    if fresh {
+        list.push((d, c.value));
+    }
+    Ok(())
+}
+
+/// The constrained dofs of node `p`: on the mesh axes if every direction is one,
+/// otherwise in a local frame R = [d₁ d₂ (d₃)] completed from the directions, with the
+/// node's rotation recorded.
+fn add_node_dofs(out: &mut ConstrainedDofs, p: usize, list: &[([f64; 3], f64)], dim: usize) {
+    let cartesian = list
+        .iter()
+        .all(|(d, _)| d.iter().any(|c| (c.abs() - 1.0).abs() < 1e-14));
+    if cartesian {
+        for (d, v) in list {
+            let k = (0..3)
+                .find(|&k| (d[k].abs() - 1.0).abs() < 1e-14)
+                .unwrap_or(0);
+            out.dofs.push((p * dim + k, v * d[k].signum()));
             out.rows.push((p, *d));
         }
+        return;
     }
-    out.dofs.sort_by_key(|a| a.0);
-    Ok(out)
+    let mut axes: Vec<[f64; 3]> = list.iter().map(|(d, _)| *d).collect();
+    complete_frame(&mut axes, dim);
+    let mut r = [[0.0; 3]; 3];
+    for (l, a) in axes.iter().enumerate() {
+        for g in 0..3 {
+            r[g][l] = a[g];
+        }
+    }
+    if dim == 2 {
+        r[2][2] = 1.0;
+    }
+    out.frame[p] = out.rotations.len();
+    out.rotations.push(r);
+    for (l, (d, v)) in list.iter().enumerate() {
+        out.dofs.push((p * dim + l, *v));
+        out.rows.push((p, *d));
+    }
 }
 
 /// Complete orthonormal axes (1..dim of them) to a full frame of `dim` axes.
