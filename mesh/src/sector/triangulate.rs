@@ -56,6 +56,23 @@ struct Segments {
 }
 
 impl Segments {
+    /// The boundary segments, bucketed on a grid of cell size = the longest segment.
+    fn from_boundary(pts: &[[f64; 2]], segs: &[(usize, usize, Tag)]) -> Self {
+        let max_len = segs
+            .iter()
+            .map(|s| dist(pts[s.0], pts[s.1]))
+            .fold(0.0, f64::max);
+        let mut sg = Segments {
+            list: Vec::new(),
+            by_edge: HashMap::new(),
+            grid: HashMap::new(),
+            cell: max_len.max(1e-12),
+        };
+        for &(a, bb, tag) in segs {
+            sg.add(pts, a, bb, tag);
+        }
+        sg
+    }
     fn cell_of(&self, p: [f64; 2]) -> (i64, i64) {
         (
             (p[0] / self.cell).floor() as i64,
@@ -133,61 +150,14 @@ pub fn triangulate(dom: &Domain, b: Boundary, max_vertices: usize) -> Result<Tri
         mut kinds,
         segs,
     } = b;
-    let vertices: Vec<Point2<f64>> = pts.iter().map(|p| Point2::new(p[0], p[1])).collect();
-    let edges: Vec<[usize; 2]> = segs.iter().map(|s| [s.0, s.1]).collect();
-    let mut conflicts = 0;
-    let mut cdt = Cdt::try_bulk_load_cdt(vertices, edges, |_| conflicts += 1)
-        .map_err(|e| MeshError::Failed(format!("constrained triangulation: {e:?}")))?;
-    if conflicts > 0 || cdt.num_vertices() != pts.len() {
-        return Err(MeshError::Failed(format!(
-            "boundary discretisation self-intersects ({conflicts} crossing segments, {} \
-             duplicate points); increase the clearance between holes, rims and band edges",
-            pts.len() - cdt.num_vertices()
-        )));
-    }
-    let max_len = segs
-        .iter()
-        .map(|s| dist(pts[s.0], pts[s.1]))
-        .fold(0.0, f64::max);
-    let mut sg = Segments {
-        list: Vec::new(),
-        by_edge: HashMap::new(),
-        grid: HashMap::new(),
-        cell: max_len.max(1e-12),
-    };
-    for &(a, bb, tag) in &segs {
-        sg.add(&pts, a, bb, tag);
-    }
-
+    let mut cdt = constrained_triangulation(&pts, &segs)?;
+    let mut sg = Segments::from_boundary(&pts, &segs);
     let ratio_limit = 0.5 / MIN_ANGLE_DEG.to_radians().sin();
     let mut complete = false;
     let mut passes = 0;
     while passes < MAX_PASSES {
         passes += 1;
-        // (priority, circumcentre, H at the centroid, circumradius, hint vertex)
-        let mut bad: Vec<(f64, [f64; 2], f64, f64, usize)> = Vec::new();
-        for f in cdt.inner_faces() {
-            let vs = f.vertices();
-            let [a, b, c] = vs.map(|v| {
-                let p = v.position();
-                [p.x, p.y]
-            });
-            if !in_domain(dom, a, b, c) {
-                continue;
-            }
-            let g = centroid(a, b, c);
-            let Some((cc, r)) = circumcircle(a, b, c) else {
-                continue;
-            };
-            let h = dom.h_tri(g);
-            let lmin = dist(a, b).min(dist(b, c)).min(dist(c, a));
-            let size_bad = r > 0.7 * h;
-            let angle_bad = r > ratio_limit * lmin && r > 0.2 * h;
-            if size_bad || angle_bad {
-                let prio = if size_bad { r / h } else { 0.0 };
-                bad.push((prio, cc, h, r, vs[0].fix().index()));
-            }
-        }
+        let mut bad = bad_faces(dom, &cdt, ratio_limit);
         if bad.is_empty() {
             complete = true;
             break;
@@ -195,45 +165,10 @@ pub fn triangulate(dom: &Domain, b: Boundary, max_vertices: usize) -> Result<Tri
         if cdt.num_vertices() > max_vertices {
             break;
         }
-        bad.sort_by(|x, y| y.0.total_cmp(&x.0));
+        bad.sort_by(|x, y| y.priority.total_cmp(&x.priority));
         let mut changed = 0;
-        for (_, cc, h, r, hint) in bad {
-            if let Some(id) = sg.encroached(&pts, cc) {
-                let (a, b, _, _) = sg.list[id];
-                if dist(pts[a], pts[b]) > 0.1 * h {
-                    split_segment(dom, &mut cdt, &mut sg, &mut pts, &mut kinds, id)?;
-                    changed += 1;
-                }
-                continue;
-            }
-            if !dom.inside(cc) {
-                continue;
-            }
-            let hint = FixedVertexHandle::from_index(hint);
-            let near: Vec<usize> = match cdt.locate_with_hint(Point2::new(cc[0], cc[1]), hint) {
-                PositionInTriangulation::OnFace(f) => cdt
-                    .face(f)
-                    .vertices()
-                    .iter()
-                    .map(|v| v.fix().index())
-                    .collect(),
-                PositionInTriangulation::OnEdge(e) => cdt
-                    .directed_edge(e)
-                    .vertices()
-                    .iter()
-                    .map(|v| v.fix().index())
-                    .collect(),
-                _ => continue,
-            };
-            if near.iter().any(|&v| dist(pos(&cdt, v), cc) < 0.5 * r) {
-                continue;
-            }
-            let v = cdt
-                .insert_with_hint(Point2::new(cc[0], cc[1]), hint)
-                .map_err(|e| MeshError::Failed(format!("vertex insertion: {e:?}")))?;
-            if v.index() == pts.len() {
-                pts.push(cc);
-                kinds.push(VKind::Free);
+        for face in bad {
+            if refine_face(dom, &mut cdt, &mut sg, &mut pts, &mut kinds, &face)? {
                 changed += 1;
             }
         }
@@ -244,14 +179,7 @@ pub fn triangulate(dom: &Domain, b: Boundary, max_vertices: usize) -> Result<Tri
         }
     }
 
-    let mut tris = Vec::new();
-    for f in cdt.inner_faces() {
-        let vs = f.vertices().map(|v| v.fix().index());
-        let [a, b, c] = vs.map(|v| pos(&cdt, v));
-        if in_domain(dom, a, b, c) {
-            tris.push(vs);
-        }
-    }
+    let tris = domain_triangles(dom, &cdt);
     for (i, p) in pts.iter_mut().enumerate() {
         *p = pos(&cdt, i);
     }
@@ -269,6 +197,140 @@ pub fn triangulate(dom: &Domain, b: Boundary, max_vertices: usize) -> Result<Tri
         complete,
         passes,
     })
+}
+
+/// The constrained Delaunay triangulation of the boundary points and segments; an
+/// error if segments cross or points coincide.
+fn constrained_triangulation(
+    pts: &[[f64; 2]],
+    segs: &[(usize, usize, Tag)],
+) -> Result<Cdt, MeshError> {
+    let vertices: Vec<Point2<f64>> = pts.iter().map(|p| Point2::new(p[0], p[1])).collect();
+    let edges: Vec<[usize; 2]> = segs.iter().map(|s| [s.0, s.1]).collect();
+    let mut conflicts = 0;
+    let cdt = Cdt::try_bulk_load_cdt(vertices, edges, |_| conflicts += 1)
+        .map_err(|e| MeshError::Failed(format!("constrained triangulation: {e:?}")))?;
+    if conflicts > 0 || cdt.num_vertices() != pts.len() {
+        return Err(MeshError::Failed(format!(
+            "boundary discretisation self-intersects ({conflicts} crossing segments, {} \
+             duplicate points); increase the clearance between holes, rims and band edges",
+            pts.len() - cdt.num_vertices()
+        )));
+    }
+    Ok(cdt)
+}
+
+/// A domain face to refine.
+struct BadFace {
+    /// R/H for a face too large, 0 for one only too skinny (refined last).
+    priority: f64,
+    circumcentre: [f64; 2],
+    /// H at the centroid.
+    h: f64,
+    circumradius: f64,
+    /// A vertex of the face, the hint for locating the circumcentre.
+    hint: usize,
+}
+
+/// The bad domain faces: circumradius R > 0.7 H(centroid), or smallest angle below
+/// [`MIN_ANGLE_DEG`] (R > `ratio_limit` ℓ_min) while R > 0.2 H.
+fn bad_faces(dom: &Domain, cdt: &Cdt, ratio_limit: f64) -> Vec<BadFace> {
+    let mut bad = Vec::new();
+    for f in cdt.inner_faces() {
+        let vs = f.vertices();
+        let [a, b, c] = vs.map(|v| {
+            let p = v.position();
+            [p.x, p.y]
+        });
+        if !in_domain(dom, a, b, c) {
+            continue;
+        }
+        let g = centroid(a, b, c);
+        let Some((cc, r)) = circumcircle(a, b, c) else {
+            continue;
+        };
+        let h = dom.h_tri(g);
+        let lmin = dist(a, b).min(dist(b, c)).min(dist(c, a));
+        let size_bad = r > 0.7 * h;
+        let angle_bad = r > ratio_limit * lmin && r > 0.2 * h;
+        if size_bad || angle_bad {
+            bad.push(BadFace {
+                priority: if size_bad { r / h } else { 0.0 },
+                circumcentre: cc,
+                h,
+                circumradius: r,
+                hint: vs[0].fix().index(),
+            });
+        }
+    }
+    bad
+}
+
+/// One Ruppert step for a bad face: split the constraint segment its circumcentre
+/// encroaches (if longer than 0.1 H), or insert the circumcentre unless it is outside
+/// the domain or closer than R/2 to a vertex of the face it falls in. Returns whether
+/// the mesh changed.
+fn refine_face(
+    dom: &Domain,
+    cdt: &mut Cdt,
+    sg: &mut Segments,
+    pts: &mut Vec<[f64; 2]>,
+    kinds: &mut Vec<VKind>,
+    face: &BadFace,
+) -> Result<bool, MeshError> {
+    let (cc, h, r) = (face.circumcentre, face.h, face.circumradius);
+    if let Some(id) = sg.encroached(pts, cc) {
+        let (a, b, _, _) = sg.list[id];
+        if dist(pts[a], pts[b]) > 0.1 * h {
+            split_segment(dom, cdt, sg, pts, kinds, id)?;
+            return Ok(true);
+        }
+        return Ok(false);
+    }
+    if !dom.inside(cc) {
+        return Ok(false);
+    }
+    let hint = FixedVertexHandle::from_index(face.hint);
+    let near: Vec<usize> = match cdt.locate_with_hint(Point2::new(cc[0], cc[1]), hint) {
+        PositionInTriangulation::OnFace(f) => cdt
+            .face(f)
+            .vertices()
+            .iter()
+            .map(|v| v.fix().index())
+            .collect(),
+        PositionInTriangulation::OnEdge(e) => cdt
+            .directed_edge(e)
+            .vertices()
+            .iter()
+            .map(|v| v.fix().index())
+            .collect(),
+        _ => return Ok(false),
+    };
+    if near.iter().any(|&v| dist(pos(cdt, v), cc) < 0.5 * r) {
+        return Ok(false);
+    }
+    let v = cdt
+        .insert_with_hint(Point2::new(cc[0], cc[1]), hint)
+        .map_err(|e| MeshError::Failed(format!("vertex insertion: {e:?}")))?;
+    if v.index() == pts.len() {
+        pts.push(cc);
+        kinds.push(VKind::Free);
+        return Ok(true);
+    }
+    Ok(false)
+}
+
+/// The faces whose centroid is in the domain, as vertex triples.
+fn domain_triangles(dom: &Domain, cdt: &Cdt) -> Vec<[usize; 3]> {
+    let mut tris = Vec::new();
+    for f in cdt.inner_faces() {
+        let vs = f.vertices().map(|v| v.fix().index());
+        let [a, b, c] = vs.map(|v| pos(cdt, v));
+        if in_domain(dom, a, b, c) {
+            tris.push(vs);
+        }
+    }
+    tris
 }
 
 /// Split constraint segment `id` at the midpoint of its curve.
