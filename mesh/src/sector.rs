@@ -154,7 +154,22 @@ fn clearance(s: &SectorSpec) -> f64 {
     (0.5 * s.size * s.hole_size_ratio).max(4.0 * s.chord_tolerance)
 }
 
+/// Check a sector spec before meshing: dimensions and mesh parameters, the pad band
+/// against the rims, then each hole; every gap at least [`clearance`].
 fn validate(s: &SectorSpec) -> Result<(), MeshError> {
+    validate_dimensions(s)?;
+    let gap = clearance(s);
+    validate_pad_band(s, gap)?;
+    let dom = Domain::new(s);
+    for k in 0..s.holes.len() {
+        validate_hole(s, &dom, k, gap)?;
+    }
+    Ok(())
+}
+
+/// Radii, thickness, sector angle in (0, 360]°, element size (≤ the radial width),
+/// hole size ratio in (0, 1], chord tolerance, layers and element budget.
+fn validate_dimensions(s: &SectorSpec) -> Result<(), MeshError> {
     positive("disc.inner_radius", s.r_inner)?;
     positive("disc.outer_radius", s.r_outer)?;
     if s.r_outer <= s.r_inner {
@@ -197,9 +212,14 @@ fn validate(s: &SectorSpec) -> Result<(), MeshError> {
             ),
         ));
     }
+    Ok(())
+}
+
+/// The pad band [r1, r2] lies on the disc, each edge on a rim or at least `gap` from
+/// it, and is at least `gap` wide.
+fn validate_pad_band(s: &SectorSpec, gap: f64) -> Result<(), MeshError> {
     let (r1, r2) = s.pad_band;
     crate::check_pad_band(s.r_inner, s.r_outer, r1, r2)?;
-    let gap = clearance(s);
     for (name, b) in [("r1", r1), ("r2", r2)] {
         for (rim, rr) in [("inner", s.r_inner), ("outer", s.r_outer)] {
             let d = (b - rr).abs();
@@ -220,91 +240,74 @@ fn validate(s: &SectorSpec) -> Result<(), MeshError> {
             format!("pad band [{r1}, {r2}] is narrower than the clearance {gap:.3e} m"),
         ));
     }
+    Ok(())
+}
+
+/// Hole `k` is finite, at least `gap` from the rims, the cut faces (sector < 360°) and
+/// the earlier holes, and not within `gap` of tangency with a pad-band edge.
+fn validate_hole(s: &SectorSpec, dom: &Domain, k: usize, gap: f64) -> Result<(), MeshError> {
     let full = s.angle_deg >= 360.0;
     let theta = s.angle_deg.to_radians();
-    let dom = Domain::new(s);
-    for (k, h) in s.holes.iter().enumerate() {
-        let key = format!("sector.holes[{k}]");
-        if !(h.r.is_finite() && h.theta_deg.is_finite()) {
-            return Err(MeshError::input(key, "centre must be finite"));
-        }
-        positive(&key, h.diameter)?;
-        let rad = 0.5 * h.diameter;
-        if h.r - rad - s.r_inner < gap || s.r_outer - h.r - rad < gap {
+    let h = &s.holes[k];
+    let key = format!("sector.holes[{k}]");
+    if !(h.r.is_finite() && h.theta_deg.is_finite()) {
+        return Err(MeshError::input(key, "centre must be finite"));
+    }
+    positive(&key, h.diameter)?;
+    let rad = 0.5 * h.diameter;
+    if h.r - rad - s.r_inner < gap || s.r_outer - h.r - rad < gap {
+        return Err(MeshError::input(
+            key,
+            format!(
+                "hole at r = {} with diameter {} touches or leaves a rim (needs a \
+                 clearance of {gap:.3e} m from [{}, {}])",
+                h.r, h.diameter, s.r_inner, s.r_outer
+            ),
+        ));
+    }
+    let c = polar(h.r, h.theta_deg.to_radians());
+    if !full {
+        let inside = h.theta_deg > 0.0 && h.theta_deg < s.angle_deg;
+        let d0 = point_segment_distance(c, polar(s.r_inner, 0.0), polar(s.r_outer, 0.0));
+        let d1 = point_segment_distance(c, polar(s.r_inner, theta), polar(s.r_outer, theta));
+        if !inside || d0.min(d1) - rad < gap {
             return Err(MeshError::input(
                 key,
                 format!(
-                    "hole at r = {} with diameter {} touches or leaves a rim (needs a \
-                     clearance of {gap:.3e} m from [{}, {}])",
-                    h.r, h.diameter, s.r_inner, s.r_outer
+                    "hole at θ = {}° touches or leaves a cut face of the {}° sector \
+                     (needs a clearance of {gap:.3e} m)",
+                    h.theta_deg, s.angle_deg
                 ),
             ));
         }
-        let c = polar(h.r, h.theta_deg.to_radians());
-        if !full {
-            let inside = h.theta_deg > 0.0 && h.theta_deg < s.angle_deg;
-            let d0 = point_segment_distance(c, polar(s.r_inner, 0.0), polar(s.r_outer, 0.0));
-            let d1 = point_segment_distance(c, polar(s.r_inner, theta), polar(s.r_outer, theta));
-            if !inside || d0.min(d1) - rad < gap {
-                return Err(MeshError::input(
-                    key,
-                    format!(
-                        "hole at θ = {}° touches or leaves a cut face of the {}° sector \
-                         (needs a clearance of {gap:.3e} m)",
-                        h.theta_deg, s.angle_deg
-                    ),
-                ));
-            }
+    }
+    for (j, o) in s.holes.iter().enumerate().take(k) {
+        let co = polar(o.r, o.theta_deg.to_radians());
+        if dist(c, co) - rad - 0.5 * o.diameter < gap {
+            return Err(MeshError::input(
+                key,
+                format!("hole overlaps or touches hole {j} (needs a clearance of {gap:.3e} m)"),
+            ));
         }
-        for (j, o) in s.holes.iter().enumerate().take(k) {
-            let co = polar(o.r, o.theta_deg.to_radians());
-            if dist(c, co) - rad - 0.5 * o.diameter < gap {
-                return Err(MeshError::input(
-                    key,
-                    format!("hole overlaps or touches hole {j} (needs a clearance of {gap:.3e} m)"),
-                ));
-            }
-        }
-        for &rho in &dom.bands {
-            if ((rho - h.r).abs() - rad).abs() < gap {
-                return Err(MeshError::input(
-                    key,
-                    format!(
-                        "hole wall is within {gap:.3e} m of tangency with the pad-band edge \
-                         r = {rho}; move the hole or the band"
-                    ),
-                ));
-            }
+    }
+    for &rho in &dom.bands {
+        if ((rho - h.r).abs() - rad).abs() < gap {
+            return Err(MeshError::input(
+                key,
+                format!(
+                    "hole wall is within {gap:.3e} m of tangency with the pad-band edge \
+                     r = {rho}; move the hole or the band"
+                ),
+            ));
         }
     }
     Ok(())
 }
 
-/// Rough element count of the planned mesh, from the size field: triangles ≈ ∫ dA /
-/// (√3/4 H²), about 2.2 quads per triangle after merging and splitting.
-fn estimate_bricks(dom: &Domain, layers: usize) -> f64 {
-    let n = 120;
-    let (dr, dt) = ((dom.r_o - dom.r_i) / n as f64, dom.angle / n as f64);
-    let mut tris = 0.0;
-    for i in 0..n {
-        let r = dom.r_i + (i as f64 + 0.5) * dr;
-        for j in 0..n {
-            let p = polar(r, (j as f64 + 0.5) * dt);
-            if dom.holes.iter().all(|h| dist(p, h.c) > h.r) {
-                let h = dom.h_tri(p);
-                tris += r * dr * dt / (0.433 * h * h);
-            }
-        }
-    }
-    2.2 * tris * layers as f64
-}
-
-/// Mesh the vented sector described by `spec` with Hex20 bricks.
-pub fn sector(spec: &SectorSpec) -> Result<(Mesh, SectorReport), MeshError> {
-    let t0 = std::time::Instant::now();
-    validate(spec)?;
-    let dom = Domain::new(spec);
-    let est = estimate_bricks(&dom, spec.layers);
+/// Reject a spec whose estimated brick count (size field) exceeds twice the budget, or
+/// whose chord tolerance alone needs more boundary segments × layers than the budget.
+fn check_element_budget(spec: &SectorSpec, dom: &Domain) -> Result<(), MeshError> {
+    let est = estimate_bricks(dom, spec.layers);
     if est > 2.0 * spec.max_elements as f64 {
         return Err(MeshError::input(
             "mesh.max_elements",
@@ -334,6 +337,53 @@ pub fn sector(spec: &SectorSpec) -> Result<(Mesh, SectorReport), MeshError> {
             ),
         ));
     }
+    Ok(())
+}
+
+/// The meshed 2D area A_h against the exact A = ½φ(r_o² − r_i²) − Σπr_h²: an error if
+/// |A_h − A| exceeds ⅔ · chord tolerance · (length of the curved boundary). Returns
+/// (A_h, A, bound).
+fn check_area(spec: &SectorSpec, dom: &Domain, m2: &Mesh) -> Result<(f64, f64, f64), MeshError> {
+    let curved: f64 = (if dom.full { 2.0 * PI } else { dom.angle }) * (dom.r_i + dom.r_o)
+        + dom.holes.iter().map(|h| 2.0 * PI * h.r).sum::<f64>();
+    let exact = 0.5 * dom.angle * (dom.r_o.powi(2) - dom.r_i.powi(2))
+        - dom.holes.iter().map(|h| PI * h.r * h.r).sum::<f64>();
+    let area_2d = total_measure(m2);
+    let area_error_bound = 2.0 / 3.0 * spec.chord_tolerance * curved;
+    if (area_2d - exact).abs() > area_error_bound {
+        return Err(MeshError::Failed(format!(
+            "meshed area {area_2d:.9e} differs from the exact {exact:.9e} by more than the \
+             chord-tolerance bound {area_error_bound:.2e}"
+        )));
+    }
+    Ok((area_2d, exact, area_error_bound))
+}
+
+/// Rough element count of the planned mesh, from the size field: triangles ≈ ∫ dA /
+/// (√3/4 H²), about 2.2 quads per triangle after merging and splitting.
+fn estimate_bricks(dom: &Domain, layers: usize) -> f64 {
+    let n = 120;
+    let (dr, dt) = ((dom.r_o - dom.r_i) / n as f64, dom.angle / n as f64);
+    let mut tris = 0.0;
+    for i in 0..n {
+        let r = dom.r_i + (i as f64 + 0.5) * dr;
+        for j in 0..n {
+            let p = polar(r, (j as f64 + 0.5) * dt);
+            if dom.holes.iter().all(|h| dist(p, h.c) > h.r) {
+                let h = dom.h_tri(p);
+                tris += r * dr * dt / (0.433 * h * h);
+            }
+        }
+    }
+    2.2 * tris * layers as f64
+}
+
+/// Mesh the vented sector described by `spec` with Hex20 bricks.
+pub fn sector(spec: &SectorSpec) -> Result<(Mesh, SectorReport), MeshError> {
+    let t0 = std::time::Instant::now();
+    validate(spec)?;
+    let dom = Domain::new(spec);
+    check_element_budget(spec, &dom)?;
     let boundary = geometry::discretise(&dom);
     let cap = boundary.pts.len() + spec.max_elements / spec.layers;
     let tri = triangulate::triangulate(&dom, boundary, cap)?;
@@ -354,18 +404,7 @@ pub fn sector(spec: &SectorSpec) -> Result<(Mesh, SectorReport), MeshError> {
     let hex = extrude(spec, &m2, corner_count, &quad_tags);
     check_not_inverted(&hex)?;
 
-    let curved: f64 = (if dom.full { 2.0 * PI } else { dom.angle }) * (dom.r_i + dom.r_o)
-        + dom.holes.iter().map(|h| 2.0 * PI * h.r).sum::<f64>();
-    let exact = 0.5 * dom.angle * (dom.r_o.powi(2) - dom.r_i.powi(2))
-        - dom.holes.iter().map(|h| PI * h.r * h.r).sum::<f64>();
-    let area_2d = total_measure(&m2);
-    let area_error_bound = 2.0 / 3.0 * spec.chord_tolerance * curved;
-    if (area_2d - exact).abs() > area_error_bound {
-        return Err(MeshError::Failed(format!(
-            "meshed area {area_2d:.9e} differs from the exact {exact:.9e} by more than the \
-             chord-tolerance bound {area_error_bound:.2e}"
-        )));
-    }
+    let (area_2d, exact, area_error_bound) = check_area(spec, &dom, &m2)?;
     let report = SectorReport {
         triangles: tri.tris.len(),
         quads: qm.quads.len(),
@@ -435,7 +474,34 @@ fn elevate(dom: &Domain, q: &quads::QuadMesh) -> (Mesh, usize, Vec<[Option<Tag>;
     (mesh, corner_count, tags)
 }
 
+/// Extrude the 2D Quad8 mesh through the half thickness into `spec.layers` Hex20 layers
+/// (z = 0 friction face … z = half thickness mid-plane), with the named face sets.
 fn extrude(spec: &SectorSpec, m2: &Mesh, nc: usize, tags: &[[Option<Tag>; 4]]) -> Mesh {
+    let (n2, nl) = (m2.num_nodes(), spec.layers);
+    let coords = extruded_coords(spec, m2, nc);
+    let mut cells = Vec::with_capacity(20 * nl * m2.num_cells());
+    let mut sets = empty_face_sets();
+    for k in 0..nl {
+        for (e, q) in m2.cell_iter().enumerate() {
+            let h = brick_nodes(q, k, n2, nl, nc);
+            cells.extend_from_slice(&h);
+            add_brick_faces(&mut sets, spec, m2, q, &h, k, &tags[e]);
+        }
+    }
+    let node_sets = node_sets_of(&sets);
+    Mesh {
+        kind: CellKind::Hex20,
+        coords,
+        cells,
+        node_sets,
+        face_sets: sets,
+    }
+}
+
+/// Node coordinates of the extrusion: the 2D nodes at each level z_k = k Δz (the last
+/// exactly the half thickness), then the first `nc` (corner) nodes at the layer
+/// mid-heights (k + ½) Δz.
+fn extruded_coords(spec: &SectorSpec, m2: &Mesh, nc: usize) -> Vec<[f64; 3]> {
     let (n2, nl) = (m2.num_nodes(), spec.layers);
     let dz = spec.half_thickness / nl as f64;
     let mut coords = Vec::with_capacity((nl + 1) * n2 + nl * nc);
@@ -451,9 +517,11 @@ fn extrude(spec: &SectorSpec, m2: &Mesh, nc: usize, tags: &[[Option<Tag>; 4]]) -
         let z = (k as f64 + 0.5) * dz;
         coords.extend(m2.coords[..nc].iter().map(|p| [p[0], p[1], z]));
     }
-    let level = |k: usize, i: usize| k * n2 + i;
-    let middle = |k: usize, i: usize| (nl + 1) * n2 + k * nc + i;
-    let mut cells = Vec::with_capacity(20 * nl * m2.num_cells());
+    coords
+}
+
+/// The face sets of the sector mesh, all empty.
+fn empty_face_sets() -> BTreeMap<String, FaceSet> {
     let mut sets: BTreeMap<String, FaceSet> = BTreeMap::new();
     for name in [
         "pad_band",
@@ -468,62 +536,72 @@ fn extrude(spec: &SectorSpec, m2: &Mesh, nc: usize, tags: &[[Option<Tag>; 4]]) -
     ] {
         sets.insert(name.to_string(), FaceSet::default());
     }
-    let (r1, r2) = spec.pad_band;
-    for k in 0..nl {
-        for (e, q) in m2.cell_iter().enumerate() {
-            let mut h = [0; 20];
-            for i in 0..4 {
-                h[i] = level(k, q[i]);
-                h[4 + i] = level(k + 1, q[i]);
-                h[8 + i] = level(k, q[4 + i]);
-                h[12 + i] = level(k + 1, q[4 + i]);
-                h[16 + i] = middle(k, q[i]);
-            }
-            cells.extend_from_slice(&h);
-            let face = |f: usize| HEX20_FACES[f].map(|l| h[l]);
-            let mut push = |name: &str, f: [usize; 8]| {
-                if let Some(s) = sets.get_mut(name) {
-                    s.nodes.extend_from_slice(&f);
-                }
-            };
-            if k == 0 {
-                let rc = (0..4)
-                    .map(|i| m2.coords[q[i]][0].hypot(m2.coords[q[i]][1]))
-                    .sum::<f64>()
-                    / 4.0;
-                let f = face(0);
-                push("friction_face", f);
-                push(
-                    if rc > r1 && rc < r2 {
-                        "pad_band"
-                    } else {
-                        "friction_face_free"
-                    },
-                    f,
-                );
-            }
-            if k == nl - 1 {
-                push("mid_plane", face(1));
-            }
-            for (edge, tag) in tags[e].iter().enumerate() {
-                let name = match tag {
-                    Some(Tag::Cut0) => "cut_face_0",
-                    Some(Tag::Cut1) => "cut_face_1",
-                    Some(Tag::InnerRim) => "inner_rim",
-                    Some(Tag::OuterRim) => "outer_rim",
-                    Some(Tag::Hole(_)) => "hole_walls",
-                    Some(Tag::Band(_)) | None => continue,
-                };
-                push(name, face(2 + edge));
-            }
-        }
+    sets
+}
+
+/// The 20 nodes of the brick over quad `q` in layer `k`: corners and edge midpoints
+/// of the bottom and top levels, then the vertical mid-edge nodes.
+fn brick_nodes(q: &[usize], k: usize, n2: usize, nl: usize, nc: usize) -> [usize; 20] {
+    let level = |k: usize, i: usize| k * n2 + i;
+    let middle = |k: usize, i: usize| (nl + 1) * n2 + k * nc + i;
+    let mut h = [0; 20];
+    for i in 0..4 {
+        h[i] = level(k, q[i]);
+        h[4 + i] = level(k + 1, q[i]);
+        h[8 + i] = level(k, q[4 + i]);
+        h[12 + i] = level(k + 1, q[4 + i]);
+        h[16 + i] = middle(k, q[i]);
     }
-    let node_sets = node_sets_of(&sets);
-    Mesh {
-        kind: CellKind::Hex20,
-        coords,
-        cells,
-        node_sets,
-        face_sets: sets,
+    h
+}
+
+/// Add the boundary faces of brick `h` (over quad `q`, layer `k`) to the face sets:
+/// the friction face (pad band or free, by the mean corner radius) in the first layer,
+/// the mid-plane in the last, and the faces over tagged quad edges.
+fn add_brick_faces(
+    sets: &mut BTreeMap<String, FaceSet>,
+    spec: &SectorSpec,
+    m2: &Mesh,
+    q: &[usize],
+    h: &[usize; 20],
+    k: usize,
+    edge_tags: &[Option<Tag>; 4],
+) {
+    let (r1, r2) = spec.pad_band;
+    let face = |f: usize| HEX20_FACES[f].map(|l| h[l]);
+    let mut push = |name: &str, f: [usize; 8]| {
+        if let Some(s) = sets.get_mut(name) {
+            s.nodes.extend_from_slice(&f);
+        }
+    };
+    if k == 0 {
+        let rc = (0..4)
+            .map(|i| m2.coords[q[i]][0].hypot(m2.coords[q[i]][1]))
+            .sum::<f64>()
+            / 4.0;
+        let f = face(0);
+        push("friction_face", f);
+        push(
+            if rc > r1 && rc < r2 {
+                "pad_band"
+            } else {
+                "friction_face_free"
+            },
+            f,
+        );
+    }
+    if k == spec.layers - 1 {
+        push("mid_plane", face(1));
+    }
+    for (edge, tag) in edge_tags.iter().enumerate() {
+        let name = match tag {
+            Some(Tag::Cut0) => "cut_face_0",
+            Some(Tag::Cut1) => "cut_face_1",
+            Some(Tag::InnerRim) => "inner_rim",
+            Some(Tag::OuterRim) => "outer_rim",
+            Some(Tag::Hole(_)) => "hole_walls",
+            Some(Tag::Band(_)) | None => continue,
+        };
+        push(name, face(2 + edge));
     }
 }
