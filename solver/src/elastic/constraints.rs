@@ -131,6 +131,9 @@ pub fn resolve(
     Ok(out)
 }
 
+/// The distinct (unit direction, value) pairs constrained at one node.
+type NodeDirections = Vec<([f64; 3], f64)>;
+
 /// Per constrained node, the distinct (unit direction, value) pairs of all constraints
 /// on it; parallel duplicates must agree, and directions must be pairwise parallel or
 /// orthogonal.
@@ -138,8 +141,8 @@ fn directions_per_node(
     mesh: &Mesh,
     dim: usize,
     constraints: &[Constraint],
-) -> Result<BTreeMap<usize, Vec<([f64; 3], f64)>>, SolverError> {
-    let mut per_node: BTreeMap<usize, Vec<([f64; 3], f64)>> = BTreeMap::new();
+) -> Result<BTreeMap<usize, NodeDirections>, SolverError> {
+    let mut per_node: BTreeMap<usize, NodeDirections> = BTreeMap::new();
     for (ci, c) in constraints.iter().enumerate() {
         let nodes = mesh
             .node_sets
