@@ -289,101 +289,111 @@ fn band_hole_intervals(dom: &Domain, rho: f64) -> Vec<(f64, f64, usize)> {
 /// Discretise every curve of the domain.
 pub fn discretise(dom: &Domain) -> Boundary {
     let mut b = Boundary::default();
-    let o = [0.0, 0.0];
     // Breakpoints on each hole wall: (angle seen from the hole centre, vertex).
     let mut hole_breaks: Vec<Vec<(f64, usize)>> = vec![Vec::new(); dom.holes.len()];
-
-    // Rims and cut lines.
     if dom.full {
-        for (tag, r) in [(Tag::InnerRim, dom.r_i), (Tag::OuterRim, dom.r_o)] {
-            let v = b.vertex(polar(r, 0.0), VKind::Curve(tag));
-            let geom = Geom::Arc {
-                c: o,
-                r,
-                a0: 0.0,
-                a1: TAU,
-            };
-            b.piece(dom, geom, tag, v, v);
-        }
-    } else {
-        let mut radii = vec![dom.r_i];
-        radii.extend(&dom.bands);
-        radii.push(dom.r_o);
-        let mut line_vertices = Vec::new();
-        for (tag, theta) in [(Tag::Cut0, 0.0), (Tag::Cut1, dom.angle)] {
-            let vs: Vec<usize> = radii
-                .iter()
-                .map(|&r| b.vertex(polar(r, theta), VKind::Corner))
-                .collect();
-            for (w, r) in vs.windows(2).zip(radii.windows(2)) {
-                let geom = Geom::Line {
-                    p0: polar(r[0], theta),
-                    p1: polar(r[1], theta),
-                };
-                b.piece(dom, geom, tag, w[0], w[1]);
-            }
-            line_vertices.push(vs);
-        }
-        let last = radii.len() - 1;
-        for (tag, k) in [(Tag::InnerRim, 0), (Tag::OuterRim, last)] {
-            let geom = Geom::Arc {
-                c: o,
-                r: radii[k],
-                a0: 0.0,
-                a1: dom.angle,
-            };
-            b.piece(dom, geom, tag, line_vertices[0][k], line_vertices[1][k]);
-        }
-        // Band arcs start and end on the cut lines.
-        for (k, &rho) in dom.bands.iter().enumerate() {
-            band_arcs(
-                dom,
-                &mut b,
-                &mut hole_breaks,
-                k,
-                rho,
-                Some((line_vertices[0][k + 1], line_vertices[1][k + 1])),
-            );
-        }
-    }
-    if dom.full {
+        full_rims(dom, &mut b);
         for (k, &rho) in dom.bands.iter().enumerate() {
             band_arcs(dom, &mut b, &mut hole_breaks, k, rho, None);
         }
+    } else {
+        sector_outline(dom, &mut b, &mut hole_breaks);
     }
-
-    // Hole walls, split at their breakpoints.
-    for (j, h) in dom.holes.iter().enumerate() {
-        let tag = Tag::Hole(j);
-        let mut br = std::mem::take(&mut hole_breaks[j]);
-        if br.is_empty() {
-            let v = b.vertex([h.c[0] + h.r, h.c[1]], VKind::Curve(tag));
-            let geom = Geom::Arc {
-                c: h.c,
-                r: h.r,
-                a0: 0.0,
-                a1: TAU,
-            };
-            b.piece(dom, geom, tag, v, v);
-            continue;
-        }
-        br.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for i in 0..br.len() {
-            let (a0, v0) = br[i];
-            let (mut a1, v1) = br[(i + 1) % br.len()];
-            if a1 <= a0 {
-                a1 += TAU;
-            }
-            let geom = Geom::Arc {
-                c: h.c,
-                r: h.r,
-                a0,
-                a1,
-            };
-            b.piece(dom, geom, tag, v0, v1);
-        }
+    for (j, breaks) in hole_breaks.iter_mut().enumerate() {
+        hole_wall(dom, &mut b, j, std::mem::take(breaks));
     }
     b
+}
+
+/// Full disc: the inner and outer rims as closed circles, each from one vertex at θ = 0.
+fn full_rims(dom: &Domain, b: &mut Boundary) {
+    for (tag, r) in [(Tag::InnerRim, dom.r_i), (Tag::OuterRim, dom.r_o)] {
+        let v = b.vertex(polar(r, 0.0), VKind::Curve(tag));
+        let geom = Geom::Arc {
+            c: [0.0, 0.0],
+            r,
+            a0: 0.0,
+            a1: TAU,
+        };
+        b.piece(dom, geom, tag, v, v);
+    }
+}
+
+/// Sector: the two cut lines (split at the band radii), the rim arcs between them, and
+/// the band arcs, which start and end on the cut lines.
+fn sector_outline(dom: &Domain, b: &mut Boundary, hole_breaks: &mut [Vec<(f64, usize)>]) {
+    let o = [0.0, 0.0];
+    let mut radii = vec![dom.r_i];
+    radii.extend(&dom.bands);
+    radii.push(dom.r_o);
+    let mut line_vertices = Vec::new();
+    for (tag, theta) in [(Tag::Cut0, 0.0), (Tag::Cut1, dom.angle)] {
+        let vs: Vec<usize> = radii
+            .iter()
+            .map(|&r| b.vertex(polar(r, theta), VKind::Corner))
+            .collect();
+        for (w, r) in vs.windows(2).zip(radii.windows(2)) {
+            let geom = Geom::Line {
+                p0: polar(r[0], theta),
+                p1: polar(r[1], theta),
+            };
+            b.piece(dom, geom, tag, w[0], w[1]);
+        }
+        line_vertices.push(vs);
+    }
+    let last = radii.len() - 1;
+    for (tag, k) in [(Tag::InnerRim, 0), (Tag::OuterRim, last)] {
+        let geom = Geom::Arc {
+            c: o,
+            r: radii[k],
+            a0: 0.0,
+            a1: dom.angle,
+        };
+        b.piece(dom, geom, tag, line_vertices[0][k], line_vertices[1][k]);
+    }
+    for (k, &rho) in dom.bands.iter().enumerate() {
+        band_arcs(
+            dom,
+            b,
+            hole_breaks,
+            k,
+            rho,
+            Some((line_vertices[0][k + 1], line_vertices[1][k + 1])),
+        );
+    }
+}
+
+/// The wall of hole `j`: a closed circle if nothing crosses it, otherwise arcs between
+/// its breakpoints in order of angle about the hole centre.
+fn hole_wall(dom: &Domain, b: &mut Boundary, j: usize, mut br: Vec<(f64, usize)>) {
+    let h = &dom.holes[j];
+    let tag = Tag::Hole(j);
+    if br.is_empty() {
+        let v = b.vertex([h.c[0] + h.r, h.c[1]], VKind::Curve(tag));
+        let geom = Geom::Arc {
+            c: h.c,
+            r: h.r,
+            a0: 0.0,
+            a1: TAU,
+        };
+        b.piece(dom, geom, tag, v, v);
+        return;
+    }
+    br.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for i in 0..br.len() {
+        let (a0, v0) = br[i];
+        let (mut a1, v1) = br[(i + 1) % br.len()];
+        if a1 <= a0 {
+            a1 += TAU;
+        }
+        let geom = Geom::Arc {
+            c: h.c,
+            r: h.r,
+            a0,
+            a1,
+        };
+        b.piece(dom, geom, tag, v0, v1);
+    }
 }
 
 /// Pieces of band circle k outside the holes; `ends` are the cut-line vertices of a
