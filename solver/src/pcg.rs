@@ -99,6 +99,37 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     s
 }
 
+/// The CG iterate x, residual r, preconditioned residual z, direction p and A·p.
+struct CgVectors {
+    x: Vec<f64>,
+    r: Vec<f64>,
+    z: Vec<f64>,
+    p: Vec<f64>,
+    ap: Vec<f64>,
+}
+
+impl CgVectors {
+    fn new(x: Vec<f64>) -> Self {
+        let n = x.len();
+        CgVectors {
+            x,
+            r: vec![0.0; n],
+            z: vec![0.0; n],
+            p: vec![0.0; n],
+            ap: vec![0.0; n],
+        }
+    }
+
+    /// r = b − A x; returns |r|.
+    fn true_residual(&mut self, a: &SymMatrix, b: &[f64]) -> f64 {
+        a.mul_vec(&self.x, &mut self.ap);
+        for i in 0..b.len() {
+            self.r[i] = b[i] - self.ap[i];
+        }
+        dot(&self.r, &self.r).sqrt()
+    }
+}
+
 impl Pcg {
     pub fn new() -> Self {
         Self::default()
@@ -239,57 +270,20 @@ impl Pcg {
             return Ok(());
         }
         let target = self.tolerance * bnorm;
-        let mut x = match (&self.guess, self.warm_start) {
+        let x = match (&self.guess, self.warm_start) {
             (Some(g), true) if g.len() == n => g.clone(),
             _ => vec![0.0; n],
         };
-        let (mut r, mut z, mut p, mut ap) =
-            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let true_residual = |x: &[f64], r: &mut [f64], ap: &mut [f64]| {
-            a.mul_vec(x, ap);
-            for i in 0..n {
-                r[i] = b[i] - ap[i];
-            }
-            dot(r, r).sqrt()
-        };
+        let mut v = CgVectors::new(x);
         let mut iterations = 0;
-        let mut rnorm = true_residual(&x, &mut r, &mut ap);
+        let mut rnorm = v.true_residual(a, b);
         // Outer loop: (re)start from the true residual until it meets the target.
         while rnorm > target {
             if iterations >= self.max_iterations {
                 break;
             }
-            self.precondition(a, &r, &mut z);
-            p.copy_from_slice(&z);
-            let mut rz = dot(&r, &z);
-            let mut recursive = rnorm;
-            while recursive > target && iterations < self.max_iterations {
-                a.mul_vec(&p, &mut ap);
-                let pap = dot(&p, &ap);
-                if !(pap > 0.0 && pap.is_finite() && rz > 0.0) {
-                    return Err(SolverError::NotPositiveDefinite(format!(
-                        "PCG breakdown at iteration {iterations}: pᵀAp = {pap:e}, rᵀz = {rz:e}"
-                    )));
-                }
-                let alpha = rz / pap;
-                for i in 0..n {
-                    x[i] += alpha * p[i];
-                    r[i] -= alpha * ap[i];
-                }
-                iterations += 1;
-                recursive = dot(&r, &r).sqrt();
-                if recursive <= target {
-                    break;
-                }
-                self.precondition(a, &r, &mut z);
-                let rz_new = dot(&r, &z);
-                let beta = rz_new / rz;
-                rz = rz_new;
-                for i in 0..n {
-                    p[i] = z[i] + beta * p[i];
-                }
-            }
-            rnorm = true_residual(&x, &mut r, &mut ap);
+            self.cg_cycle(a, &mut v, target, rnorm, &mut iterations)?;
+            rnorm = v.true_residual(a, b);
         }
         self.last_iterations = iterations;
         self.total_iterations += iterations;
@@ -303,8 +297,55 @@ impl Pcg {
                 self.max_iterations
             )));
         }
-        b.copy_from_slice(&x);
-        self.guess = Some(x);
+        b.copy_from_slice(&v.x);
+        self.guess = Some(v.x);
+        Ok(())
+    }
+
+    /// One preconditioned CG cycle from the current residual r (norm `rnorm`): z = M⁻¹r,
+    /// p = z, then x += αp, r −= αAp with α = rᵀz / pᵀAp, β = r'ᵀz' / rᵀz, p = z' + βp,
+    /// until the recursive residual meets `target` or the iteration budget is spent.
+    /// A non-positive pᵀAp or rᵀz is a breakdown (A or M not positive definite).
+    fn cg_cycle(
+        &self,
+        a: &SymMatrix,
+        v: &mut CgVectors,
+        target: f64,
+        rnorm: f64,
+        iterations: &mut usize,
+    ) -> Result<(), SolverError> {
+        let n = v.x.len();
+        let CgVectors { x, r, z, p, ap } = v;
+        self.precondition(a, r, z);
+        p.copy_from_slice(z);
+        let mut rz = dot(r, z);
+        let mut recursive = rnorm;
+        while recursive > target && *iterations < self.max_iterations {
+            a.mul_vec(p, ap);
+            let pap = dot(p, ap);
+            if !(pap > 0.0 && pap.is_finite() && rz > 0.0) {
+                return Err(SolverError::NotPositiveDefinite(format!(
+                    "PCG breakdown at iteration {iterations}: pᵀAp = {pap:e}, rᵀz = {rz:e}"
+                )));
+            }
+            let alpha = rz / pap;
+            for i in 0..n {
+                x[i] += alpha * p[i];
+                r[i] -= alpha * ap[i];
+            }
+            *iterations += 1;
+            recursive = dot(r, r).sqrt();
+            if recursive <= target {
+                break;
+            }
+            self.precondition(a, r, z);
+            let rz_new = dot(r, z);
+            let beta = rz_new / rz;
+            rz = rz_new;
+            for i in 0..n {
+                p[i] = z[i] + beta * p[i];
+            }
+        }
         Ok(())
     }
 }
