@@ -182,16 +182,39 @@ fn face_dofs(mesh: &Mesh, set: &str) -> Result<ElementDofs, SolverError> {
 
 /// Assemble C, K and the loads of a heat model.
 pub fn assemble_heat(model: &HeatModel) -> Result<HeatSystem, SolverError> {
+    let (capacity, mut stiffness) = assemble_volume(model)?;
+    let fshape = face_shape(model.mesh.face_kind());
+    let faces = FaceMap {
+        mesh: model.mesh,
+        table: ShapeTable::new(fshape, Rule::gauss(fshape, model.face_points)),
+        geometry: model.geometry,
+    };
+    let mut loads = Vec::new();
+    for bc in &model.convection {
+        if let Some(load) = faces.convection(bc, &mut stiffness)? {
+            loads.push(load);
+        }
+    }
+    for bc in &model.fluxes {
+        loads.push(faces.flux(bc)?);
+    }
+    Ok(HeatSystem {
+        capacity,
+        stiffness,
+        loads,
+    })
+}
+
+/// The volume matrices C = Σ_e ∫ ρc NᵀN dΩ and K_cond = Σ_e ∫ Bᵀ k B dΩ on one
+/// sparsity pattern.
+fn assemble_volume(model: &HeatModel) -> Result<(SymMatrix, SymMatrix), SolverError> {
     let mesh = model.mesh;
     let mat = model.material;
     let cshape = cell_shape(mesh.kind);
     let ctable = ShapeTable::new(cshape, Rule::gauss(cshape, model.cell_points));
-    let fshape = face_shape(mesh.face_kind());
-    let ftable = ShapeTable::new(fshape, Rule::gauss(fshape, model.face_points));
     let cells = cell_dofs(mesh);
     let pattern = Arc::new(SparsePattern::from_elements(mesh.num_nodes(), &cells));
     let geometry = model.geometry;
-
     let map = |s: &mut Scratch, e: usize| -> Result<(), SolverError> {
         s.gather(mesh, cells.element(e));
         map_cell(&ctable, &s.nodes, geometry, &mut s.mapped)
@@ -202,65 +225,84 @@ pub fn assemble_heat(model: &HeatModel) -> Result<HeatSystem, SolverError> {
         capacity_kernel(&ctable, &s.mapped, mat.density * mat.specific_heat, ae);
         Ok(())
     })?;
-    let mut stiffness = assemble_matrix(&pattern, &cells, |s: &mut Scratch, e, ae| {
+    let stiffness = assemble_matrix(&pattern, &cells, |s: &mut Scratch, e, ae| {
         map(s, e)?;
         conduction_kernel(&ctable, &s.mapped, mat.conductivity, ae);
         Ok(())
     })?;
+    Ok((capacity, stiffness))
+}
 
-    let map_f =
-        |s: &mut Scratch, faces: &ElementDofs, set: &str, f: usize| -> Result<(), SolverError> {
-            s.gather(mesh, faces.element(f));
-            map_face(&ftable, &s.nodes, geometry, &mut s.mapped).map_err(|jac| {
-                SolverError::DegenerateFace {
-                    set: set.to_string(),
-                    face: f,
-                    jac,
-                }
-            })
-        };
-    let mut loads = Vec::new();
-    for bc in &model.convection {
-        let faces = face_dofs(mesh, &bc.set)?;
+/// Boundary-face integration on the mesh's face sets.
+struct FaceMap<'a> {
+    mesh: &'a Mesh,
+    table: ShapeTable,
+    geometry: Geometry,
+}
+
+impl FaceMap<'_> {
+    /// Face `f` of `faces` (of set `set`) into the scratch, mapped at the Gauss points.
+    fn map(
+        &self,
+        s: &mut Scratch,
+        faces: &ElementDofs,
+        set: &str,
+        f: usize,
+    ) -> Result<(), SolverError> {
+        s.gather(self.mesh, faces.element(f));
+        map_face(&self.table, &s.nodes, self.geometry, &mut s.mapped).map_err(|jac| {
+            SolverError::DegenerateFace {
+                set: set.to_string(),
+                face: f,
+                jac,
+            }
+        })
+    }
+
+    /// Convection on a set: K += ∫_Γ h NᵀN dΓ and the constant load ∫_Γ h T∞ Nᵀ dΓ
+    /// (account "convection"); nothing for h = 0 or an empty set.
+    fn convection(
+        &self,
+        bc: &ConvectionBc,
+        stiffness: &mut SymMatrix,
+    ) -> Result<Option<TimeLoad>, SolverError> {
+        let faces = face_dofs(self.mesh, &bc.set)?;
         if bc.film_coefficient == 0.0 || faces.count() == 0 {
-            continue;
+            return Ok(None);
         }
-        add_matrix(&mut stiffness, &faces, |s: &mut Scratch, f, ae| {
-            map_f(s, &faces, &bc.set, f)?;
-            boundary_mass_kernel(&ftable, &s.mapped, bc.film_coefficient, ae);
+        add_matrix(stiffness, &faces, |s: &mut Scratch, f, ae| {
+            self.map(s, &faces, &bc.set, f)?;
+            boundary_mass_kernel(&self.table, &s.mapped, bc.film_coefficient, ae);
             Ok(())
         })?;
         let hta = bc.film_coefficient * bc.ambient;
-        let vector = assemble_vector(mesh.num_nodes(), &faces, |s: &mut Scratch, f, fe| {
-            map_f(s, &faces, &bc.set, f)?;
-            boundary_load_kernel(&ftable, &s.mapped, &|_| hta, fe);
+        let vector = assemble_vector(self.mesh.num_nodes(), &faces, |s: &mut Scratch, f, fe| {
+            self.map(s, &faces, &bc.set, f)?;
+            boundary_load_kernel(&self.table, &s.mapped, &|_| hta, fe);
             Ok(())
         })?;
-        loads.push(TimeLoad {
+        Ok(Some(TimeLoad {
             account: "convection".into(),
             vector,
             time: Arc::new(|_| 1.0),
-        });
+        }))
     }
-    for bc in &model.fluxes {
-        let faces = face_dofs(mesh, &bc.set)?;
+
+    /// A flux on a set: the load ∫_Γ q(x) Nᵀ dΓ with the flux's time function and account.
+    fn flux(&self, bc: &FluxBc) -> Result<TimeLoad, SolverError> {
+        let faces = face_dofs(self.mesh, &bc.set)?;
         let q = bc.spatial.clone();
-        let vector = assemble_vector(mesh.num_nodes(), &faces, |s: &mut Scratch, f, fe| {
-            map_f(s, &faces, &bc.set, f)?;
-            boundary_load_kernel(&ftable, &s.mapped, &|x| q(x), fe);
+        let vector = assemble_vector(self.mesh.num_nodes(), &faces, |s: &mut Scratch, f, fe| {
+            self.map(s, &faces, &bc.set, f)?;
+            boundary_load_kernel(&self.table, &s.mapped, &|x| q(x), fe);
             Ok(())
         })?;
-        loads.push(TimeLoad {
+        Ok(TimeLoad {
             account: bc.account.clone(),
             vector,
             time: bc.time.clone(),
-        });
+        })
     }
-    Ok(HeatSystem {
-        capacity,
-        stiffness,
-        loads,
-    })
 }
 
 /// Measure (area, length, volume) of a face set or of the whole mesh under a geometry:
