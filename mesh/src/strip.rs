@@ -57,87 +57,126 @@ pub fn strip(spec: &StripSpec) -> Result<Mesh, MeshError> {
     validate(spec)?;
     let r_lines = radial_lines(spec)?;
     let x_lines = axial_lines(spec)?;
-    let (nr, nx) = (r_lines.len() - 1, x_lines.len() - 1);
-
-    // Node grid on the doubled index lattice (I, J), I ∈ 0..=2nr, J ∈ 0..=2nx, without the
-    // cell centres (I, J both odd).
-    let (ni, nj) = (2 * nr + 1, 2 * nx + 1);
-    let mut id = vec![usize::MAX; ni * nj];
-    let mut coords = Vec::with_capacity(ni * nj - nr * nx);
-    let coord = |lines: &[f64], k: usize| {
-        if k.is_multiple_of(2) {
-            lines[k / 2]
-        } else {
-            0.5 * (lines[k / 2] + lines[k / 2 + 1])
-        }
-    };
-    for j in 0..nj {
-        for i in 0..ni {
-            if i % 2 == 1 && j % 2 == 1 {
-                continue;
-            }
-            id[j * ni + i] = coords.len();
-            coords.push([coord(&r_lines, i), coord(&x_lines, j), 0.0]);
-        }
-    }
-    let at = |i: usize, j: usize| id[j * ni + i];
-
-    let mut cells = Vec::with_capacity(8 * nr * nx);
-    for ex in 0..nx {
-        for er in 0..nr {
-            let (i, j) = (2 * er, 2 * ex);
-            cells.extend_from_slice(&[
-                at(i, j),
-                at(i + 2, j),
-                at(i + 2, j + 2),
-                at(i, j + 2),
-                at(i + 1, j),
-                at(i + 2, j + 1),
-                at(i + 1, j + 2),
-                at(i, j + 1),
-            ]);
-        }
-    }
-
-    // Boundary edges, Line3 (end, end, middle), counter-clockwise with the cells.
-    let mut face_sets: BTreeMap<String, FaceSet> = BTreeMap::new();
-    let mut push = |name: &str, f: [usize; 3]| {
-        face_sets
-            .entry(name.to_string())
-            .or_default()
-            .nodes
-            .extend_from_slice(&f);
-    };
-    let band = spec.pad_band;
-    for er in 0..nr {
-        let i = 2 * er;
-        let f = [at(i, 0), at(i + 2, 0), at(i + 1, 0)];
-        push("friction_face", f);
-        let rc = 0.5 * (r_lines[er] + r_lines[er + 1]);
-        match band {
-            Some((r1, r2)) if rc > r1 && rc < r2 => push("pad_band", f),
-            _ => push("friction_face_free", f),
-        }
-        let jt = 2 * nx;
-        push("mid_plane", [at(i + 2, jt), at(i, jt), at(i + 1, jt)]);
-    }
-    for ex in 0..nx {
-        let j = 2 * ex;
-        push("inner_rim", [at(0, j + 2), at(0, j), at(0, j + 1)]);
-        let io = 2 * nr;
-        push("outer_rim", [at(io, j), at(io, j + 2), at(io, j + 1)]);
-    }
-    for name in ["pad_band", "friction_face_free"] {
-        face_sets.entry(name.to_string()).or_default();
-    }
+    let lattice = Lattice::new(&r_lines, &x_lines);
+    let cells = lattice.cells();
+    let face_sets = lattice.boundary_edges(spec, &r_lines);
     let node_sets = node_sets_of(&face_sets);
     Ok(Mesh {
         kind: CellKind::Quad8,
-        coords,
+        coords: lattice.coords,
         cells,
         node_sets,
         face_sets,
     })
+}
+
+/// Nodes on the doubled index lattice (I, J), I ∈ 0..=2nr, J ∈ 0..=2nx: even indices
+/// on the grid lines, odd ones at the midpoints, without the cell centres (I, J both
+/// odd).
+struct Lattice {
+    nr: usize,
+    nx: usize,
+    ni: usize,
+    /// Node id at (I, J), row-major in J; `usize::MAX` at cell centres.
+    id: Vec<usize>,
+    coords: Vec<[f64; 3]>,
+}
+
+impl Lattice {
+    fn new(r_lines: &[f64], x_lines: &[f64]) -> Self {
+        let (nr, nx) = (r_lines.len() - 1, x_lines.len() - 1);
+        let (ni, nj) = (2 * nr + 1, 2 * nx + 1);
+        let mut id = vec![usize::MAX; ni * nj];
+        let mut coords = Vec::with_capacity(ni * nj - nr * nx);
+        let coord = |lines: &[f64], k: usize| {
+            if k.is_multiple_of(2) {
+                lines[k / 2]
+            } else {
+                0.5 * (lines[k / 2] + lines[k / 2 + 1])
+            }
+        };
+        for j in 0..nj {
+            for i in 0..ni {
+                if i % 2 == 1 && j % 2 == 1 {
+                    continue;
+                }
+                id[j * ni + i] = coords.len();
+                coords.push([coord(r_lines, i), coord(x_lines, j), 0.0]);
+            }
+        }
+        Lattice {
+            nr,
+            nx,
+            ni,
+            id,
+            coords,
+        }
+    }
+
+    fn at(&self, i: usize, j: usize) -> usize {
+        self.id[j * self.ni + i]
+    }
+
+    /// Quad8 cells (corners counter-clockwise, then edge midpoints), radial index fastest.
+    fn cells(&self) -> Vec<usize> {
+        let at = |i, j| self.at(i, j);
+        let mut cells = Vec::with_capacity(8 * self.nr * self.nx);
+        for ex in 0..self.nx {
+            for er in 0..self.nr {
+                let (i, j) = (2 * er, 2 * ex);
+                cells.extend_from_slice(&[
+                    at(i, j),
+                    at(i + 2, j),
+                    at(i + 2, j + 2),
+                    at(i, j + 2),
+                    at(i + 1, j),
+                    at(i + 2, j + 1),
+                    at(i + 1, j + 2),
+                    at(i, j + 1),
+                ]);
+            }
+        }
+        cells
+    }
+
+    /// Boundary edges as Line3 (end, end, middle), counter-clockwise with the cells:
+    /// friction face (pad band or free, by the edge's mid radius), mid-plane, inner and
+    /// outer rim; "pad_band" and "friction_face_free" exist even when empty.
+    fn boundary_edges(&self, spec: &StripSpec, r_lines: &[f64]) -> BTreeMap<String, FaceSet> {
+        let (nr, nx) = (self.nr, self.nx);
+        let at = |i, j| self.at(i, j);
+        let mut face_sets: BTreeMap<String, FaceSet> = BTreeMap::new();
+        let mut push = |name: &str, f: [usize; 3]| {
+            face_sets
+                .entry(name.to_string())
+                .or_default()
+                .nodes
+                .extend_from_slice(&f);
+        };
+        let band = spec.pad_band;
+        for er in 0..nr {
+            let i = 2 * er;
+            let f = [at(i, 0), at(i + 2, 0), at(i + 1, 0)];
+            push("friction_face", f);
+            let rc = 0.5 * (r_lines[er] + r_lines[er + 1]);
+            match band {
+                Some((r1, r2)) if rc > r1 && rc < r2 => push("pad_band", f),
+                _ => push("friction_face_free", f),
+            }
+            let jt = 2 * nx;
+            push("mid_plane", [at(i + 2, jt), at(i, jt), at(i + 1, jt)]);
+        }
+        for ex in 0..nx {
+            let j = 2 * ex;
+            push("inner_rim", [at(0, j + 2), at(0, j), at(0, j + 1)]);
+            let io = 2 * nr;
+            push("outer_rim", [at(io, j), at(io, j + 2), at(io, j + 1)]);
+        }
+        for name in ["pad_band", "friction_face_free"] {
+            face_sets.entry(name.to_string()).or_default();
+        }
+        face_sets
+    }
 }
 
 /// Node sets named after the face sets: the sorted distinct node ids of each.
