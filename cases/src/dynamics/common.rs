@@ -166,23 +166,7 @@ impl History {
     }
 }
 
-/// Check `0 < value <= max`, naming the key and the range otherwise.
-pub fn check_pos_max(
-    ctx: &CaseContext,
-    key: &str,
-    value: f64,
-    max: f64,
-    unit: &str,
-) -> Result<(), CaseError> {
-    if value.is_finite() && value > 0.0 && value <= max {
-        Ok(())
-    } else {
-        Err(ctx.input_error(
-            key,
-            format!("{value} {unit} is outside the allowed range (0, {max}] {unit}"),
-        ))
-    }
-}
+pub use crate::parse::check_pos_max;
 
 /// Map a solver error to a case error under `key`.
 pub fn dyn_err(ctx: &CaseContext, key: &str, e: DynError) -> CaseError {

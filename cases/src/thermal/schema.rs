@@ -993,6 +993,25 @@ pub enum ThermalKind {
     Sector,
 }
 
+/// The [`Common`] part of a strip or sector document (the two share these tables).
+macro_rules! common_of {
+    ($d:ident, $load:ident) => {
+        Common {
+            name: $d.name,
+            initial_temperature: $d.initial_temperature,
+            disc: $d.disc,
+            pad: $d.pad,
+            load: $load,
+            convection: $d.convection,
+            time: $d.time,
+            probe: $d.probe,
+            seed_check: $d.seed_check,
+            stress: $d.stress,
+            solver: $d.solver,
+        }
+    };
+}
+
 impl ThermalCase {
     /// Parse a thermal case document (the `model` key already read as `kind`).
     pub fn parse(
@@ -1018,19 +1037,7 @@ impl ThermalCase {
                     arrays(&d.stress),
                 )?;
                 ThermalCase {
-                    common: Common {
-                        name: d.name,
-                        initial_temperature: d.initial_temperature,
-                        disc: d.disc,
-                        pad: d.pad,
-                        load,
-                        convection: d.convection,
-                        time: d.time,
-                        probe: d.probe,
-                        seed_check: d.seed_check,
-                        stress: d.stress,
-                        solver: d.solver,
-                    },
+                    common: common_of!(d, load),
                     model: ModelSpec::Strip {
                         geometry: d.geometry,
                         mesh: d.mesh,
@@ -1050,19 +1057,7 @@ impl ThermalCase {
                     arrays(&d.stress),
                 )?;
                 ThermalCase {
-                    common: Common {
-                        name: d.name,
-                        initial_temperature: d.initial_temperature,
-                        disc: d.disc,
-                        pad: d.pad,
-                        load,
-                        convection: d.convection,
-                        time: d.time,
-                        probe: d.probe,
-                        seed_check: d.seed_check,
-                        stress: d.stress,
-                        solver: d.solver,
-                    },
+                    common: common_of!(d, load),
                     model: ModelSpec::Sector {
                         sector: d.sector,
                         mesh: d.mesh,
