@@ -151,15 +151,26 @@ fn write_result_series(
             ]
         })
         .collect();
-    let steps: Vec<SeriesStep> = result
-        .fields
-        .iter()
-        .zip(&files)
-        .zip(&point_data)
-        .map(|(((_, time, _), file), pd)| SeriesStep {
-            time: *time,
+    let times = result.fields.iter().map(|(_, time, _)| *time);
+    write_mesh_series(&dir.join(RESULT_SERIES), mesh, times, &files, &point_data)
+}
+
+/// One `.pvd` series on the case mesh: a file per (time, name, point arrays), the same
+/// arrays in every file (checked by `output::write_series` before anything is written).
+fn write_mesh_series<'a, F: AsRef<[Field<'a>]>>(
+    pvd: &Path,
+    mesh: &Mesh,
+    times: impl Iterator<Item = f64>,
+    files: &[String],
+    point_data: &[F],
+) -> Result<(), output::OutputError> {
+    let steps: Vec<SeriesStep> = times
+        .zip(files)
+        .zip(point_data)
+        .map(|((time, file), pd)| SeriesStep {
+            time,
             file,
-            point_data: pd,
+            point_data: pd.as_ref(),
             cell_data: &[],
             field_data: &[],
         })
@@ -169,7 +180,7 @@ fn write_result_series(
         connectivity: &mesh.cells,
     }];
     output::write_series(
-        &dir.join(RESULT_SERIES),
+        pvd,
         &mesh.coords,
         &cells,
         &steps,
@@ -235,31 +246,9 @@ fn write_stress_series(
             fields
         })
         .collect();
-    let steps: Vec<SeriesStep> = temps
-        .iter()
-        .zip(&files)
-        .zip(&point_data)
-        .map(|(((time, _, _), file), pd)| SeriesStep {
-            time: *time,
-            file,
-            point_data: pd,
-            cell_data: &[],
-            field_data: &[],
-        })
-        .collect();
-    let cells = [Cells {
-        cell_type: cell_type(mesh),
-        connectivity: &mesh.cells,
-    }];
-    output::write_series(
-        &dir.join(STRESS_SERIES),
-        &mesh.coords,
-        &cells,
-        &steps,
-        &units(),
-        &VtuOptions::default(),
-    )
-    .map_err(|e| out_err(ctx, e))
+    let times = temps.iter().map(|(time, _, _)| *time);
+    write_mesh_series(&dir.join(STRESS_SERIES), mesh, times, &files, &point_data)
+        .map_err(|e| out_err(ctx, e))
 }
 
 /// `stress_history.csv`: `time` and the probe stress columns, one row per stress solve.
