@@ -84,6 +84,9 @@ fn real_main() -> Result<ExitCode> {
             for (k, v) in &o.metrics {
                 say!("  {k:<24} {v}");
             }
+            for w in &o.warnings {
+                say!("warning: {w}");
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Mesh { case, out } => {
@@ -181,6 +184,14 @@ fn batch(inputs: Vec<PathBuf>, out: &std::path::Path, jobs: Option<usize>) -> Re
 /// The line printed for a finished batch row: `[n] ok NAME (s)` or `[n] FAILED NAME: error`.
 fn row_line(n: usize, row: &cases::batch::BatchRow) -> String {
     match &row.result {
+        Ok(o) if !o.warnings.is_empty() => format!(
+            "[{n}] ok {} ({:.2} s) [{} warning{}: {}]",
+            row.name,
+            row.seconds,
+            o.warnings.len(),
+            if o.warnings.len() == 1 { "" } else { "s" },
+            o.warnings.join("; ")
+        ),
         Ok(_) => format!("[{n}] ok {} ({:.2} s)", row.name, row.seconds),
         Err(e) => format!("[{n}] FAILED {}: {e}", row.name),
     }

@@ -22,6 +22,8 @@ pub struct CaseOutcome {
     pub model: String,
     pub out_dir: PathBuf,
     pub metrics: Vec<(String, f64)>,
+    /// Warnings of a doubtful result, `kind: message` (empty when none).
+    pub warnings: Vec<String>,
 }
 
 /// Where a runner finds its input and writes its output.

@@ -35,6 +35,11 @@ pub struct Material {
     /// α, 1/K
     #[serde(default)]
     pub thermal_expansion: Option<f64>,
+    /// Maximum service temperature T_max, K: an engineering limit above which the
+    /// material's properties and integrity are no longer those assumed (not a melting
+    /// point). A run whose peak exceeds it is flagged as doubtful.
+    #[serde(default)]
+    pub max_service_temperature: Option<f64>,
 }
 
 /// A material property outside its physical range.
@@ -92,6 +97,15 @@ impl Material {
                 return Err(err("thermal_expansion", a, "must be finite and >= 0 1/K"));
             }
         }
+        if let Some(t) = self.max_service_temperature {
+            if !(t.is_finite() && t > 0.0 && t <= 1e4) {
+                return Err(err(
+                    "max_service_temperature",
+                    t,
+                    "must be finite and in (0, 10000] K",
+                ));
+            }
+        }
         Ok(())
     }
 }
@@ -105,6 +119,15 @@ pub fn partition_factor(disc: &Material, pad: &Material) -> f64 {
 pub const LIBRARY: [&str; 3] = ["cast_iron", "stainless_steel", "pad"];
 
 /// A material of the built-in library by name.
+///
+/// Maximum service temperatures (engineering limits, not melting points; handbook
+/// values for the use, rounded):
+/// - `cast_iron` (grey cast iron brake disc): 973 K (700 °C); above it the pearlite
+///   decomposes and the disc cracks and warps (melting is near 1470 K);
+/// - `stainless_steel` (austenitic, e.g. 304): 1143 K (870 °C), the usual limit for
+///   intermittent service in air (scaling), far below melting (~1700 K);
+/// - `pad` (organic friction material): 623 K (350 °C); above it the resin binder
+///   decomposes and the pad fades.
 pub fn library(name: &str) -> Option<Material> {
     let m = |name: &str,
              density,
@@ -112,7 +135,8 @@ pub fn library(name: &str) -> Option<Material> {
              conductivity,
              e: Option<f64>,
              nu: Option<f64>,
-             a: Option<f64>| Material {
+             a: Option<f64>,
+             t_max: f64| Material {
         name: name.to_string(),
         density,
         specific_heat,
@@ -120,6 +144,7 @@ pub fn library(name: &str) -> Option<Material> {
         young_modulus: e,
         poisson_ratio: nu,
         thermal_expansion: a,
+        max_service_temperature: Some(t_max),
     };
     match name {
         "cast_iron" => Some(m(
@@ -130,6 +155,7 @@ pub fn library(name: &str) -> Option<Material> {
             Some(1.0e11),
             Some(0.3),
             Some(9e-6),
+            973.0,
         )),
         "stainless_steel" => Some(m(
             name,
@@ -139,8 +165,9 @@ pub fn library(name: &str) -> Option<Material> {
             Some(2.0e11),
             Some(0.3),
             Some(11e-6),
+            1143.0,
         )),
-        "pad" => Some(m(name, 2592.0, 1465.0, 1.61, None, None, None)),
+        "pad" => Some(m(name, 2592.0, 1465.0, 1.61, None, None, None, 623.0)),
         _ => None,
     }
 }
@@ -178,5 +205,8 @@ mod tests {
             assert!(library(name).unwrap().validate().is_ok());
         }
         assert!(library("unobtainium").is_none());
+        m.density = 7228.0;
+        m.max_service_temperature = Some(f64::NAN);
+        assert_eq!(m.validate().unwrap_err().key, "max_service_temperature");
     }
 }

@@ -78,8 +78,14 @@ fn run(level: Level) -> Run {
     };
     let s = cases::thermal::setup(&ctx, &case_text(&name, level)).unwrap_or_else(|e| panic!("{e}"));
     let r = run_thermal(&ctx, &s).unwrap_or_else(|e| panic!("{e}"));
-    let summary =
-        serde_json::to_value(cases::thermal::ThermalSummary::new(&s, &r, None, None)).unwrap();
+    let summary = serde_json::to_value(cases::thermal::ThermalSummary::new(
+        &s,
+        &r,
+        None,
+        None,
+        Vec::new(),
+    ))
+    .unwrap();
     println!("{name}: peak at {}", summary["max_temperature"]["location"]);
     let residual = summary["energy"]["balance_residual"].as_f64().unwrap();
     assert!(residual < 1e-8, "{name}: residual {residual:e}");

@@ -71,8 +71,14 @@ fn check(name: &str, holes: &Holes) {
     };
     let s = cases::thermal::setup(&ctx, &case_text(name, holes)).unwrap_or_else(|e| panic!("{e}"));
     let r = run_thermal(&ctx, &s).unwrap_or_else(|e| panic!("{e}"));
-    let summary =
-        serde_json::to_value(cases::thermal::ThermalSummary::new(&s, &r, None, None)).unwrap();
+    let summary = serde_json::to_value(cases::thermal::ThermalSummary::new(
+        &s,
+        &r,
+        None,
+        None,
+        Vec::new(),
+    ))
+    .unwrap();
     let e = &summary["energy"];
     let f = |k: &str| e[k].as_f64().unwrap_or_else(|| panic!("energy.{k}"));
     let (q0, ts) = (

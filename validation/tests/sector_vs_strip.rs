@@ -140,8 +140,14 @@ fn hole_free_sector_equals_axisymmetric_strip() {
     }
 
     // Energy of the sector.
-    let summary3 =
-        serde_json::to_value(cases::thermal::ThermalSummary::new(&s3, &r3, None, None)).unwrap();
+    let summary3 = serde_json::to_value(cases::thermal::ThermalSummary::new(
+        &s3,
+        &r3,
+        None,
+        None,
+        Vec::new(),
+    ))
+    .unwrap();
     let e = &summary3["energy"];
     let load = &summary3["load"];
     let residual = e["balance_residual"].as_f64().unwrap();

@@ -218,8 +218,14 @@ fn axisymmetric_transient_heat_in_equals_the_exact_flux_integral() {
         };
         let s = setup(&ctx, &pressure_case(geometry)).unwrap();
         let r = run_thermal(&ctx, &s).unwrap();
-        let summary =
-            serde_json::to_value(cases::thermal::ThermalSummary::new(&s, &r, None, None)).unwrap();
+        let summary = serde_json::to_value(cases::thermal::ThermalSummary::new(
+            &s,
+            &r,
+            None,
+            None,
+            Vec::new(),
+        ))
+        .unwrap();
         let e = &summary["energy"];
         let heat_in = e["heat_in"].as_f64().unwrap();
         let stored = e["stored"].as_f64().unwrap();

@@ -40,8 +40,14 @@ fn run_text(file: &Path, text: &str) -> Energy {
     };
     let s = setup(&ctx, text).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
     let r = run_thermal(&ctx, &s).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-    let summary =
-        serde_json::to_value(cases::thermal::ThermalSummary::new(&s, &r, None, None)).unwrap();
+    let summary = serde_json::to_value(cases::thermal::ThermalSummary::new(
+        &s,
+        &r,
+        None,
+        None,
+        Vec::new(),
+    ))
+    .unwrap();
     let e = &summary["energy"];
     let f = |k: &str| {
         e[k].as_f64()

@@ -23,7 +23,7 @@ fn summary_seed_check_matches_the_independent_formula() {
     };
     let s = setup(&ctx, &text).unwrap_or_else(|e| panic!("{e}"));
     let r = run_thermal(&ctx, &s).unwrap_or_else(|e| panic!("{e}"));
-    let reported = ThermalSummary::new(&s, &r, None, None)
+    let reported = ThermalSummary::new(&s, &r, None, None, Vec::new())
         .seed_check
         .delta_t_avg_seed
         .expect("vehicle load has a seed check");

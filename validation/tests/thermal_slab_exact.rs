@@ -152,8 +152,14 @@ fn run(steps: usize, scheme: &str) -> Run {
         max_err,
         startup_err,
         rms_err,
-        summary: serde_json::to_value(cases::thermal::ThermalSummary::new(&s, &r, None, None))
-            .unwrap(),
+        summary: serde_json::to_value(cases::thermal::ThermalSummary::new(
+            &s,
+            &r,
+            None,
+            None,
+            Vec::new(),
+        ))
+        .unwrap(),
         history: r.history,
     }
 }

@@ -61,6 +61,9 @@ pub struct ThermalResult {
     pub max_value: f64,
     pub max_time: f64,
     pub max_node: usize,
+    /// The lowest nodal temperature over all nodes and steps, K, and its time, s.
+    pub min_value: f64,
+    pub min_time: f64,
     /// Time average over [0, stop] of the surface-probe rise (trapezoid over all steps).
     pub surface_avg_rise: f64,
     /// Time step, s.
@@ -134,6 +137,8 @@ struct Recorder<'a> {
     fields: Vec<(usize, f64, Vec<f64>)>,
     history: Vec<Vec<f64>>,
     max: (f64, f64, usize),
+    /// the lowest nodal temperature over all steps and its time
+    min: (f64, f64),
     /// ∫₀^stop (T_surface − T₀) dt by the trapezoid rule, and the previous sample
     rise_integral: f64,
     prev: (f64, f64),
@@ -153,6 +158,9 @@ impl Recorder<'_> {
             if t > self.max.0 {
                 self.max = (t, st.time, i);
                 max_node_step = Some(st.step);
+            }
+            if t < self.min.0 {
+                self.min = (t, st.time);
             }
         }
         let rise = s.surface_probe.value(st.temperature) - s.inputs.initial_temperature;
@@ -249,6 +257,7 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         fields: Vec::new(),
         history: Vec::new(),
         max: (f64::NEG_INFINITY, 0.0, 0),
+        min: (f64::INFINITY, 0.0),
         rise_integral: 0.0,
         prev: (0.0, 0.0),
         peak_field: Vec::new(),
@@ -278,6 +287,8 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         max_value: rec.max.0,
         max_time: rec.max.1,
         max_node: rec.max.2,
+        min_value: rec.min.0,
+        min_time: rec.min.1,
         dt,
         peak_step: rec.peak_step,
         peak_field: rec.peak_field,

@@ -7,6 +7,7 @@
 //!   analysis assemble C, K, f(t); integrate; record probes, extremes, fields, energy
 //!   stress   optional one-way coupled elastic solves at chosen times
 //!   compare  sector only: the planar and axisymmetric strips beside it
+//!   sanity   physically doubtful results: an error (T < 0 K) or warnings
 //!   summary  the typed summary.json and the batch metrics
 //!   write    VTU series, history.csv, summary.json into a staging directory, committed
 //! ```
@@ -19,6 +20,7 @@ pub mod elastic;
 pub mod load;
 pub mod model;
 pub mod resolve;
+pub mod sanity;
 pub mod schema;
 pub mod stress;
 pub mod summary;
@@ -73,6 +75,7 @@ pub fn run(
     let setup = setup_case(ctx, &case)?;
     let mut plan = stress::prepare(ctx, &setup)?;
     let mut result = run_thermal(ctx, &setup)?;
+    let warnings = sanity::check(ctx, &setup, &result)?;
     let stress = match plan.as_mut() {
         Some(p) => Some(stress::stress_pass(ctx, &setup, &mut result, p)?),
         None => None,
@@ -88,6 +91,7 @@ pub fn run(
         &result,
         stress.as_ref().map(|s| s.summary.clone()),
         comparison,
+        warnings,
     );
     summary.timing.total = started.elapsed().as_secs_f64();
     write::write_thermal(ctx, &setup, &result, stress.as_ref(), &summary)?;
@@ -96,6 +100,11 @@ pub fn run(
         model: summary.model.to_string(),
         out_dir: ctx.out_dir.clone(),
         metrics: summary.metrics(),
+        warnings: summary
+            .warnings
+            .iter()
+            .map(|w| format!("{}: {}", w.kind, w.message))
+            .collect(),
     })
 }
 

@@ -178,6 +178,9 @@ pub fn resolve_material(
                 young_modulus: t.young_modulus.or(b.and_then(|b| b.young_modulus)),
                 poisson_ratio: t.poisson_ratio.or(b.and_then(|b| b.poisson_ratio)),
                 thermal_expansion: t.thermal_expansion.or(b.and_then(|b| b.thermal_expansion)),
+                max_service_temperature: t
+                    .max_service_temperature
+                    .or(b.and_then(|b| b.max_service_temperature)),
             }
         }
     };

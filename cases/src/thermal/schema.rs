@@ -114,6 +114,8 @@ pub struct MaterialTable {
     pub young_modulus: Option<f64>,
     pub poisson_ratio: Option<f64>,
     pub thermal_expansion: Option<f64>,
+    /// K; an engineering limit (not the melting point), see [`materials::library`]
+    pub max_service_temperature: Option<f64>,
 }
 
 fn default_cast_iron() -> MaterialSpec {

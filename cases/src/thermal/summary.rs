@@ -6,6 +6,7 @@ use super::analysis::{Energy, ThermalResult};
 use super::compare::Comparison;
 use super::load::LoadSummary;
 use super::model::{Location, MeshInfo, ThermalSetup};
+use super::sanity::Warning;
 use super::stress::StressSummary;
 use materials::Material;
 use serde::Serialize;
@@ -126,6 +127,8 @@ pub struct ThermalSummary {
     pub stress: Option<StressSummary>,
     pub outputs: OutputFiles,
     pub timing: Timing,
+    /// Doubtful aspects of the result (empty when none), see [`super::sanity`].
+    pub warnings: Vec<Warning>,
 }
 
 fn scheme_name(s: Scheme) -> String {
@@ -142,6 +145,7 @@ impl ThermalSummary {
         r: &ThermalResult,
         stress: Option<StressSummary>,
         comparison_2d_3d: Option<Comparison>,
+        warnings: Vec<Warning>,
     ) -> Self {
         let i = &s.inputs;
         let n = s.mesh.num_nodes();
@@ -194,6 +198,7 @@ impl ThermalSummary {
                 solve: r.timing.solve,
                 total: 0.0,
             },
+            warnings,
         }
     }
 

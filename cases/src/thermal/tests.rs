@@ -313,7 +313,7 @@ fn non_finite_summary_is_refused_and_nothing_is_committed() {
         };
         let setup = super::setup(&ctx, &text).unwrap();
         let result = super::run_thermal(&ctx, &setup).unwrap();
-        let mut summary = super::ThermalSummary::new(&setup, &result, None, None);
+        let mut summary = super::ThermalSummary::new(&setup, &result, None, None, Vec::new());
         poison(&mut summary);
         let e = super::write::write_thermal(&ctx, &setup, &result, None, &summary).unwrap_err();
         let msg = e.to_string();

@@ -77,6 +77,7 @@ pub fn run_bounce_pitch(ctx: &CaseContext, doc: toml::Table) -> Result<CaseOutco
         model: "bounce_pitch".into(),
         out_dir,
         metrics: bp_metrics(&res),
+        warnings: Vec::new(),
     })
 }
 

@@ -41,6 +41,7 @@ pub fn run_frame2d(ctx: &CaseContext, doc: toml::Table) -> Result<CaseOutcome, C
         model: "frame2d".into(),
         out_dir,
         metrics: frame_metrics(&res),
+        warnings: Vec::new(),
     })
 }
 

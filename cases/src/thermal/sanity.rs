@@ -1,0 +1,146 @@
+//! Checks of a finished thermal run that say when its result is physically doubtful.
+//! One is an error (the run fails and nothing is committed); the others are warnings
+//! kept in `summary.json` `warnings` and printed by `brakefe run` and `brakefe batch`.
+//!
+//! Thresholds (none of the shipped strip/sector seed cases reaches any of them; the
+//! seeds' own values are given for scale):
+//! - ERROR `min_temperature < 0 K`: no physical field; it is the oscillation of a mesh far
+//!   too coarse for the time step (or a disc far too thin for its elements).
+//! - `max_service_temperature`: T_max over all nodes and steps above the disc material's
+//!   maximum service temperature (seeds peak at ≤ 430 K against 973 K).
+//! - `energy_balance`: the balance residual above [`BALANCE_RESIDUAL_LIMIT`] = 1e-8
+//!   (seeds ≤ 5.1e-13; the residual is round-off unless the solve went wrong).
+//! - `no_heat_in`: the load is nonzero but the time scheme admitted no heat
+//!   ([`NO_HEAT_FRACTION`] of the exact load heat, e.g. one step, or the first step past
+//!   the stop time).
+//! - `time_step`: Δt above [`STEP_PENETRATION_LIMIT`] = 100 × the penetration time of one
+//!   axial element t_b = L_e²/(5a), a = k/(ρc) (seeds ≈ 1: Δt ≈ 0.026 s, t_b ≈ 0.03–0.06 s).
+//! - `axial_mesh`: the first axial element L_e above [`DEPTH_LIMIT`] = 1 × the heat
+//!   penetration depth √(a t_s) over the braking time t_s (seeds ≈ 0.2–0.3).
+
+use super::analysis::ThermalResult;
+use super::model::{MeshInfo, Model, ThermalSetup};
+use crate::{CaseContext, CaseError};
+use serde::Serialize;
+
+/// Largest energy balance residual of a trustworthy run (relative, –).
+pub const BALANCE_RESIDUAL_LIMIT: f64 = 1e-8;
+/// Largest Δt / t_b(L_e) of a trustworthy run.
+pub const STEP_PENETRATION_LIMIT: f64 = 100.0;
+/// Largest L_e / √(a t_s) of a trustworthy run.
+pub const DEPTH_LIMIT: f64 = 1.0;
+/// The scheme admitted "no heat" below this fraction of the load's exact heat.
+pub const NO_HEAT_FRACTION: f64 = 1e-9;
+
+/// One doubtful aspect of a finished run (summary.json `warnings[i]`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Warning {
+    /// `max_service_temperature`, `energy_balance`, `no_heat_in`, `time_step` or `axial_mesh`
+    pub kind: &'static str,
+    pub message: String,
+}
+
+/// The size of the first axial element at the friction face, m: for a strip with n_x
+/// elements and grading g, L_e = L / Σₖ qᵏ (q = g^{1/(n_x−1)}, k < n_x); for a sector,
+/// L / layers (uniform layers).
+pub fn first_axial_element(s: &ThermalSetup) -> f64 {
+    let t = s.inputs.disc_dims.half_thickness;
+    match (&s.model, &s.mesh_info) {
+        (Model::Strip(m), MeshInfo::Strip { axial_elements, .. }) => {
+            let n = (*axial_elements).max(1);
+            let q = match n {
+                1 => 1.0,
+                _ => m.mesh.axial_grading.powf(1.0 / (n - 1) as f64),
+            };
+            t / (0..n).map(|k| q.powi(k as i32)).sum::<f64>()
+        }
+        (Model::Sector(m), _) => t / m.mesh.layers.max(1) as f64,
+        (Model::Strip(_), _) => t,
+    }
+}
+
+/// The checks of a finished run: an error for a negative absolute temperature, else the
+/// warnings (empty when the run looks sound).
+pub fn check(
+    ctx: &CaseContext,
+    s: &ThermalSetup,
+    r: &ThermalResult,
+) -> Result<Vec<Warning>, CaseError> {
+    let i = &s.inputs;
+    let disc = &i.disc;
+    let l_e = first_axial_element(s);
+    if r.min_value < 0.0 {
+        return Err(CaseError::Analysis {
+            file: ctx.file.clone(),
+            reason: format!(
+                "the temperature fell to {:.6e} K at t = {} s (below 0 K): the mesh is far \
+                 too coarse for the time step or the disc too thin for its elements \
+                 (axial element {l_e:e} m, Δt = {} s); refine `time.steps` or check \
+                 `disc.half_thickness`",
+                r.min_value, r.min_time, r.dt
+            ),
+        });
+    }
+    let mut w = Vec::new();
+    let mut warn = |kind, message| w.push(Warning { kind, message });
+    if let Some(t_max) = disc.max_service_temperature {
+        if r.max_value > t_max {
+            warn(
+                "max_service_temperature",
+                format!(
+                    "peak temperature {:.1} K exceeds the maximum service temperature \
+                     {t_max} K of the disc material `{}`",
+                    r.max_value, disc.name
+                ),
+            );
+        }
+    }
+    let res = r.energy.balance_residual;
+    if !(res.abs() <= BALANCE_RESIDUAL_LIMIT) {
+        warn(
+            "energy_balance",
+            format!("energy balance residual {res:e} is above {BALANCE_RESIDUAL_LIMIT:e}"),
+        );
+    }
+    let exact = r.energy.heat_in_exact.unwrap_or(r.energy.heat_in).abs();
+    let admitted = r.energy.scheme_ledger.heat_in.abs();
+    if exact > 0.0 && admitted <= NO_HEAT_FRACTION * exact {
+        warn(
+            "no_heat_in",
+            format!(
+                "no heat entered the disc (the time scheme admitted {admitted:e} J of \
+                 {exact:e} J): with Δt = {} s the steps miss the braking (stop time {} s); \
+                 raise `time.steps` or lower `time.end`",
+                r.dt, i.load.summary.stop_time
+            ),
+        );
+    }
+    let a = disc.diffusivity();
+    let t_b = disc.penetration_time(l_e);
+    if r.dt > STEP_PENETRATION_LIMIT * t_b {
+        warn(
+            "time_step",
+            format!(
+                "time step {} s is {:.3e} × the penetration time {t_b:e} s of one axial \
+                 element ({l_e:e} m); above {STEP_PENETRATION_LIMIT} × the transient is \
+                 not resolved: raise `time.steps`",
+                r.dt,
+                r.dt / t_b
+            ),
+        );
+    }
+    let t_s = i.load.summary.stop_time.min(i.end_time);
+    let depth = (a * t_s).sqrt();
+    if l_e > DEPTH_LIMIT * depth {
+        warn(
+            "axial_mesh",
+            format!(
+                "first axial element {l_e:e} m is {:.3} × the heat penetration depth \
+                 √(a t_s) = {depth:e} m over the braking time {t_s} s: raise \
+                 `mesh.axial_elements`",
+                l_e / depth
+            ),
+        );
+    }
+    Ok(w)
+}
