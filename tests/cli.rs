@@ -147,3 +147,71 @@ fn racing_runs_of_one_case_all_succeed() {
         .collect();
     assert_eq!(names, vec!["strip2d-ci-191kg-r55-60kmph-planar"]);
 }
+
+/// A doubtful run says so: a 500 km/h stop warns on `brakefe run` (after the metrics),
+/// in the batch line and in `summary.csv` `warnings`; a negative temperature (a disc
+/// 1e-9 m thin) fails the case and commits nothing.
+#[test]
+fn doubtful_runs_warn_or_fail() {
+    let dir = scratch("doubtful");
+    let cases = dir.join("cases");
+    fs::create_dir_all(&cases).unwrap();
+    let with = |file: &str, name: &str, prefix: &str, line: &str| {
+        let p = renamed(&cases, file, name);
+        let src = fs::read_to_string(&p).unwrap();
+        let out: Vec<String> = src
+            .lines()
+            .map(|l| match l.starts_with(prefix) {
+                true => line.to_string(),
+                false => l.to_string(),
+            })
+            .collect();
+        fs::write(&p, out.join("\n")).unwrap();
+        p
+    };
+    let fast = with("fast.toml", "fast", "speed_kmph =", "speed_kmph = 500.0");
+    let thin = with(
+        "thin.toml",
+        "thin",
+        "half_thickness =",
+        "half_thickness = 1e-9",
+    );
+    let out = dir.join("out");
+    let o = brakefe(&[
+        "run",
+        fast.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let said = text(&o.stdout);
+    assert!(said.contains("warning: max_service_temperature"), "{said}");
+    let o = brakefe(&[
+        "run",
+        thin.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = text(&o.stderr);
+    assert_ne!(o.status.code(), Some(0), "{err}");
+    assert!(err.contains("below 0 K"), "{err}");
+    assert!(!out.join("thin").exists());
+    let bout = dir.join("batch");
+    let o = brakefe(&[
+        "batch",
+        cases.to_str().unwrap(),
+        "--out",
+        bout.to_str().unwrap(),
+    ]);
+    let err = text(&o.stderr);
+    assert!(
+        err.contains("ok fast") && err.contains("[1 warning: max_service_temperature"),
+        "{err}"
+    );
+    assert!(err.contains("FAILED thin"), "{err}");
+    let summary = fs::read_to_string(bout.join("summary.csv")).unwrap();
+    let header: Vec<&str> = summary.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "warnings").unwrap();
+    let fast_row = summary.lines().find(|l| l.starts_with("fast,")).unwrap();
+    assert_eq!(fast_row.split(',').nth(col), Some("1"), "{summary}");
+}

@@ -191,7 +191,8 @@ pub fn run_batch(
     rows
 }
 
-/// Write `summary.csv`: case, model, status, seconds, error, then the union of metrics.
+/// Write `summary.csv`: case, model, status, seconds, error, warnings (their count; empty
+/// for a failed case), then the union of metrics.
 pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::OutputError> {
     let mut metric_names: Vec<String> = Vec::new();
     for r in rows {
@@ -203,10 +204,12 @@ pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::Outpu
             }
         }
     }
-    let mut header: Vec<String> = ["case", "file", "model", "status", "seconds", "error"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut header: Vec<String> = [
+        "case", "file", "model", "status", "seconds", "error", "warnings",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     header.extend(metric_names.iter().cloned());
     let table: Vec<Vec<String>> = rows
         .iter()
@@ -219,6 +222,7 @@ pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::Outpu
                         "ok".into(),
                         format!("{:.4}", r.seconds),
                         String::new(),
+                        o.warnings.len().to_string(),
                     ]);
                     for m in &metric_names {
                         v.push(
@@ -236,6 +240,7 @@ pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::Outpu
                         "failed".into(),
                         format!("{:.4}", r.seconds),
                         e.to_string(),
+                        String::new(),
                     ]);
                     v.extend(metric_names.iter().map(|_| String::new()));
                 }

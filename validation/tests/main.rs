@@ -23,6 +23,7 @@ mod thermal_convergence;
 mod thermal_determinism;
 mod thermal_elements;
 mod thermal_energy;
+mod thermal_sanity;
 mod thermal_seed_check;
 mod thermal_slab_exact;
 mod thermal_vtk_readback;

@@ -14,9 +14,11 @@
 //!   ([`NO_HEAT_FRACTION`] of the exact load heat, e.g. one step, or the first step past
 //!   the stop time).
 //! - `time_step`: Δt above [`STEP_PENETRATION_LIMIT`] = 100 × the penetration time of one
-//!   axial element t_b = L_e²/(5a), a = k/(ρc) (seeds ≈ 1: Δt ≈ 0.026 s, t_b ≈ 0.03–0.06 s).
+//!   axial element t_b = L_e²/(5a), a = k/(ρc) (seeds 0.23–0.90; a step this long
+//!   jumps over the whole surface transient of the first element).
 //! - `axial_mesh`: the first axial element L_e above [`DEPTH_LIMIT`] = 1 × the heat
-//!   penetration depth √(a t_s) over the braking time t_s (seeds ≈ 0.2–0.3).
+//!   penetration depth √(a t_s) over the braking time t_s (seeds 0.17–0.33; one element
+//!   coarser than the heated layer cannot represent its gradient).
 
 use super::analysis::ThermalResult;
 use super::model::{MeshInfo, Model, ThermalSetup};
@@ -69,18 +71,7 @@ pub fn check(
     let i = &s.inputs;
     let disc = &i.disc;
     let l_e = first_axial_element(s);
-    if r.min_value < 0.0 {
-        return Err(CaseError::Analysis {
-            file: ctx.file.clone(),
-            reason: format!(
-                "the temperature fell to {:.6e} K at t = {} s (below 0 K): the mesh is far \
-                 too coarse for the time step or the disc too thin for its elements \
-                 (axial element {l_e:e} m, Δt = {} s); refine `time.steps` or check \
-                 `disc.half_thickness`",
-                r.min_value, r.min_time, r.dt
-            ),
-        });
-    }
+    below_zero(ctx, r, l_e)?;
     let mut w = Vec::new();
     let mut warn = |kind, message| w.push(Warning { kind, message });
     if let Some(t_max) = disc.max_service_temperature {
@@ -96,7 +87,7 @@ pub fn check(
         }
     }
     let res = r.energy.balance_residual;
-    if !(res.abs() <= BALANCE_RESIDUAL_LIMIT) {
+    if res.is_nan() || res.abs() > BALANCE_RESIDUAL_LIMIT {
         warn(
             "energy_balance",
             format!("energy balance residual {res:e} is above {BALANCE_RESIDUAL_LIMIT:e}"),
@@ -143,4 +134,22 @@ pub fn check(
         );
     }
     Ok(w)
+}
+
+/// The one error: a nodal temperature below 0 K anywhere in the run.
+fn below_zero(ctx: &CaseContext, r: &ThermalResult, l_e: f64) -> Result<(), CaseError> {
+    if r.min_value < 0.0 {
+        Err(CaseError::Analysis {
+            file: ctx.file.clone(),
+            reason: format!(
+                "the temperature fell to {:.6e} K at t = {} s (below 0 K): the mesh is far \
+                 too coarse for the time step or the disc too thin for its elements \
+                 (axial element {l_e:e} m, Δt = {} s); refine `time.steps` or check \
+                 `disc.half_thickness`",
+                r.min_value, r.min_time, r.dt
+            ),
+        })
+    } else {
+        Ok(())
+    }
 }
