@@ -132,3 +132,16 @@ fn thermal_sanity_seeds_give_no_warnings() {
         assert!(w.is_empty(), "{}: {w:?}", f.display());
     }
 }
+
+/// The first axial element L_e of a graded strip: 3 elements, grading 4 (q = 2, sizes
+/// 1 : 2 : 4), so L_e = L/7.
+#[test]
+fn thermal_sanity_first_axial_element_of_a_graded_strip() {
+    let text = seed_with(
+        "axial_elements =",
+        "axial_elements = 3\naxial_grading = 4.0",
+    );
+    let s = setup(&ctx(Path::new("graded.toml")), &text).unwrap_or_else(|e| panic!("{e}"));
+    let l_e = cases::thermal::sanity::first_axial_element(&s);
+    assert!((l_e - 0.003 / 7.0).abs() < 1e-15, "{l_e}");
+}
