@@ -45,6 +45,19 @@ use std::f64::consts::PI;
 
 pub use geometry::GRADING_DIAMETERS;
 
+/// Upper bound of `mesh.max_elements` (bricks). The default 4 mm sector (6 446 bricks,
+/// 36 982 nodes) peaks at ~0.2 GB, ~30 kB per brick with the thermal solve; 2 000 000
+/// bricks is the size whose Cholesky factor stays of the order of the factor memory
+/// limit of the solver.
+pub const MAX_ELEMENTS_CAP: usize = 2_000_000;
+
+/// Absolute floor of a curved feature (hole diameter, inner radius), m: 0.1 mm.
+pub const MIN_FEATURE: f64 = 1e-4;
+
+/// A curved feature (hole diameter, inner radius) must also be at least this many chord
+/// tolerances, so its wall is a real arc rather than a polygon of chord-sized sides.
+pub const MIN_FEATURE_CHORDS: f64 = 10.0;
+
 /// A circular through-hole: centre at polar (r, θ), diameter in m.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Hole {
@@ -154,6 +167,27 @@ fn clearance(s: &SectorSpec) -> f64 {
     (0.5 * s.size * s.hole_size_ratio).max(4.0 * s.chord_tolerance)
 }
 
+/// Smallest hole diameter / inner radius the mesher resolves:
+/// max([`MIN_FEATURE`], [`MIN_FEATURE_CHORDS`] · τ).
+fn min_feature(s: &SectorSpec) -> f64 {
+    MIN_FEATURE.max(MIN_FEATURE_CHORDS * s.chord_tolerance)
+}
+
+/// `v` (a hole diameter or the inner radius under `key`) is at least [`min_feature`].
+fn check_feature(s: &SectorSpec, key: &str, what: &str, v: f64) -> Result<(), MeshError> {
+    let min = min_feature(s);
+    if v < min {
+        return Err(MeshError::input(
+            key,
+            format!(
+                "{what} {v:e} m is below the smallest feature the mesher resolves, \
+                 {min:e} m = max({MIN_FEATURE:e} m, {MIN_FEATURE_CHORDS} × mesh.chord_tolerance)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Check a sector spec before meshing: dimensions and mesh parameters, the pad band
 /// against the rims, then each hole; every gap at least [`clearance`].
 fn validate(s: &SectorSpec) -> Result<(), MeshError> {
@@ -168,7 +202,8 @@ fn validate(s: &SectorSpec) -> Result<(), MeshError> {
 }
 
 /// Radii, thickness, sector angle in (0, 360]°, element size (≤ the radial width),
-/// hole size ratio in (0, 1], chord tolerance, layers and element budget.
+/// hole size ratio in (0, 1], chord tolerance, layers, element budget in
+/// [1, [`MAX_ELEMENTS_CAP`]] and the inner radius at least [`min_feature`].
 fn validate_dimensions(s: &SectorSpec) -> Result<(), MeshError> {
     positive("disc.inner_radius", s.r_inner)?;
     positive("disc.outer_radius", s.r_outer)?;
@@ -199,9 +234,16 @@ fn validate_dimensions(s: &SectorSpec) -> Result<(), MeshError> {
     if s.layers == 0 {
         return Err(MeshError::input("mesh.layers", "must be at least 1"));
     }
-    if s.max_elements == 0 {
-        return Err(MeshError::input("mesh.max_elements", "must be at least 1"));
+    if s.max_elements == 0 || s.max_elements > MAX_ELEMENTS_CAP {
+        return Err(MeshError::input(
+            "mesh.max_elements",
+            format!(
+                "must lie in [1, {MAX_ELEMENTS_CAP}] bricks, got {}",
+                s.max_elements
+            ),
+        ));
     }
+    check_feature(s, "disc.inner_radius", "inner radius", s.r_inner)?;
     if s.size > s.r_outer - s.r_inner {
         return Err(MeshError::input(
             "mesh.size",
@@ -254,6 +296,7 @@ fn validate_hole(s: &SectorSpec, dom: &Domain, k: usize, gap: f64) -> Result<(),
         return Err(MeshError::input(key, "centre must be finite"));
     }
     positive(&key, h.diameter)?;
+    check_feature(s, &format!("{key}.diameter"), "hole diameter", h.diameter)?;
     let rad = 0.5 * h.diameter;
     if h.r - rad - s.r_inner < gap || s.r_outer - h.r - rad < gap {
         return Err(MeshError::input(
@@ -304,11 +347,15 @@ fn validate_hole(s: &SectorSpec, dom: &Domain, k: usize, gap: f64) -> Result<(),
     Ok(())
 }
 
-/// Reject a spec whose estimated brick count (size field) exceeds twice the budget, or
-/// whose chord tolerance alone needs more boundary segments × layers than the budget.
+/// Reject a spec whose estimated brick count (size field) exceeds twice the budget,
+/// whose chord tolerance alone needs more boundary segments × layers than the budget, or
+/// whose boundary-point bound ([`boundary_point_bound`]) × layers exceeds it. Every
+/// comparison is written so that a non-finite estimate is refused too.
 fn check_element_budget(spec: &SectorSpec, dom: &Domain) -> Result<(), MeshError> {
+    let budget = spec.max_elements as f64;
+    let layers = spec.layers as f64;
     let est = estimate_bricks(dom, spec.layers);
-    if est > 2.0 * spec.max_elements as f64 {
+    if !(est <= 2.0 * budget) {
         return Err(MeshError::input(
             "mesh.max_elements",
             format!(
@@ -327,7 +374,7 @@ fn check_element_budget(spec: &SectorSpec, dom: &Domain) -> Result<(), MeshError
     for k in 0..dom.bands.len() {
         arc_segments += full_turn * dom.bands[k] / dom.chord_limit(Tag::Band(k));
     }
-    if arc_segments * spec.layers as f64 > spec.max_elements as f64 {
+    if !(arc_segments * layers <= budget) {
         return Err(MeshError::input(
             "mesh.chord_tolerance",
             format!(
@@ -337,7 +384,44 @@ fn check_element_budget(spec: &SectorSpec, dom: &Domain) -> Result<(), MeshError
             ),
         ));
     }
+    let points = boundary_point_bound(dom);
+    if !(points * layers <= budget) {
+        return Err(MeshError::input(
+            "mesh.max_elements",
+            format!(
+                "the boundary needs up to {points:.0} points (× {} layers), over the budget of \
+                 {} bricks; coarsen mesh.size, mesh.hole_size_ratio or mesh.chord_tolerance",
+                spec.layers, spec.max_elements
+            ),
+        ));
+    }
     Ok(())
+}
+
+/// Upper bound of the number of boundary points `geometry::discretise` places, computed
+/// before any allocation: a piece of length L gets N ≤ L / min(H_min, c_max) + 1 points
+/// (at least 6 on a closed circle), H_min = 2 · size · hole_size_ratio the smallest
+/// triangle edge of the size field and c_max the chord limit of its curve. Summed over
+/// whole curves, plus 6 per possible piece (curves split at band × cut-line and band ×
+/// hole breakpoints).
+fn boundary_point_bound(dom: &Domain) -> f64 {
+    let h_min = dom.size * dom.ratio * geometry::TRI_SCALE;
+    let turn = if dom.full { 2.0 * PI } else { dom.angle };
+    let per = |len: f64, tag: Tag| len / h_min.min(dom.chord_limit(tag));
+    let nb = dom.bands.len() as f64;
+    let nh = dom.holes.len() as f64;
+    let mut n = per(turn * dom.r_i, Tag::InnerRim) + per(turn * dom.r_o, Tag::OuterRim);
+    if !dom.full {
+        n += 2.0 * per(dom.r_o - dom.r_i, Tag::Cut0);
+    }
+    for (j, h) in dom.holes.iter().enumerate() {
+        n += per(2.0 * PI * h.r, Tag::Hole(j));
+    }
+    for (k, &rho) in dom.bands.iter().enumerate() {
+        n += per(turn * rho, Tag::Band(k));
+    }
+    let pieces = 4.0 + 3.0 * nb + nh + 4.0 * nb * nh;
+    n + 6.0 * pieces
 }
 
 /// The meshed 2D area A_h against the exact A = ½φ(r_o² − r_i²) − Σπr_h²: an error if

@@ -544,3 +544,69 @@ fn timing_default_and_refined() {
         println!("  3D {}", r.quality);
     }
 }
+
+/// Features far below what the mesher resolves, and a budget above the cap, are refused
+/// by the validation, before any boundary point is allocated (a Ø 1e-308 hole or a
+/// 1e-308 inner radius used to make the discretisation allocate gigabytes and abort).
+#[test]
+fn degenerate_features_and_oversized_budgets_are_refused() {
+    let d = SectorSpec::seed_default;
+    let mut tiny_hole = d();
+    tiny_hole.holes[0].diameter = 1e-308;
+    let mut tiny_hole_2 = d();
+    tiny_hole_2.holes[2].diameter = 5e-5;
+    let cases = [
+        (tiny_hole, "sector.holes[0].diameter"),
+        (tiny_hole_2, "sector.holes[2].diameter"),
+        (
+            SectorSpec {
+                r_inner: 1e-308,
+                ..d()
+            },
+            "disc.inner_radius",
+        ),
+        (
+            SectorSpec {
+                r_inner: 5e-5,
+                ..d()
+            },
+            "disc.inner_radius",
+        ),
+        (
+            SectorSpec {
+                max_elements: mesh::sector::MAX_ELEMENTS_CAP + 1,
+                ..d()
+            },
+            "mesh.max_elements",
+        ),
+        (
+            SectorSpec {
+                max_elements: usize::MAX,
+                ..d()
+            },
+            "mesh.max_elements",
+        ),
+    ];
+    for (s, key) in cases {
+        let t0 = std::time::Instant::now();
+        assert_eq!(input_key(&s), key, "{s:?}");
+        assert!(t0.elapsed().as_secs_f64() < 1.0, "{key}: not refused fast");
+    }
+    // The floor scales with the chord tolerance: 10 τ.
+    let mut coarse_tol = d();
+    coarse_tol.chord_tolerance = 2e-4;
+    coarse_tol.holes[1].diameter = 1.5e-3;
+    match sector(&coarse_tol) {
+        Err(MeshError::Input { key, reason }) => {
+            assert_eq!(key, "sector.holes[1].diameter");
+            assert!(reason.contains("2e-3"), "{reason}");
+        }
+        other => panic!("expected an input error, got {:?}", other.map(|r| r.1)),
+    }
+    // The cap itself is a valid budget.
+    let at_cap = SectorSpec {
+        max_elements: mesh::sector::MAX_ELEMENTS_CAP,
+        ..d()
+    };
+    assert!(sector(&at_cap).is_ok());
+}
