@@ -610,3 +610,21 @@ fn degenerate_features_and_oversized_budgets_are_refused() {
     };
     assert!(sector(&at_cap).is_ok());
 }
+
+/// A hole at the diameter floor and an inner radius at the floor still mesh, in
+/// bounded time and with a valid mesh.
+#[test]
+fn features_at_the_floor_mesh() {
+    let d = SectorSpec::seed_default;
+    let mut small_hole = d();
+    small_hole.holes[0].diameter = 2e-4; // max(0.1 mm, 10 τ), τ = 2e-5
+    let small_rim = SectorSpec {
+        r_inner: 2e-4,
+        ..d()
+    };
+    for s in [small_hole, small_rim] {
+        let (m, r) = sector(&s).unwrap();
+        check_mesh(&s, &m, &r);
+        assert!(r.mesh_seconds < 30.0, "{}", r.mesh_seconds);
+    }
+}
