@@ -39,6 +39,21 @@ pub enum SolverError {
     Input(String),
     #[error("out of memory: {0}")]
     OutOfMemory(String),
+    /// The memory estimated from the symbolic analysis exceeds the limit; refused before
+    /// the numeric factorisation allocates anything.
+    #[error(
+        "out of memory (estimated before allocating): the Cholesky factorisation of {dofs} \
+         dofs needs about {:.2} GB ({factor_values} factor values plus workspace), over the \
+         limit of {:.0} GB",
+        *bytes as f64 / 1e9,
+        *limit as f64 / 1e9
+    )]
+    MemoryLimit {
+        dofs: usize,
+        factor_values: usize,
+        bytes: u64,
+        limit: u64,
+    },
     #[error("non-finite value in the solution at step {step} (t = {time} s)")]
     NonFinite { step: usize, time: f64 },
 }

@@ -12,6 +12,7 @@ use crate::sparse::{SparsePattern, SymMatrix};
 use crate::SolverError;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky};
+use faer::sparse::FaerError;
 use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
 
@@ -23,6 +24,11 @@ pub trait LinearSolver: Send {
     fn solve_in_place(&mut self, b: &mut [f64]) -> Result<(), SolverError>;
     fn name(&self) -> &'static str;
 }
+
+/// Largest memory, in bytes, the numeric Cholesky factorisation may take (the factor
+/// values, 8 B each, plus faer's workspace), checked from the symbolic analysis before
+/// anything is allocated: 8 GB.
+pub const FACTOR_MEMORY_LIMIT: u64 = 8_000_000_000;
 
 /// The parallelism of every faer call: sequential, for results independent of the
 /// thread count.
@@ -61,13 +67,51 @@ impl Cholesky {
                 Default::default(),
                 Default::default(),
             )
-            .map_err(|e| SolverError::NotPositiveDefinite(format!("symbolic analysis: {e:?}")))?;
+            .map_err(|e| {
+                faer_error(
+                    e,
+                    &format!("the symbolic Cholesky analysis of {} dofs", pattern.n()),
+                )
+            })?;
             return Ok(&self.symbolic.insert((pattern.clone(), s)).1);
         }
         self.symbolic
             .as_ref()
             .map(|(_, s)| s)
             .ok_or_else(|| SolverError::Input("no symbolic factor".into()))
+    }
+}
+
+/// Bytes of the numeric factorisation: 8 · `factor_values` (the values of L) plus the
+/// `workspace` bytes; an error above `limit` naming the estimate.
+pub fn check_factor_memory(
+    dofs: usize,
+    factor_values: usize,
+    workspace: usize,
+    limit: u64,
+) -> Result<(), SolverError> {
+    let bytes = (factor_values as u64)
+        .saturating_mul(8)
+        .saturating_add(workspace as u64);
+    if bytes > limit {
+        return Err(SolverError::MemoryLimit {
+            dofs,
+            factor_values,
+            bytes,
+            limit,
+        });
+    }
+    Ok(())
+}
+
+/// A non-algorithmic faer failure during `what` as a solver error: an allocation failure
+/// is [`SolverError::OutOfMemory`] (never "singular"), an index overflow an input error.
+pub fn faer_error(e: FaerError, what: &str) -> SolverError {
+    match e {
+        FaerError::OutOfMemory => SolverError::OutOfMemory(format!("allocation failed in {what}")),
+        FaerError::IndexOverflow => SolverError::Input(format!("index overflow in {what}")),
+        // `FaerError` is non-exhaustive.
+        other => SolverError::Input(format!("{what}: {other:?}")),
     }
 }
 
@@ -83,12 +127,17 @@ impl LinearSolver for Cholesky {
         let mut values = std::mem::take(&mut self.values);
         let sym = self.symbolic_for(&a.pattern)?;
         let len = sym.len_val();
+        let req = sym.factorize_numeric_llt_scratch::<f64>(PAR, Default::default());
+        check_factor_memory(sym.nrows(), len, req.size_bytes(), FACTOR_MEMORY_LIMIT)?;
         values.clear();
         values.try_reserve_exact(len).map_err(|_| {
-            SolverError::OutOfMemory(format!("{len} values of the Cholesky factor"))
+            SolverError::OutOfMemory(format!(
+                "{len} values ({:.2} GB) of the Cholesky factor",
+                len as f64 * 8.0 / 1e9
+            ))
         })?;
         values.resize(len, 0.0);
-        let mut buf = scratch(sym.factorize_numeric_llt_scratch::<f64>(PAR, Default::default()))?;
+        let mut buf = scratch(req)?;
         let result = sym
             .factorize_numeric_llt(
                 &mut values,
@@ -332,5 +381,50 @@ mod tests {
         assert!(residual(&a, &x, &b) < 1e-12);
         assert!(s.solve_in_place(&mut [0.0; 3]).is_err());
         assert_eq!(faer::get_global_parallelism(), before);
+    }
+
+    /// An allocation failure in faer is "out of memory" with what was being done, never
+    /// "singular".
+    #[test]
+    fn allocation_failure_maps_to_out_of_memory() {
+        let e = faer_error(
+            FaerError::OutOfMemory,
+            "the symbolic Cholesky analysis of 7 dofs",
+        );
+        assert!(matches!(e, SolverError::OutOfMemory(_)), "{e:?}");
+        let msg = e.to_string();
+        assert!(msg.starts_with("out of memory"), "{msg}");
+        assert!(msg.contains("7 dofs") && !msg.contains("singular"), "{msg}");
+    }
+
+    /// The factor estimate of the symbolic analysis is refused above the limit, with the
+    /// estimate and the limit in the message; the real factor of a small chain is far below
+    /// the default limit.
+    #[test]
+    fn factor_memory_estimate_is_checked_before_allocating() {
+        let order: Vec<usize> = (0..8).collect();
+        let (a, _) = chain(8, &order);
+        let mut s = Cholesky::new();
+        let sym = s.symbolic_for(&a.pattern).unwrap();
+        let (n, len) = (sym.nrows(), sym.len_val());
+        let req = sym.factorize_numeric_llt_scratch::<f64>(PAR, Default::default());
+        assert!(check_factor_memory(n, len, req.size_bytes(), FACTOR_MEMORY_LIMIT).is_ok());
+        let e = check_factor_memory(n, len, req.size_bytes(), 8).unwrap_err();
+        let SolverError::MemoryLimit {
+            dofs, bytes, limit, ..
+        } = e
+        else {
+            panic!("{e:?}");
+        };
+        assert_eq!((dofs, limit), (8, 8));
+        assert_eq!(bytes, 8 * len as u64 + req.size_bytes() as u64);
+        // 3e9 factor values: 24 GB over the 8 GB limit.
+        let e = check_factor_memory(1_000_000, 3_000_000_000, 0, FACTOR_MEMORY_LIMIT).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.starts_with("out of memory"), "{msg}");
+        assert!(
+            msg.contains("24.00 GB") && msg.contains("limit of 8 GB"),
+            "{msg}"
+        );
     }
 }
