@@ -225,10 +225,7 @@ fn energy(s: &ThermalSetup, report: &TransientReport) -> Energy {
 
 /// Assemble and integrate; nothing is written here.
 pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult, CaseError> {
-    let analysis = |e: solver::SolverError| CaseError::Analysis {
-        file: ctx.file.clone(),
-        reason: e.to_string(),
-    };
+    let analysis = |e: solver::SolverError| super::model::solver_error(ctx, &s.model, e);
     let i = &s.inputs;
     let clock = Instant::now();
     let system = assemble_heat(&heat_model(s)).map_err(analysis)?;

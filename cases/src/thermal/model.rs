@@ -245,6 +245,26 @@ fn mesh_error(ctx: &CaseContext, e: mesh::MeshError) -> CaseError {
     }
 }
 
+/// A solver error of the thermal analysis as a case error: a factor over the memory limit
+/// is an input error naming the mesh key that drives its size (the estimate and the limit
+/// in the reason); anything else (including a real allocation failure, "out of memory")
+/// is an analysis error.
+pub fn solver_error(ctx: &CaseContext, model: &Model, e: solver::SolverError) -> CaseError {
+    match e {
+        e @ solver::SolverError::MemoryLimit { .. } => {
+            let (key, hint) = match model {
+                Model::Sector(_) => ("mesh.size", "coarsen mesh.size or reduce mesh.layers"),
+                Model::Strip(_) => ("mesh", "use fewer radial or axial elements"),
+            };
+            ctx.input_error(key, format!("{e}; {hint}"))
+        }
+        other => CaseError::Analysis {
+            file: ctx.file.clone(),
+            reason: other.to_string(),
+        },
+    }
+}
+
 fn divisions(
     ctx: &CaseContext,
     key: &str,
@@ -544,5 +564,47 @@ mod tests {
         }
         let exact = lens(big, d, a);
         assert!((exact - area).abs() / exact < 1e-3, "{exact} vs {area}");
+    }
+
+    /// A factor over the memory limit is an input error naming `mesh.size` with the
+    /// estimate and the limit; a real allocation failure is an analysis error saying "out
+    /// of memory", never "singular".
+    #[test]
+    fn solver_memory_errors_name_the_mesh_key() {
+        let ctx = CaseContext {
+            file: "case.toml".into(),
+            out_dir: "out".into(),
+        };
+        let sector = Model::Sector(SectorModel {
+            sector: SectorGeometry {
+                angle_deg: 60.0,
+                holes: Vec::new(),
+            },
+            mesh: SectorMesh::default(),
+        });
+        let over = solver::SolverError::MemoryLimit {
+            dofs: 1_000_000,
+            factor_values: 2_000_000_000,
+            bytes: 16_000_000_000,
+            limit: solver::linsolve::FACTOR_MEMORY_LIMIT,
+        };
+        match solver_error(&ctx, &sector, over) {
+            CaseError::Input { key, reason, .. } => {
+                assert_eq!(key, "mesh.size");
+                assert!(reason.starts_with("out of memory"), "{reason}");
+                assert!(
+                    reason.contains("16.00 GB") && reason.contains("8 GB"),
+                    "{reason}"
+                );
+                assert!(reason.contains("mesh.layers"), "{reason}");
+            }
+            e => panic!("{e}"),
+        }
+        let oom = solver::SolverError::OutOfMemory(
+            "allocation failed in the symbolic Cholesky analysis of 5 dofs".into(),
+        );
+        let msg = solver_error(&ctx, &sector, oom).to_string();
+        assert!(msg.contains("analysis failed: out of memory"), "{msg}");
+        assert!(!msg.contains("singular"), "{msg}");
     }
 }
