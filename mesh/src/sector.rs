@@ -347,6 +347,11 @@ fn validate_hole(s: &SectorSpec, dom: &Domain, k: usize, gap: f64) -> Result<(),
     Ok(())
 }
 
+/// `x` is finite and at most `limit` (a NaN or infinite estimate is over any budget).
+fn within(x: f64, limit: f64) -> bool {
+    x.is_finite() && x <= limit
+}
+
 /// Reject a spec whose estimated brick count (size field) exceeds twice the budget,
 /// whose chord tolerance alone needs more boundary segments × layers than the budget, or
 /// whose boundary-point bound ([`boundary_point_bound`]) × layers exceeds it. Every
@@ -355,7 +360,7 @@ fn check_element_budget(spec: &SectorSpec, dom: &Domain) -> Result<(), MeshError
     let budget = spec.max_elements as f64;
     let layers = spec.layers as f64;
     let est = estimate_bricks(dom, spec.layers);
-    if !(est <= 2.0 * budget) {
+    if !within(est, 2.0 * budget) {
         return Err(MeshError::input(
             "mesh.max_elements",
             format!(
@@ -374,7 +379,7 @@ fn check_element_budget(spec: &SectorSpec, dom: &Domain) -> Result<(), MeshError
     for k in 0..dom.bands.len() {
         arc_segments += full_turn * dom.bands[k] / dom.chord_limit(Tag::Band(k));
     }
-    if !(arc_segments * layers <= budget) {
+    if !within(arc_segments * layers, budget) {
         return Err(MeshError::input(
             "mesh.chord_tolerance",
             format!(
@@ -385,7 +390,7 @@ fn check_element_budget(spec: &SectorSpec, dom: &Domain) -> Result<(), MeshError
         ));
     }
     let points = boundary_point_bound(dom);
-    if !(points * layers <= budget) {
+    if !within(points * layers, budget) {
         return Err(MeshError::input(
             "mesh.max_elements",
             format!(
