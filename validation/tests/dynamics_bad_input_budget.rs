@@ -102,3 +102,48 @@ fn too_many_frame_files_are_refused() {
     // 1000 steps every step: 1001 frames, fine
     frame(&fill(FRAME, "1.0", "1e-3", "1")).unwrap();
 }
+
+/// Unphysical ranges found by fuzzing: a beam density of 1e308 kg/m³ (mode 1 at 9e-152 Hz)
+/// and a road height of 1e6 m were accepted; now each is refused naming its key.
+#[test]
+fn beam_material_and_road_height_out_of_range_are_refused() {
+    let beam = |density: &str, e: &str| {
+        format!(
+            r#"
+name = "f"
+model = "frame2d"
+nodes = [{{ id = 1, x = 0.0, y = 0.0 }}, {{ id = 2, x = 1.0, y = 0.0 }}]
+elements = [
+  {{ id = 1, type = "beam", nodes = [1, 2], youngs_modulus = {e}, diameter = 0.01, density = {density} }},
+]
+constraints = [{{ node = 1, dofs = ["ALL"] }}]
+[[load_steps]]
+end_time = 0.01
+time_step = 0.001
+loads = [{{ node = 2, dof = "UY", value = 1.0 }}]
+[transient]
+frame_every = 0
+"#
+        )
+    };
+    expect(
+        &frame(&beam("1e308", "2e11")).unwrap_err(),
+        &["`elements[0].density`", "[0, 100000]"],
+    );
+    expect(
+        &frame(&beam("7850.0", "1e300")).unwrap_err(),
+        &["`elements[0].youngs_modulus`", "10000000000000"],
+    );
+    frame(&beam("7850.0", "2e11")).unwrap();
+
+    let road = fill(BP, "0.1", "0.01", "").replace(
+        "time_step = 0.01\n",
+        "time_step = 0.01\nroad_height = 1e6\n",
+    );
+    assert!(road.contains("road_height = 1e6"), "{road}");
+    expect(
+        &bp(&road).unwrap_err(),
+        &["`load_steps[0].road_height`", "[-1, 1]"],
+    );
+    bp(&road.replace("road_height = 1e6", "road_height = 0.05")).unwrap();
+}

@@ -139,10 +139,13 @@ fn history_of(
             (CH_ROAD, "road_height", &ls.road_height),
         ] {
             if let Some(v) = v {
-                values.push((
-                    ch,
-                    derived.resolve(ctx, &format!("load_steps[{i}].{key}"), v)?,
-                ));
+                let at = format!("load_steps[{i}].{key}");
+                let value = derived.resolve(ctx, &at, v)?;
+                if ch == CH_ROAD {
+                    // a road profile is a kerb or a bump, not a cliff (as `curb.height`)
+                    crate::parse::check_range(ctx, &at, value, -1.0, 1.0, "m")?;
+                }
+                values.push((ch, value));
             }
         }
         steps.push(LoadStep {

@@ -175,6 +175,7 @@ fn beam_line(
         ));
     }
     let (a, inertia) = section(ctx, key, bl.area, bl.inertia, bl.diameter)?;
+    check_beam_material(ctx, key, bl.youngs_modulus, bl.density)?;
     for k in 0..=bl.divisions {
         let w = k as f64 / bl.divisions as f64;
         nodes.push(Node {
@@ -203,6 +204,7 @@ fn element_of(ctx: &CaseContext, key: &str, e: &ElementSpec) -> Result<Element, 
     let (id, kind) = match e {
         ElementSpec::Beam(b) => {
             let (area, inertia) = section(ctx, key, b.area, b.inertia, b.diameter)?;
+            check_beam_material(ctx, key, b.youngs_modulus, b.density)?;
             let kind = ElementKind::Beam {
                 nodes: b.nodes,
                 youngs_modulus: b.youngs_modulus,

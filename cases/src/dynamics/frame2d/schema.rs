@@ -437,6 +437,25 @@ pub(super) fn parse_dof(ctx: &CaseContext, key: &str, s: &str) -> Result<Dof, Ca
     })
 }
 
+/// Beam material ranges: E in (0, 1e13] Pa (diamond is ~1.2e12 Pa) and density in
+/// [0, 1e5] kg/m³ (the densest element is ~2.3e4 kg/m³); wider values are typos that would
+/// give meaningless modes (a density of 1e308 put mode 1 at 9e-152 Hz).
+pub(super) fn check_beam_material(
+    ctx: &CaseContext,
+    key: &str,
+    youngs_modulus: f64,
+    density: f64,
+) -> Result<(), CaseError> {
+    check_pos_max(
+        ctx,
+        &format!("{key}.youngs_modulus"),
+        youngs_modulus,
+        1e13,
+        "Pa",
+    )?;
+    crate::parse::check_range(ctx, &format!("{key}.density"), density, 0.0, 1e5, "kg/m³")
+}
+
 pub(super) fn section(
     ctx: &CaseContext,
     key: &str,
