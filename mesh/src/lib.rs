@@ -7,10 +7,12 @@
 //! - `dim`: spatial dimension (2 for the r–x strip, 3 for the sector).
 //! - node: a point `[f64; 3]` (z = 0 in 2D). In the strip, coordinate 0 is the radius r
 //!   and coordinate 1 the axial position x (0 = friction face).
-//! - cell: a quadratic element, `Quad8` (8-node serendipity) or `Hex20` (20-node
-//!   serendipity). Node order is the VTK order (see [`CellKind`]).
-//! - face: a boundary entity of a cell, `Line3` in 2D and `Quad8` in 3D, stored as its
-//!   node ids in the order of the face kind (corners first, then mid-side nodes).
+//! - cell: a quadratic element, `Quad8` (8-node serendipity), `Hex20` (20-node
+//!   serendipity), `Tri6` (6-node triangle) or `Tet10` (10-node tetrahedron). Node order
+//!   is the VTK order (see [`CellKind`]). A mesh holds cells of one kind.
+//! - face: a boundary entity of a cell, `Line3` in 2D, `Quad8` (of a Hex20) or `Tri6` (of
+//!   a Tet10) in 3D, stored as its node ids in the order of the face kind (corners first,
+//!   then mid-side nodes).
 //! - set: a named list of nodes (`node_sets`) or faces (`face_sets`); boundary conditions
 //!   are data on these names.
 
@@ -20,6 +22,7 @@ pub mod quadrature;
 pub mod quality;
 pub mod sector;
 pub mod shape;
+pub mod simplex;
 pub mod strip;
 
 use std::collections::BTreeMap;
@@ -32,10 +35,15 @@ use std::collections::BTreeMap;
 /// - `Hex20`: bottom corners 0–3, top corners 4–7, bottom mid-sides 8 (0–1), 9 (1–2),
 ///   10 (2–3), 11 (3–0), top mid-sides 12 (4–5), 13 (5–6), 14 (6–7), 15 (7–4), vertical
 ///   mid-sides 16 (0–4), 17 (1–5), 18 (2–6), 19 (3–7).
+/// - `Tri6`: corners 0–2 counter-clockwise, then mid-side nodes 3 (0–1), 4 (1–2), 5 (2–0).
+/// - `Tet10`: corners 0–3 with (x₁ − x₀) × (x₂ − x₀) · (x₃ − x₀) > 0, then mid-side
+///   nodes 4 (0–1), 5 (1–2), 6 (2–0), 7 (0–3), 8 (1–3), 9 (2–3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CellKind {
     Quad8,
     Hex20,
+    Tri6,
+    Tet10,
 }
 
 impl CellKind {
@@ -43,27 +51,32 @@ impl CellKind {
         match self {
             CellKind::Quad8 => 8,
             CellKind::Hex20 => 20,
+            CellKind::Tri6 => 6,
+            CellKind::Tet10 => 10,
         }
     }
     pub const fn dim(self) -> usize {
         match self {
-            CellKind::Quad8 => 2,
-            CellKind::Hex20 => 3,
+            CellKind::Quad8 | CellKind::Tri6 => 2,
+            CellKind::Hex20 | CellKind::Tet10 => 3,
         }
     }
     pub const fn face_kind(self) -> FaceKind {
         match self {
-            CellKind::Quad8 => FaceKind::Line3,
+            CellKind::Quad8 | CellKind::Tri6 => FaceKind::Line3,
             CellKind::Hex20 => FaceKind::Quad8,
+            CellKind::Tet10 => FaceKind::Tri6,
         }
     }
 }
 
-/// Boundary face kinds. `Line3` order: end 0, end 1, middle. `Quad8` order as the cell.
+/// Boundary face kinds. `Line3` order: end 0, end 1, middle. `Quad8` and `Tri6` order as
+/// the cells of that name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum FaceKind {
     Line3,
     Quad8,
+    Tri6,
 }
 
 impl FaceKind {
@@ -71,6 +84,7 @@ impl FaceKind {
         match self {
             FaceKind::Line3 => 3,
             FaceKind::Quad8 => 8,
+            FaceKind::Tri6 => 6,
         }
     }
 }

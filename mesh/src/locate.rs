@@ -1,8 +1,9 @@
 //! Inverse isoparametric mapping (physical → reference) and point location in a mesh.
 //!
 //! A point x is located by solving `x(ξ) = Σ_i N_i(ξ) x_i = x` for ξ with Newton's method
-//! (`ξ ← ξ + J(ξ)⁻¹ (x − x(ξ))`, from ξ = 0) in every cell whose node bounding box
-//! contains x; the cell is accepted when ξ lies in the reference cell [−1, 1]^dim. The
+//! (`ξ ← ξ + J(ξ)⁻¹ (x − x(ξ))`, from the reference centroid) in every cell whose node
+//! bounding box contains x; the cell is accepted when ξ lies in the reference cell
+//! ([−1, 1]^dim, or the unit triangle/tetrahedron). The
 //! value interpolated with [`interpolation_weights`] is then the FE field itself, not
 //! the nearest node.
 //!
@@ -29,14 +30,14 @@ const NEAR_TOL: f64 = 1e-6;
 const MAX_BUCKETS: usize = 256;
 
 /// Reference coordinates ξ of the physical point `x` in the cell with `nodes` (Newton,
-/// from the cell centre ξ = 0). The result may lie outside the reference cell when x is
+/// from the reference centroid, [`Shape::centre`]). The result may lie outside the reference cell when x is
 /// outside the cell; it is NaN for a degenerate cell.
 pub fn inverse_map(shape: Shape, nodes: &[[f64; 3]], x: [f64; 3]) -> [f64; 3] {
     let dim = shape.dim();
     let nn = shape.nnode();
     let mut n = [0.0; 20];
     let mut dn = [[0.0; 3]; 20];
-    let mut xi = [0.0; 3];
+    let mut xi = shape.centre();
     for _ in 0..NEWTON_ITERATIONS {
         shape.values(xi, &mut n[..nn]);
         shape.gradients(xi, &mut dn[..nn]);
@@ -56,7 +57,8 @@ pub fn inverse_map(shape: Shape, nodes: &[[f64; 3]], x: [f64; 3]) -> [f64; 3] {
     xi
 }
 
-/// How far ξ lies outside the reference cell [−1, 1]^dim: `max_a max(|ξ_a| − 1, 0)`.
+/// How far ξ lies outside the reference cell [−1, 1]^dim: `max_a max(|ξ_a| − 1, 0)`
+/// (for any shape, simplices included, use [`Shape::distance_outside`]).
 pub fn distance_outside(dim: usize, xi: &[f64; 3]) -> f64 {
     xi[..dim]
         .iter()
@@ -243,7 +245,7 @@ impl<'a> PointLocator<'a> {
                 *p = self.mesh.coords[i];
             }
             let xi = inverse_map(self.shape, &nodes[..nn], x);
-            let out = distance_outside(dim, &xi);
+            let out = self.shape.distance_outside(&xi);
             if out < INSIDE_TOL {
                 return Some((e, xi));
             }
@@ -283,6 +285,7 @@ mod tests {
         let refs: Vec<[f64; 3]> = match kind {
             CellKind::Quad8 => QUAD8_NODES.iter().map(|p| [p[0], p[1], 0.0]).collect(),
             CellKind::Hex20 => HEX20_NODES.to_vec(),
+            other => panic!("{other:?}: use warped_simplex_block"),
         };
         let dim = kind.dim();
         let mut ids: HashMap<[i64; 3], usize> = HashMap::new();
@@ -471,5 +474,55 @@ mod tests {
             assert!((xa - x[a]).abs() < 1e-12, "{xa} vs {}", x[a]);
         }
         assert!(locate(&mesh, [2.0, 0.5, 0.5]).is_none());
+    }
+
+    /// Tri6 and Tet10 blocks with every node moved by a smooth warp that keeps the box
+    /// boundary in place: every probe point inside the box is found, its ξ lies in the
+    /// reference simplex and maps back onto the point (x(ξ) = x to 1e-12), and the
+    /// interpolation weights reproduce the coordinates (quadratic fields are exact).
+    #[test]
+    fn simplex_cells_are_located_and_map_back() {
+        use crate::mapping::position;
+        for (kind, n) in [(CellKind::Tri6, [5, 4, 0]), (CellKind::Tet10, [3, 3, 2])] {
+            let mut mesh = crate::simplex::block(kind, n, [0.0; 3], [1.0; 3]).unwrap();
+            let dim = kind.dim();
+            for p in mesh.coords.iter_mut() {
+                let w: f64 = (0..dim)
+                    .map(|a| (std::f64::consts::PI * p[a]).sin())
+                    .product();
+                p[0] += 0.04 * w;
+                p[1] -= 0.03 * w;
+            }
+            let loc = PointLocator::new(&mesh);
+            let shape = cell_shape(kind);
+            let nz = if dim == 3 { 6 } else { 1 };
+            let mut found = 0;
+            for k in 0..nz {
+                for j in 0..6 {
+                    for i in 0..6 {
+                        let mut x = [0.03 + 0.188 * i as f64, 0.05 + 0.18 * j as f64, 0.0];
+                        if dim == 3 {
+                            x[2] = 0.07 + 0.17 * k as f64;
+                        }
+                        let (e, xi) = loc.locate(x).expect("inside the box");
+                        assert!(shape.distance_outside(&xi) < 1e-9, "{kind:?} {xi:?}");
+                        let nodes: Vec<[f64; 3]> =
+                            mesh.cell(e).iter().map(|&q| mesh.coords[q]).collect();
+                        let mut nv = vec![0.0; shape.nnode()];
+                        shape.values(xi, &mut nv);
+                        let back = position(&nodes, &nv);
+                        let w = interpolation_weights(&mesh, e, xi);
+                        for a in 0..dim {
+                            assert!((back[a] - x[a]).abs() < 1e-12, "{kind:?} {x:?}");
+                            let v: f64 = w.iter().map(|(q, wq)| wq * mesh.coords[*q][a]).sum();
+                            assert!((v - x[a]).abs() < 1e-12);
+                        }
+                        found += 1;
+                    }
+                }
+            }
+            assert_eq!(found, 36 * nz);
+            assert!(loc.locate([1.5, 0.5, 0.5]).is_none());
+        }
     }
 }

@@ -1,4 +1,4 @@
-//! Mesh quality metrics for Quad8 and Hex20 meshes.
+//! Mesh quality metrics for Quad8, Hex20, Tri6 and Tet10 meshes.
 //!
 //! Glossary
 //! - J(ξ) = ∂x/∂ξ = Σᵢ xᵢ ⊗ ∂Nᵢ/∂ξ: the Jacobian of the isoparametric map, 2×2 for Quad8
@@ -9,14 +9,16 @@
 //!   solver integrates.
 //! - Jacobian ratio: min det J / max |det J| over the sample points, in [−1, 1]; 1 for an
 //!   affine cell, ≤ 0 for an inverted one.
-//! - aspect ratio: longest / shortest corner-to-corner edge (4 edges, or the 12 of a hex).
-//! - corner angles: Quad8: the interior angle at each of the 4 corners in the plane,
-//!   oriented counter-clockwise (so a re-entrant corner reads > 180°); Hex20: the 24
-//!   angles at the corners of its 6 faces (unsigned, 0°–180°).
+//! - aspect ratio: longest / shortest corner-to-corner edge (4 edges of a quad, 3 of a
+//!   triangle, the 12 of a hex, the 6 of a tetrahedron).
+//! - corner angles: Quad8/Tri6: the interior angle at each of the 4 (3) corners in the
+//!   plane, oriented counter-clockwise (so a re-entrant corner reads > 180°); Hex20: the
+//!   24 angles at the corners of its 6 faces, Tet10: the 12 at the corners of its 4
+//!   faces (unsigned, 0°–180°). The ideal is 90° for quads and hexes, 60° for simplices.
 
 use crate::mapping::{face_jacobian, face_tangents, Jacobian, ShapeTable};
 use crate::quadrature::Rule;
-use crate::shape::{cell_shape, face_shape, HEX20_FACES};
+use crate::shape::{cell_shape, face_shape, HEX20_FACES, TET10_FACES};
 use crate::{CellKind, Mesh, MeshError};
 use serde::Serialize;
 
@@ -132,6 +134,8 @@ const HEX20_EDGES: [[usize; 2]; 12] = [
     [3, 7],
 ];
 
+const TET10_CORNER_EDGES: [[usize; 2]; 6] = [[0, 1], [1, 2], [2, 0], [0, 3], [1, 3], [2, 3]];
+
 /// Quality metrics of cell `e`.
 pub fn cell_quality(mesh: &Mesh, e: usize) -> CellQuality {
     let cell = mesh.cell(e);
@@ -150,9 +154,10 @@ pub fn cell_quality(mesh: &Mesh, e: usize) -> CellQuality {
     let (mut emin, mut emax) = (f64::INFINITY, 0.0_f64);
     let (mut amin, mut amax) = (f64::INFINITY, f64::NEG_INFINITY);
     match mesh.kind {
-        CellKind::Quad8 => {
-            for i in 0..4 {
-                let (p, q, r) = (x((i + 3) % 4), x(i), x((i + 1) % 4));
+        CellKind::Quad8 | CellKind::Tri6 => {
+            let nc = if mesh.kind == CellKind::Quad8 { 4 } else { 3 };
+            for i in 0..nc {
+                let (p, q, r) = (x((i + nc - 1) % nc), x(i), x((i + 1) % nc));
                 let l = norm(sub(r, q));
                 emin = emin.min(l);
                 emax = emax.max(l);
@@ -165,15 +170,28 @@ pub fn cell_quality(mesh: &Mesh, e: usize) -> CellQuality {
                 amax = amax.max(a);
             }
         }
-        CellKind::Hex20 => {
-            for [a, b] in HEX20_EDGES {
+        CellKind::Hex20 | CellKind::Tet10 => {
+            let (edges, faces): (&[[usize; 2]], Vec<&[usize]>) = if mesh.kind == CellKind::Hex20 {
+                (&HEX20_EDGES, HEX20_FACES.iter().map(|f| &f[..4]).collect())
+            } else {
+                (
+                    &TET10_CORNER_EDGES,
+                    TET10_FACES.iter().map(|f| &f[..3]).collect(),
+                )
+            };
+            for &[a, b] in edges {
                 let l = norm(sub(x(b), x(a)));
                 emin = emin.min(l);
                 emax = emax.max(l);
             }
-            for face in HEX20_FACES {
-                for i in 0..4 {
-                    let (p, q, r) = (x(face[(i + 3) % 4]), x(face[i]), x(face[(i + 1) % 4]));
+            for face in faces {
+                let nc = face.len();
+                for i in 0..nc {
+                    let (p, q, r) = (
+                        x(face[(i + nc - 1) % nc]),
+                        x(face[i]),
+                        x(face[(i + 1) % nc]),
+                    );
                     let a = angle_3d(sub(r, q), sub(p, q));
                     amin = amin.min(a);
                     amax = amax.max(a);
