@@ -50,10 +50,16 @@ pub enum CellType {
     Quad8,
     /// 20-node serendipity hexahedron, `VTK_QUADRATIC_HEXAHEDRON` = 25.
     Hex20,
+    /// 6-node triangle (corners, then mid-sides 0–1, 1–2, 2–0), `VTK_QUADRATIC_TRIANGLE`
+    /// = 22.
+    Tri6,
+    /// 10-node tetrahedron (corners, then mid-sides 0–1, 1–2, 2–0, 0–3, 1–3, 2–3),
+    /// `VTK_QUADRATIC_TETRA` = 24.
+    Tet10,
 }
 
 impl CellType {
-    /// The VTK cell type id (1, 3, 21, 23, 25).
+    /// The VTK cell type id (1, 3, 21, 23, 25, 22, 24).
     pub const fn vtk_id(self) -> u8 {
         match self {
             CellType::Vertex => 1,
@@ -61,10 +67,12 @@ impl CellType {
             CellType::Line3 => 21,
             CellType::Quad8 => 23,
             CellType::Hex20 => 25,
+            CellType::Tri6 => 22,
+            CellType::Tet10 => 24,
         }
     }
 
-    /// Number of nodes per cell (1, 2, 3, 8, 20).
+    /// Number of nodes per cell (1, 2, 3, 8, 20, 6, 10).
     pub const fn nodes_per_cell(self) -> usize {
         match self {
             CellType::Vertex => 1,
@@ -72,6 +80,8 @@ impl CellType {
             CellType::Line3 => 3,
             CellType::Quad8 => 8,
             CellType::Hex20 => 20,
+            CellType::Tri6 => 6,
+            CellType::Tet10 => 10,
         }
     }
 }

@@ -145,6 +145,20 @@ fn check_summary(
 }
 
 #[test]
+fn meshio_reads_tri6_and_tet10_in_brakefe_node_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let (tp, tc) = common::tri6_mesh();
+    let tri = write_mesh(dir.path(), "tri6.vtu", CellType::Tri6, &tp, &tc);
+    let info = run_checker(&tri).unwrap_or_else(|e| panic!("checker failed: {e:?}"));
+    check_summary(&info, "triangle6", 22, &tp, &tc);
+    let (kp, kc) = common::tet10_mesh();
+    let tet = write_mesh(dir.path(), "tet10.vtu", CellType::Tet10, &kp, &kc);
+    let info = run_checker(&tet).unwrap_or_else(|e| panic!("checker failed: {e:?}"));
+    check_summary(&info, "tetra10", 24, &kp, &kc);
+    assert_eq!(info["bounds"]["max"], serde_json::json!([2.0, 3.0, 0.5]));
+}
+
+#[test]
 fn meshio_reads_quad8_and_hex20_in_brakefe_node_order() {
     let dir = tempfile::tempdir().unwrap();
     let (qp, qc) = common::quad8_mesh();

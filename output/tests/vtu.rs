@@ -190,6 +190,8 @@ fn cell_type_model(id: u8) -> model::CellType {
     match id {
         23 => model::CellType::QuadraticQuad,
         25 => model::CellType::QuadraticHexahedron,
+        22 => model::CellType::QuadraticTriangle,
+        24 => model::CellType::QuadraticTetra,
         _ => unreachable!(),
     }
 }
@@ -209,12 +211,22 @@ fn hex20_one_cell_round_trip() {
 }
 
 #[test]
+fn tri6_and_tet10_round_trip() {
+    let (points, conn) = common::tri6_mesh();
+    round_trip(CellType::Tri6, &points, &conn, 22);
+    let (points, conn) = common::tet10_mesh();
+    round_trip(CellType::Tet10, &points, &conn, 24);
+}
+
+#[test]
 fn vtk_ids_and_node_counts() {
     let table = [
         (CellType::Line2, 3, 2),
         (CellType::Line3, 21, 3),
         (CellType::Quad8, 23, 8),
         (CellType::Hex20, 25, 20),
+        (CellType::Tri6, 22, 6),
+        (CellType::Tet10, 24, 10),
     ];
     for (ct, id, n) in table {
         assert_eq!((ct.vtk_id(), ct.nodes_per_cell()), (id, n), "{ct:?}");

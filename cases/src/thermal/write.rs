@@ -36,6 +36,8 @@ pub fn cell_type(mesh: &Mesh) -> CellType {
     match mesh.kind {
         CellKind::Quad8 => CellType::Quad8,
         CellKind::Hex20 => CellType::Hex20,
+        CellKind::Tri6 => CellType::Tri6,
+        CellKind::Tet10 => CellType::Tet10,
     }
 }
 

@@ -106,3 +106,44 @@ pub fn stress(points: &[[f64; 3]]) -> Vec<[f64; 6]> {
         })
         .collect()
 }
+
+/// One Tri6 on the triangle (0,0), (2,0), (0,1) in VTK order (corners, then the
+/// mid-sides of 0-1, 1-2, 2-0), stored scrambled: position of node k is (5k + 1) mod 6.
+pub fn tri6_mesh() -> (Vec<[f64; 3]>, Vec<usize>) {
+    let reference = [
+        [0.0, 0.0],
+        [1.0, 0.0],
+        [0.0, 1.0],
+        [0.5, 0.0],
+        [0.5, 0.5],
+        [0.0, 0.5],
+    ];
+    let mut points = vec![[0.0; 3]; 6];
+    let mut connectivity = vec![0; 6];
+    for (k, r) in reference.iter().enumerate() {
+        let p = (5 * k + 1) % 6;
+        points[p] = [2.0 * r[0], r[1], 0.0];
+        connectivity[k] = p;
+    }
+    (points, connectivity)
+}
+
+/// One Tet10 on the corners (0,0,0), (2,0,0), (0,3,0), (0,0,0.5) in VTK order (corners,
+/// then the mid-sides of 0-1, 1-2, 2-0, 0-3, 1-3, 2-3), stored scrambled: position of
+/// node k is (3k + 7) mod 10.
+pub fn tet10_mesh() -> (Vec<[f64; 3]>, Vec<usize>) {
+    let c = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.5]];
+    let edges = [[0, 1], [1, 2], [2, 0], [0, 3], [1, 3], [2, 3]];
+    let mut reference: Vec<[f64; 3]> = c.to_vec();
+    for [a, b] in edges {
+        reference.push([0, 1, 2].map(|d| 0.5 * (c[a][d] + c[b][d])));
+    }
+    let mut points = vec![[0.0; 3]; 10];
+    let mut connectivity = vec![0; 10];
+    for (k, r) in reference.iter().enumerate() {
+        let p = (3 * k + 7) % 10;
+        points[p] = *r;
+        connectivity[k] = p;
+    }
+    (points, connectivity)
+}
