@@ -17,7 +17,10 @@
 //! the cell has nodes (reduced 2-point integration), where the least-squares problem is
 //! underdetermined: E_aq = Π_d (1 + 3 ξ_a,d ξ_q,d)/2, the linear Lagrange functions
 //! through the ±1/√3 points evaluated at node a (which at a mid-side node is exactly the
-//! average of its two corners).
+//! average of its two corners). The reduced simplex rules (3 points in a Tri6, 4 in a
+//! Tet10) have dim + 1 points, which determine a linear field: E is its evaluation at the
+//! nodes, exact for fields linear in ξ. The full simplex rules (7 and 14 points) take
+//! the least-squares branch.
 
 use crate::mapping::ShapeTable;
 use nalgebra::{DMatrix, Matrix3, SymmetricEigen};
@@ -49,6 +52,25 @@ impl Extrapolation {
             for i in 0..nn {
                 for q in 0..nq {
                     e[i * nq + q] = m[(i, q)];
+                }
+            }
+        } else if table.shape.is_simplex() && nq == dim + 1 {
+            // The degree-2 simplex rule: dim + 1 points span a linear field; E_aq are the
+            // weights with Σ_q E_aq [1, ξ_q] = [1, ξ_a] (linear interpolation at node a).
+            let p = DMatrix::from_fn(nq, nq, |r, q| {
+                if r == 0 {
+                    1.0
+                } else {
+                    table.rule.points[q][r - 1]
+                }
+            });
+            let lu = p.lu();
+            for i in 0..nn {
+                let xi = table.shape.node(i);
+                let rhs = nalgebra::DVector::from_fn(nq, |r, _| if r == 0 { 1.0 } else { xi[r - 1] });
+                let w = lu.solve(&rhs).expect("simplex Gauss points are affinely independent");
+                for q in 0..nq {
+                    e[i * nq + q] = w[q];
                 }
             }
         } else if nq == 1 << dim {
@@ -180,7 +202,7 @@ mod tests {
     /// exactly at its nodes (least squares with the full rule).
     #[test]
     fn linear_field_is_recovered_exactly_at_nodes() {
-        for shape in [Shape::Quad8, Shape::Hex20] {
+        for shape in [Shape::Quad8, Shape::Hex20, Shape::Tri6, Shape::Tet10] {
             let table = ShapeTable::new(shape, Rule::gauss(shape, 3));
             let nodes = distorted(shape);
             let mut m = Mapped::default();
@@ -207,7 +229,7 @@ mod tests {
     /// cells) and rows of every E sum to one.
     #[test]
     fn reduced_extrapolation_and_partition_of_unity() {
-        for shape in [Shape::Quad8, Shape::Hex20] {
+        for shape in [Shape::Quad8, Shape::Hex20, Shape::Tri6, Shape::Tet10] {
             for n in [2, 3] {
                 let table = ShapeTable::new(shape, Rule::gauss(shape, n));
                 let ex = Extrapolation::new(&table);

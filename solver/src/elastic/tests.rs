@@ -19,7 +19,7 @@ fn single(kind: CellKind) -> Mesh {
     let coords: Vec<[f64; 3]> = (0..shape.nnode())
         .map(|i| {
             let p = shape.node(i);
-            let z = if kind == CellKind::Hex20 {
+            let z = if kind.dim() == 3 {
                 1.5 + 0.5 * p[2]
             } else {
                 0.0
@@ -50,6 +50,9 @@ fn stiffness_is_symmetric_with_rigid_body_null_space() {
         ),
         (CellKind::Quad8, Idealisation::Axisymmetric),
         (CellKind::Hex20, Idealisation::Solid),
+        (CellKind::Tri6, Idealisation::PlaneStrain { thickness: 0.2 }),
+        (CellKind::Tri6, Idealisation::Axisymmetric),
+        (CellKind::Tet10, Idealisation::Solid),
     ] {
         let mesh = single(kind);
         let law = Law::new(ideal, MAT);
