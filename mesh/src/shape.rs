@@ -497,6 +497,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn tet10_faces_are_outward_and_on_their_plane() {
         // The reference tet's faces: ζ = 0, η = 0, ξ + η + ζ = 1, ξ = 0, with outward
         // normals (0,0,−1), (0,−1,0), (1,1,1), (−1,0,0).

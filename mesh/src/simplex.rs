@@ -25,7 +25,8 @@ pub fn block(kind: CellKind, n: [usize; 3], lo: [f64; 3], hi: [f64; 3]) -> Resul
             format!("{kind:?} is not a simplex"),
         ));
     }
-    if n[..dim].iter().any(|&v| v == 0) || (0..dim).any(|a| !(hi[a] > lo[a])) {
+    let ordered = (0..dim).all(|a| hi[a].partial_cmp(&lo[a]) == Some(std::cmp::Ordering::Greater));
+    if n[..dim].contains(&0) || !ordered {
         return Err(MeshError::input(
             "n",
             format!("divisions {n:?} must be ≥ 1 and lo {lo:?} < hi {hi:?}"),

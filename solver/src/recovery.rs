@@ -67,8 +67,11 @@ impl Extrapolation {
             let lu = p.lu();
             for i in 0..nn {
                 let xi = table.shape.node(i);
-                let rhs = nalgebra::DVector::from_fn(nq, |r, _| if r == 0 { 1.0 } else { xi[r - 1] });
-                let w = lu.solve(&rhs).expect("simplex Gauss points are affinely independent");
+                let rhs =
+                    nalgebra::DVector::from_fn(nq, |r, _| if r == 0 { 1.0 } else { xi[r - 1] });
+                let w = lu
+                    .solve(&rhs)
+                    .expect("simplex Gauss points are affinely independent");
                 for q in 0..nq {
                     e[i * nq + q] = w[q];
                 }

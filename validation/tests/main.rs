@@ -11,6 +11,7 @@ mod paraview_results;
 mod sector_convergence;
 mod sector_energy;
 mod sector_vs_strip;
+mod simplex_elements;
 mod stress_cases;
 mod stress_common;
 mod stress_free_expansion;

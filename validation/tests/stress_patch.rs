@@ -35,7 +35,12 @@ fn prescribe(
     cons
 }
 
-fn run_patch(mut mesh: mesh::Mesh, boundary: Vec<usize>, ideal: Idealisation, g: [[f64; 3]; 3]) {
+pub(crate) fn run_patch(
+    mut mesh: mesh::Mesh,
+    boundary: Vec<usize>,
+    ideal: Idealisation,
+    g: [[f64; 3]; 3],
+) {
     let m = CAST_IRON;
     let dim = ideal.dim();
     let lin = move |x: &[f64; 3]| [0, 1, 2].map(|i| (0..3).map(|j| g[i][j] * x[j]).sum::<f64>());

@@ -132,7 +132,12 @@ pub fn tri6_mesh() -> (Vec<[f64; 3]>, Vec<usize>) {
 /// then the mid-sides of 0-1, 1-2, 2-0, 0-3, 1-3, 2-3), stored scrambled: position of
 /// node k is (3k + 7) mod 10.
 pub fn tet10_mesh() -> (Vec<[f64; 3]>, Vec<usize>) {
-    let c = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.5]];
+    let c = [
+        [0.0, 0.0, 0.0],
+        [2.0, 0.0, 0.0],
+        [0.0, 3.0, 0.0],
+        [0.0, 0.0, 0.5],
+    ];
     let edges = [[0, 1], [1, 2], [2, 0], [0, 3], [1, 3], [2, 3]];
     let mut reference: Vec<[f64; 3]> = c.to_vec();
     for [a, b] in edges {
