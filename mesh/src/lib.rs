@@ -16,6 +16,7 @@
 //! - set: a named list of nodes (`node_sets`) or faces (`face_sets`); boundary conditions
 //!   are data on these names.
 
+pub mod import;
 pub mod locate;
 pub mod mapping;
 pub mod quadrature;
