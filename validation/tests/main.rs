@@ -8,6 +8,7 @@ mod dynamics_modal;
 mod dynamics_sdof;
 mod fixtures;
 mod import_gmsh;
+mod nafems_thermal;
 mod paraview_results;
 mod sector_convergence;
 mod sector_energy;
