@@ -93,8 +93,8 @@ fn gmsh_reference_coordinates_convert_to_brakefe_order() {
         }
     }
     let line = table("8");
-    for k in 0..3 {
-        assert_eq!(line[k], mesh::shape::Shape::Line3.node(k));
+    for (k, p) in line.iter().enumerate() {
+        assert_eq!(*p, mesh::shape::Shape::Line3.node(k));
     }
 }
 
