@@ -232,3 +232,85 @@ fn heat_patch_test_on_gmsh_meshes() {
         assert!(err < 1e-9, "{name}: {err:e}");
     }
 }
+
+/// A field solved on imported Tet10 and Tri6 meshes, written as VTK types 24 and 22 by
+/// the output crate, read back by meshio (`validation/py/read_vtk.py --full`): cell
+/// type, counts, every connectivity entry's coordinates and the temperature range.
+#[test]
+fn solved_simplex_fields_read_back_by_meshio() {
+    let lin = |x: &[f64; 3]| 300.0 + 20.0 * x[0] - 35.0 * x[1] + 12.0 * x[2];
+    let tmp = tempfile::tempdir().unwrap();
+    for (name, meshio_type, vtk) in [
+        ("box_tet10.msh", "tetra10", 24),
+        ("square_tri6.msh", "triangle6", 22),
+    ] {
+        let m = read(name).mesh;
+        let t: Vec<f64> = m.coords.iter().map(lin).collect();
+        let path = tmp.path().join(format!("{meshio_type}.vtu"));
+        let cells = output::Cells {
+            cell_type: cases::thermal::write::cell_type(&m),
+            connectivity: &m.cells,
+        };
+        output::write_vtu(
+            &path,
+            &m.coords,
+            &cells,
+            &[output::Field::Scalar {
+                name: "temperature",
+                values: &t,
+            }],
+            &[],
+        )
+        .unwrap();
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("py/read_vtk.py");
+        let run = Command::new("python3")
+            .arg(&script)
+            .arg(&path)
+            .arg("--full")
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "read_vtk.py: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let info: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        assert_eq!(info["cell_vtk_ids"][meshio_type].as_u64(), Some(vtk));
+        assert_eq!(
+            info["cells"][meshio_type].as_u64(),
+            Some(m.num_cells() as u64)
+        );
+        assert_eq!(info["points"].as_u64(), Some(m.num_nodes() as u64));
+        let coords = info["coordinates"].as_array().unwrap();
+        let conn = info["connectivity"][meshio_type].as_array().unwrap();
+        for (e, cell) in conn.iter().enumerate() {
+            for (k, idx) in cell.as_array().unwrap().iter().enumerate() {
+                let got: Vec<f64> = coords[idx.as_u64().unwrap() as usize]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_f64().unwrap())
+                    .collect();
+                assert_eq!(
+                    got,
+                    m.coords[m.cell(e)[k]].to_vec(),
+                    "{name} cell {e} node {k}"
+                );
+            }
+        }
+        let tmin = t.iter().copied().fold(f64::INFINITY, f64::min);
+        let tmax = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(
+            info["point_data"]["temperature"]["min"].as_f64(),
+            Some(tmin)
+        );
+        assert_eq!(
+            info["point_data"]["temperature"]["max"].as_f64(),
+            Some(tmax)
+        );
+        println!(
+            "meshio: {name} → {meshio_type} (VTK {vtk}), {} cells, T in [{tmin}, {tmax}]",
+            m.num_cells()
+        );
+    }
+}

@@ -90,10 +90,12 @@ pub fn parse(file: &str, bytes: &[u8]) -> Result<ImportedMesh, ImportError> {
     if !seen_format {
         return Err(c.err("empty file: no $MeshFormat section"));
     }
-    classify(file, blocks, &names, &entities, &mut raw)?;
+    classify(file, blocks, &names, &entities, &mut raw, &|pos| {
+        c.locate(pos)
+    })?;
     // cells in element-tag order (Gmsh lists them by entity)
     raw.cells.sort_by_key(|c| c.id);
-    build(file, raw)
+    build(file, raw, &|pos| c.locate(pos))
 }
 
 /// One `$Elements` block: entity, type, element tags and flat node tags.
@@ -101,7 +103,10 @@ struct Block {
     dim: i32,
     entity: i32,
     etype: i32,
-    at: String,
+    /// Position of the block header.
+    at: usize,
+    /// Position of each element's tag.
+    pos: Vec<usize>,
     tags: Vec<u64>,
     nodes: Vec<u64>,
 }
@@ -169,6 +174,7 @@ fn classify(
     names: &HashMap<(i32, i32), String>,
     entities: &HashMap<(i32, i32), Vec<i32>>,
     raw: &mut Raw,
+    locate: &dyn Fn(usize) -> String,
 ) -> Result<(), ImportError> {
     let top = blocks
         .iter()
@@ -210,7 +216,7 @@ fn classify(
             let kind = cell_kind(b.etype).ok_or_else(|| {
                 ImportError::new(
                     file,
-                    &b.at,
+                    locate(b.at),
                     format!("{}-D element type {} among the cells", b.dim, b.etype),
                 )
             })?;
@@ -218,7 +224,7 @@ fn classify(
                 Some(k) if k != kind => {
                     return Err(ImportError::new(
                         file,
-                        &b.at,
+                        locate(b.at),
                         format!(
                             "mixed meshes are not supported: {k:?} and {kind:?} cells in one file"
                         ),
@@ -234,7 +240,7 @@ fn classify(
                 }
                 raw.cells.push(RawElement {
                     id: tag,
-                    at: format!("{}, element {tag}", b.at),
+                    at: b.pos[e],
                     nodes,
                 });
             }
@@ -251,7 +257,7 @@ fn classify(
                 if !ok || (top == 3 && raw.kind.is_some() && b.etype != want) {
                     return Err(ImportError::new(
                         file,
-                        &b.at,
+                        locate(b.at),
                         format!("element type {} cannot be a face of the {top}-D cells (expected type {want})", b.etype),
                     ));
                 }
@@ -263,7 +269,7 @@ fn classify(
                     if b.dim == top - 1 {
                         raw.faces.entry(g.clone()).or_default().push(RawElement {
                             id: tag,
-                            at: format!("{}, element {tag}", b.at),
+                            at: b.pos[e],
                             nodes: nodes.clone(),
                         });
                     }
@@ -305,6 +311,24 @@ impl<'a> Cursor<'a> {
             }
             self.line_at(p)
         }
+    }
+    /// `byte N` in a binary file, `line N` in an ASCII file, for a recorded position.
+    fn locate(&self, pos: usize) -> String {
+        if self.file_binary {
+            format!("byte {pos}")
+        } else {
+            self.line_at(pos)
+        }
+    }
+    /// The position of the next number (after whitespace in ASCII).
+    fn here(&self) -> usize {
+        let mut p = self.pos;
+        if !self.binary {
+            while p < self.b.len() && self.b[p].is_ascii_whitespace() {
+                p += 1;
+            }
+        }
+        p
     }
     fn line_at(&self, pos: usize) -> String {
         let end = pos.min(self.b.len());
@@ -580,7 +604,6 @@ impl<'a> Cursor<'a> {
         self.size()?;
         raw.nodes.reserve(total);
         for _ in 0..blocks {
-            let at = self.at();
             let dim = self.int()?;
             let _entity = self.int()?;
             let parametric = self.int()?;
@@ -588,7 +611,7 @@ impl<'a> Cursor<'a> {
             let start = raw.nodes.len();
             for _ in 0..n {
                 let tag = self.size()?;
-                raw.nodes.push((tag, [0.0; 3], String::new()));
+                raw.nodes.push((tag, [0.0; 3], 0));
             }
             let extra = if parametric == 1 {
                 dim.clamp(0, 3) as usize
@@ -596,18 +619,14 @@ impl<'a> Cursor<'a> {
                 0
             };
             for k in 0..n {
-                let here = self.at();
+                let here = self.here();
                 let x = [self.double()?, self.double()?, self.double()?];
                 for _ in 0..extra {
                     self.double()?;
                 }
                 let node = &mut raw.nodes[start + k];
                 node.1 = x;
-                node.2 = if self.binary {
-                    format!("{at} (node block)")
-                } else {
-                    here
-                };
+                node.2 = here;
             }
         }
         Ok(())
@@ -620,23 +639,26 @@ impl<'a> Cursor<'a> {
         self.size()?;
         self.size()?;
         for _ in 0..blocks {
-            let at = self.at();
+            let at = self.here();
             let dim = self.int()?;
             let entity = self.int()?;
             let etype = self.int()?;
             let n = self.count("element", 2)?;
-            let (nn, edim) = element_info(etype)
-                .ok_or_else(|| ImportError::new(self.file, &at, unsupported_type(etype)))?;
+            let (nn, edim) = element_info(etype).ok_or_else(|| {
+                ImportError::new(self.file, self.locate(at), unsupported_type(etype))
+            })?;
             if edim != dim {
                 return Err(ImportError::new(
                     self.file,
-                    &at,
+                    self.locate(at),
                     format!("element type {etype} has dimension {edim}, the block says {dim}"),
                 ));
             }
             let mut tags = Vec::with_capacity(n);
+            let mut pos = Vec::with_capacity(n);
             let mut nodes = Vec::with_capacity(n * nn);
             for _ in 0..n {
+                pos.push(self.here());
                 tags.push(self.size()?);
                 for _ in 0..nn {
                     nodes.push(self.size()?);
@@ -646,7 +668,8 @@ impl<'a> Cursor<'a> {
                 dim,
                 entity,
                 etype,
-                at: format!("{at} (element block of type {etype})"),
+                at,
+                pos,
                 tags,
                 nodes,
             });

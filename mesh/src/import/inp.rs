@@ -108,7 +108,7 @@ pub fn parse(file: &str, bytes: &[u8]) -> Result<ImportedMesh, ImportError> {
     } = r;
     let surfaces = resolve_surfaces(file, &raw, surfaces)?;
     raw.faces = BTreeMap::new();
-    let mut imported = build(file, raw)?;
+    let mut imported = build(file, raw, &|line| format!("line {line}"))?;
     // faces from (cell, label): the cell's own local face, outward by construction
     let mesh = &mut imported.mesh;
     let local = cell_faces(mesh.kind);
@@ -388,7 +388,7 @@ impl Reader<'_> {
                         self.err(line, format!("node {id}: coordinate `{v}` is not a number"))
                     })?;
                 }
-                self.raw.nodes.push((id, x, format!("line {line}")));
+                self.raw.nodes.push((id, x, line));
                 if let Some(s) = nset {
                     self.raw.node_sets.entry(s.clone()).or_default().push(id);
                 }
@@ -419,7 +419,7 @@ impl Reader<'_> {
                     }
                     self.raw.cells.push(RawElement {
                         id,
-                        at: format!("line {}", self.pending_line),
+                        at: self.pending_line,
                         nodes,
                     });
                 } else if !t.ends_with(',') {

@@ -76,12 +76,13 @@ pub fn read_mesh(path: &Path) -> Result<ImportedMesh, ImportError> {
     }
 }
 
-/// One element as read: file id, where it was read (for messages), node ids in brakefe
-/// order.
+/// One element as read: file id, where it was read (a position the reader's `locate`
+/// turns into `line N` / `byte N` only for a message, so reading stays linear in the
+/// file size), node ids in brakefe order.
 #[derive(Clone, Debug)]
 pub(crate) struct RawElement {
     pub id: u64,
-    pub at: String,
+    pub at: usize,
     pub nodes: Vec<u64>,
 }
 
@@ -89,7 +90,7 @@ pub(crate) struct RawElement {
 #[derive(Debug, Default)]
 pub(crate) struct Raw {
     /// (id, coordinates, where read).
-    pub nodes: Vec<(u64, [f64; 3], String)>,
+    pub nodes: Vec<(u64, [f64; 3], usize)>,
     pub kind: Option<CellKind>,
     pub cells: Vec<RawElement>,
     /// Face sets: name → faces (node ids in brakefe order of the face kind, or only the
@@ -139,8 +140,13 @@ impl IdMap {
     }
 }
 
-/// The checks and renumbering common to both readers: `Raw` (file ids) → `ImportedMesh`.
-pub(crate) fn build(file: &str, raw: Raw) -> Result<ImportedMesh, ImportError> {
+/// The checks and renumbering common to both readers: `Raw` (file ids) → `ImportedMesh`;
+/// `locate` turns a recorded position into `line N` / `byte N`.
+pub(crate) fn build(
+    file: &str,
+    raw: Raw,
+    locate: &dyn Fn(usize) -> String,
+) -> Result<ImportedMesh, ImportError> {
     let err = |at: &str, reason: String| ImportError::new(file, at, reason);
     let kind = raw.kind.ok_or_else(|| {
         err(
@@ -159,7 +165,7 @@ pub(crate) fn build(file: &str, raw: Raw) -> Result<ImportedMesh, ImportError> {
         for &id in &c.nodes {
             let i = node_index.get(id).ok_or_else(|| {
                 err(
-                    &c.at,
+                    &locate(c.at),
                     format!("element {} uses node {id}, which is not defined", c.id),
                 )
             })?;
@@ -179,6 +185,7 @@ pub(crate) fn build(file: &str, raw: Raw) -> Result<ImportedMesh, ImportError> {
     let mut coords = Vec::with_capacity(order.len());
     for &i in &order {
         let (id, x, at) = &raw.nodes[i];
+        let at = &locate(*at);
         if x.iter().any(|v| !v.is_finite()) {
             return Err(err(
                 at,
@@ -209,7 +216,7 @@ pub(crate) fn build(file: &str, raw: Raw) -> Result<ImportedMesh, ImportError> {
         crate::quality::check_not_inverted(&mesh)
     {
         return Err(err(
-            &raw.cells[element].at,
+            &locate(raw.cells[element].at),
             format!(
                 "element {} is inverted or degenerate (min det J = {min_det:.3e}); \
                  check its node order ({kind:?} corners must be counter-clockwise in 2D, \
@@ -242,26 +249,33 @@ pub(crate) fn build(file: &str, raw: Raw) -> Result<ImportedMesh, ImportError> {
         v.dedup();
         mesh.node_sets.insert(name.clone(), v);
     }
-    let faces = FaceFinder::new(&mesh);
+    let faces = if raw.faces.values().any(|l| !l.is_empty()) {
+        Some(FaceFinder::new(&mesh))
+    } else {
+        None
+    };
     for (name, list) in &raw.faces {
         let mut set = FaceSet::default();
         for f in list {
             let ids: Option<Vec<usize>> = f.nodes.iter().map(|&id| to_mesh(id)).collect();
             let ids = ids.ok_or_else(|| {
                 err(
-                    &f.at,
+                    &locate(f.at),
                     format!("face element {} uses a node no cell has", f.id),
                 )
             })?;
-            let face = faces.find(&mesh, &ids).ok_or_else(|| {
-                err(
-                    &f.at,
-                    format!(
-                        "face element {} (nodes {:?}) is not a face of any {kind:?} cell",
-                        f.id, f.nodes
-                    ),
-                )
-            })?;
+            let face = faces
+                .as_ref()
+                .and_then(|f| f.find(&mesh, &ids))
+                .ok_or_else(|| {
+                    err(
+                        &locate(f.at),
+                        format!(
+                            "face element {} (nodes {:?}) is not a face of any {kind:?} cell",
+                            f.id, f.nodes
+                        ),
+                    )
+                })?;
             set.nodes.extend(face);
         }
         if !mesh.node_sets.contains_key(name) {
@@ -299,8 +313,16 @@ pub(crate) fn build(file: &str, raw: Raw) -> Result<ImportedMesh, ImportError> {
 
 /// Lookup of cell faces by their sorted corner nodes.
 pub(crate) struct FaceFinder {
-    map: HashMap<Vec<usize>, (usize, usize)>,
+    map: HashMap<[usize; 4], (usize, usize)>,
     ncorner: usize,
+}
+
+/// Sorted corner ids padded with `usize::MAX`: the key of a face.
+fn face_key(corners: &[usize]) -> [usize; 4] {
+    let mut k = [usize::MAX; 4];
+    k[..corners.len()].copy_from_slice(corners);
+    k.sort_unstable();
+    k
 }
 
 impl FaceFinder {
@@ -314,9 +336,11 @@ impl FaceFinder {
         let mut map = HashMap::with_capacity(mesh.num_cells() * local.len());
         for (e, cell) in mesh.cell_iter().enumerate() {
             for (k, f) in local.iter().enumerate() {
-                let mut key: Vec<usize> = f[..ncorner].iter().map(|&l| cell[l]).collect();
-                key.sort_unstable();
-                map.entry(key).or_insert((e, k));
+                let mut c = [0usize; 4];
+                for (slot, &l) in c.iter_mut().zip(&f[..ncorner]) {
+                    *slot = cell[l];
+                }
+                map.entry(face_key(&c[..ncorner])).or_insert((e, k));
             }
         }
         FaceFinder { map, ncorner }
@@ -329,9 +353,7 @@ impl FaceFinder {
         if ids.len() < self.ncorner {
             return None;
         }
-        let mut key = ids[..self.ncorner].to_vec();
-        key.sort_unstable();
-        let &(e, k) = self.map.get(&key)?;
+        let &(e, k) = self.map.get(&face_key(&ids[..self.ncorner]))?;
         let cell = mesh.cell(e);
         let face: Vec<usize> = cell_faces(mesh.kind)[k].iter().map(|&l| cell[l]).collect();
         let mut a = face.clone();
@@ -343,9 +365,10 @@ impl FaceFinder {
 
     /// (cell, local face index) of the face with these corners, if any.
     pub fn owner(&self, corners: &[usize]) -> Option<(usize, usize)> {
-        let mut key = corners[..self.ncorner.min(corners.len())].to_vec();
-        key.sort_unstable();
-        self.map.get(&key).copied()
+        if corners.len() < self.ncorner {
+            return None;
+        }
+        self.map.get(&face_key(&corners[..self.ncorner])).copied()
     }
 }
 
