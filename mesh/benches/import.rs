@@ -5,7 +5,8 @@
 //! check at every node and Gauss point, face sets of the six sides).
 //!
 //! Run: `cargo bench -p mesh --bench import` (10 samples each; criterion prints the
-//! median). Under `cargo test --benches` a 10³ block is read once instead.
+//! median). Under `cargo test --benches` a 10³ block is read once instead;
+//! `BRAKEFE_BENCH_N=n` sets the block to n³ cubes.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use mesh::import::{gmsh, write::to_msh};
@@ -16,7 +17,14 @@ use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let full = std::env::args().any(|a| a == "--bench");
-    let n = if full { 50 } else { 10 };
+    let n = match std::env::var("BRAKEFE_BENCH_N")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        Some(n) => n,
+        None if full => 50,
+        None => 10,
+    };
     let m = block(CellKind::Tet10, [n, n, n], [0.0; 3], [1.0; 3]).unwrap();
     let mut g = c.benchmark_group("gmsh_import");
     g.sample_size(10);

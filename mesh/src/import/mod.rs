@@ -185,16 +185,15 @@ pub(crate) fn build(
     let mut coords = Vec::with_capacity(order.len());
     for &i in &order {
         let (id, x, at) = &raw.nodes[i];
-        let at = &locate(*at);
         if x.iter().any(|v| !v.is_finite()) {
             return Err(err(
-                at,
+                &locate(*at),
                 format!("node {id} has a non-finite coordinate {x:?}"),
             ));
         }
         if dim == 2 && x[2] != 0.0 {
             return Err(err(
-                at,
+                &locate(*at),
                 format!(
                     "node {id} has z = {} but a 2D mesh must lie in the plane z = 0",
                     x[2]
@@ -250,7 +249,16 @@ pub(crate) fn build(
         mesh.node_sets.insert(name.clone(), v);
     }
     let faces = if raw.faces.values().any(|l| !l.is_empty()) {
-        Some(FaceFinder::new(&mesh))
+        // only cell faces whose corners all lie on some face element are candidates
+        let mut mask = vec![false; mesh.num_nodes()];
+        for f in raw.faces.values().flatten() {
+            for &id in &f.nodes {
+                if let Some(m) = to_mesh(id) {
+                    mask[m] = true;
+                }
+            }
+        }
+        Some(FaceFinder::restricted(&mesh, Some(&mask)))
     } else {
         None
     };
@@ -326,19 +334,28 @@ fn face_key(corners: &[usize]) -> [usize; 4] {
 }
 
 impl FaceFinder {
+    /// Every cell face.
     pub fn new(mesh: &Mesh) -> Self {
+        Self::restricted(mesh, None)
+    }
+
+    /// The cell faces whose corners are all in `mask` (all faces for `None`).
+    pub fn restricted(mesh: &Mesh, mask: Option<&[bool]>) -> Self {
         let local = cell_faces(mesh.kind);
         let ncorner = match mesh.kind {
             CellKind::Quad8 | CellKind::Tri6 => 2,
             CellKind::Tet10 => 3,
             CellKind::Hex20 => 4,
         };
-        let mut map = HashMap::with_capacity(mesh.num_cells() * local.len());
+        let mut map = HashMap::new();
         for (e, cell) in mesh.cell_iter().enumerate() {
             for (k, f) in local.iter().enumerate() {
                 let mut c = [0usize; 4];
                 for (slot, &l) in c.iter_mut().zip(&f[..ncorner]) {
                     *slot = cell[l];
+                }
+                if mask.is_some_and(|m| c[..ncorner].iter().any(|&p| !m[p])) {
+                    continue;
                 }
                 map.entry(face_key(&c[..ncorner])).or_insert((e, k));
             }
