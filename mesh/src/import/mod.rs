@@ -13,7 +13,7 @@
 //! - sets: `node_sets` (by name), `face_sets` (by name), and [`ImportedMesh::cell_sets`]
 //!   (cell indices by name, Gmsh physical groups of the mesh's dimension or `*ELSET`).
 //!
-//! Checks common to both readers ([`build`]): every referenced node defined, no duplicate
+//! Checks common to both readers (`build`): every referenced node defined, no duplicate
 //! node or element ids, 2D meshes in the plane z = 0, no inverted or degenerate cell
 //! (det J > 0 at the nodes and Gauss points), faces that match a cell face node for node.
 //! Nodes that no cell uses are dropped (they would make the conduction matrix singular).
