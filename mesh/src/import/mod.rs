@@ -1,6 +1,6 @@
 //! Mesh import and export: Gmsh `.msh` 4.1 (ASCII and binary, [`gmsh`]) and Abaqus /
 //! CalculiX `.inp` ([`inp`]), both read into a [`Mesh`] in brakefe's (VTK) node order
-//! with the file's named sets, and written back by [`write`].
+//! with the file's named sets, and written back by [`mod@write`].
 //!
 //! Glossary
 //! - tag / id: the number a file gives a node or element (any positive integer, not
