@@ -235,7 +235,8 @@ fn heat_patch_test_on_gmsh_meshes() {
 
 /// A field solved on imported Tet10 and Tri6 meshes, written as VTK types 24 and 22 by
 /// the output crate, read back by meshio (`validation/py/read_vtk.py --full`): cell
-/// type, counts, every connectivity entry's coordinates and the temperature range.
+/// type, counts, every connectivity entry's coordinates (to 1e-14, the JSON round trip)
+/// and the temperature range (1e-12 K).
 #[test]
 fn solved_simplex_fields_read_back_by_meshio() {
     let lin = |x: &[f64; 3]| 300.0 + 20.0 * x[0] - 35.0 * x[1] + 12.0 * x[2];
@@ -291,23 +292,18 @@ fn solved_simplex_fields_read_back_by_meshio() {
                     .iter()
                     .map(|v| v.as_f64().unwrap())
                     .collect();
-                assert_eq!(
-                    got,
-                    m.coords[m.cell(e)[k]].to_vec(),
-                    "{name} cell {e} node {k}"
+                // serde_json's default float parsing may be off by an ulp or two
+                let want = m.coords[m.cell(e)[k]];
+                assert!(
+                    (0..3).all(|d| (got[d] - want[d]).abs() <= 1e-14),
+                    "{name} cell {e} node {k}: {got:?} vs {want:?}"
                 );
             }
         }
         let tmin = t.iter().copied().fold(f64::INFINITY, f64::min);
         let tmax = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        assert_eq!(
-            info["point_data"]["temperature"]["min"].as_f64(),
-            Some(tmin)
-        );
-        assert_eq!(
-            info["point_data"]["temperature"]["max"].as_f64(),
-            Some(tmax)
-        );
+        let seen = |k: &str| info["point_data"]["temperature"][k].as_f64().unwrap();
+        assert!((seen("min") - tmin).abs() < 1e-12 && (seen("max") - tmax).abs() < 1e-12);
         println!(
             "meshio: {name} → {meshio_type} (VTK {vtk}), {} cells, T in [{tmin}, {tmax}]",
             m.num_cells()
