@@ -3,6 +3,8 @@
 //! - `brakefe run CASE.toml [--out DIR]`
 //! - `brakefe batch [CASES_OR_DIRS…] [--out DIR] [--jobs N]` (no inputs: the seed cases)
 //! - `brakefe mesh CASE.toml [--out DIR]`
+//! - `brakefe compare RESULTS_DIR --reported FILE.csv [--out FILE]`
+//! - `brakefe report RESULTS_DIR [--reported FILE.csv] [--out report.html]`
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
@@ -61,6 +63,27 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Compare results with reported values; exit 0 all within tolerance, 1 otherwise.
+    Compare {
+        /// A `brakefe batch --out` directory.
+        results: PathBuf,
+        /// Table `case,quantity,value,unit,time,location,tolerance,source`.
+        #[arg(long)]
+        reported: PathBuf,
+        /// Where to write the comparison (default RESULTS/comparison.csv).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Write a self-contained HTML report (inline SVG plots) and the plots as SVG files.
+    Report {
+        results: PathBuf,
+        /// Reported values to tabulate and overlay.
+        #[arg(long)]
+        reported: Option<PathBuf>,
+        /// The HTML file (default RESULTS/report.html; plots in <stem>_plots/ beside it).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -114,6 +137,45 @@ fn real_main() -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Batch { inputs, out, jobs } => batch(inputs, &out, jobs),
+        Command::Compare {
+            results,
+            reported,
+            out,
+        } => {
+            let table = results::read_reported(&reported)?;
+            let cmp = results::compare(&results, &table)?;
+            let path = out.unwrap_or_else(|| results.join("comparison.csv"));
+            cmp.write_csv(&path)?;
+            say!("{}", cmp.terminal_table());
+            say!("comparison written to {}", path.display());
+            Ok(if cmp.all_within() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
+        }
+        Command::Report {
+            results,
+            reported,
+            out,
+        } => {
+            let cmp = match &reported {
+                Some(f) => Some(results::compare(&results, &results::read_reported(f)?)?),
+                None => None,
+            };
+            let cases = results::load_dir(&results)?;
+            let html = out.unwrap_or_else(|| results.join("report.html"));
+            let r = results::report::write_report(&results, &cases, cmp.as_ref(), &html)?;
+            say!(
+                "report of {} thermal and {} dynamics cases, {} plots: {} (SVG files in {})",
+                r.cases.0,
+                r.cases.1,
+                r.plots,
+                r.html.display(),
+                r.plots_dir.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
     }
 }
 

@@ -87,6 +87,19 @@ pub fn read_csv_table(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), Ou
     Ok((header, rows))
 }
 
+/// Every record of a CSV file as `(1-based start line, fields)`, the header included, with
+/// no check of the record lengths (for user-written tables: the caller checks and names
+/// the line). A leading UTF-8 byte-order mark (spreadsheet exports) is dropped.
+pub fn read_csv_records(path: &Path) -> Result<Vec<(usize, Vec<String>)>, OutputError> {
+    let text = fs::read_to_string(path).map_err(|e| OutputError::io(path, "read", e))?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    parse_records(text).map_err(|line| OutputError::Parse {
+        path: path.to_path_buf(),
+        line,
+        reason: "unterminated quote".into(),
+    })
+}
+
 /// Reject an empty header or a row whose length differs from the header's.
 fn check_shape(
     path: &Path,

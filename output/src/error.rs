@@ -85,7 +85,7 @@ impl OutputError {
     }
 
     /// Shorthand for an [`OutputError::Io`].
-    pub(crate) fn io(path: &Path, action: &'static str, source: io::Error) -> Self {
+    pub fn io(path: &Path, action: &'static str, source: io::Error) -> Self {
         OutputError::Io {
             path: path.to_path_buf(),
             action,

@@ -74,7 +74,7 @@ pub struct SeriesReport {
     pub entries: Vec<PvdEntry>,
 }
 
-fn parse_err(path: &Path, reason: impl Into<String>) -> OutputError {
+pub(crate) fn parse_err(path: &Path, reason: impl Into<String>) -> OutputError {
     OutputError::Parse {
         path: path.to_path_buf(),
         line: 0,
@@ -83,7 +83,7 @@ fn parse_err(path: &Path, reason: impl Into<String>) -> OutputError {
 }
 
 /// The value of attribute `name` in the start tag `tag` (the text between `<` and `>`).
-fn attr(tag: &str, name: &str) -> Option<String> {
+pub(crate) fn attr(tag: &str, name: &str) -> Option<String> {
     let key = format!(" {name}=\"");
     let at = tag.find(&key)? + key.len();
     let end = tag[at..].find('"')? + at;
@@ -99,7 +99,7 @@ fn unescape(s: &str) -> String {
 }
 
 /// The text of `xml` between the first `<{name}` start tag and its `</{name}>`, or "".
-fn section<'x>(xml: &'x str, name: &str) -> &'x str {
+pub(crate) fn section<'x>(xml: &'x str, name: &str) -> &'x str {
     let open = format!("<{name}>");
     let Some(start) = xml.find(&open) else {
         return "";
@@ -110,7 +110,7 @@ fn section<'x>(xml: &'x str, name: &str) -> &'x str {
 }
 
 /// All `<DataArray …>` elements of `section`: (start tag, element content).
-fn data_arrays(section: &str) -> Vec<(&str, &str)> {
+pub(crate) fn data_arrays(section: &str) -> Vec<(&str, &str)> {
     let mut out = Vec::new();
     let mut rest = section;
     while let Some(at) = rest.find("<DataArray") {
@@ -206,7 +206,7 @@ pub fn read_vtu_info(path: &Path) -> Result<VtuInfo, OutputError> {
     })
 }
 
-fn find_bytes(hay: &[u8], needle: &[u8]) -> Option<usize> {
+pub(crate) fn find_bytes(hay: &[u8], needle: &[u8]) -> Option<usize> {
     hay.windows(needle.len()).position(|w| w == needle)
 }
 

@@ -1,0 +1,305 @@
+//! Tables and plots over groups of thermal cases.
+//!
+//! A group is the cases of one study (`study.name` in `summary.json`), or without studies
+//! the cases of one model, disc material, mass and effective radius (the speeds and, for
+//! strips, the planar/axisymmetric geometries of one row block of the source's Tables
+//! 6.7/6.8). Per group: the average-rise table (mass, r_e, speed, seed formula ΔT_avg, FE
+//! surface average, difference), average rise and peak temperature against speed (one
+//! series per geometry), and for sectors the 2D-vs-3D table (the layout of Table 6.10).
+//! Across groups: the average rise against speed per model, geometry and material, one
+//! FE and one formula series per load (the source's Fig. 6.16).
+
+use std::collections::BTreeMap;
+
+use output::{Chart, Legend, Series, SeriesStyle};
+
+use super::{plot_id, Block, Plot, KELVIN_OFFSET};
+use crate::case::CaseResult;
+
+fn group_key(c: &CaseResult) -> String {
+    match c.study() {
+        Some(s) => format!("study {s}"),
+        None => format!(
+            "{} · {} · {} kg · r_e {:.0} mm",
+            c.model(),
+            c.text("materials.disc.name"),
+            c.number("load.mass").unwrap_or(f64::NAN),
+            c.number("pad_band.effective_radius").unwrap_or(f64::NAN) * 1e3
+        ),
+    }
+}
+
+/// (mass, r_e mm, speed km/h) of a case, for sorting rows.
+fn load_of(c: &CaseResult) -> (f64, f64, f64) {
+    (
+        c.number("load.mass").unwrap_or(f64::NAN),
+        c.number("pad_band.effective_radius").unwrap_or(f64::NAN) * 1e3,
+        c.speed_kmph().unwrap_or(f64::NAN),
+    )
+}
+
+/// `series[label] = (speed, value)` points, sorted by speed.
+fn by_label(
+    cases: &[&CaseResult],
+    label: impl Fn(&CaseResult) -> String,
+    value: impl Fn(&CaseResult) -> Option<f64>,
+) -> Vec<(String, Vec<(f64, f64)>)> {
+    let mut m: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+    for c in cases {
+        if let (Some(v), Some(y)) = (c.speed_kmph(), value(c)) {
+            m.entry(label(c)).or_default().push((v, y));
+        }
+    }
+    m.into_iter()
+        .map(|(k, mut p)| {
+            p.sort_by(|a, b| a.0.total_cmp(&b.0));
+            (k, p)
+        })
+        .collect()
+}
+
+/// The group sections and the Fig. 6.16 plots.
+pub(crate) fn group_blocks(b: &mut Vec<Block>, thermal: &[&CaseResult]) {
+    if thermal.is_empty() {
+        return;
+    }
+    let mut groups: BTreeMap<String, Vec<&CaseResult>> = BTreeMap::new();
+    for c in thermal {
+        groups.entry(group_key(c)).or_default().push(c);
+    }
+    b.push(Block::Heading(
+        2,
+        "groups".into(),
+        "Average surface rise and peak temperature by group".into(),
+    ));
+    b.push(Block::Paragraph(
+        "Seed formula: ΔT_avg = K1 m V₁² / (4 ρ c A_p L) (half the kinetic energy spread through the swept ring, K1 = 1.1, L = 6 mm). FE: the time average of the surface rise at r_e over the stop. The source reports these side by side (its Tables 6.7 and 6.8); only one of its values survives (see the reported/ data).".into(),
+    ));
+    fig_616(b, thermal);
+    for (key, mut cases) in groups {
+        cases.sort_by(|a, b| {
+            load_of(a)
+                .partial_cmp(&load_of(b))
+                .unwrap_or(std::cmp::Ordering::Equal)
+                .then(a.name.cmp(&b.name))
+        });
+        group_section(b, &key, &cases);
+    }
+}
+
+fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
+    b.push(Block::Heading(3, format!("group-{key}"), key.to_string()));
+    let header = [
+        "case",
+        "geometry",
+        "mass (kg)",
+        "r_e (mm)",
+        "speed (km/h)",
+        "ΔT_avg seed formula (K)",
+        "FE surface average rise (K)",
+        "FE − formula (%)",
+        "peak temperature",
+    ]
+    .map(String::from)
+    .to_vec();
+    let rows: Vec<Vec<String>> = cases
+        .iter()
+        .map(|c| {
+            let (m, re, v) = load_of(c);
+            let seed = c.number("seed_check.delta_t_avg_seed").unwrap_or(f64::NAN);
+            let fe = c
+                .number("seed_check.fe_surface_avg_rise")
+                .unwrap_or(f64::NAN);
+            vec![
+                c.name.clone(),
+                c.text("geometry").to_string(),
+                format!("{m}"),
+                format!("{re:.0}"),
+                format!("{v:.0}"),
+                format!("{seed:.2}"),
+                format!("{fe:.2}"),
+                format!("{:+.1}", 100.0 * (fe - seed) / seed),
+                super::kelvin(c.number("max_temperature.value").unwrap_or(f64::NAN)),
+            ]
+        })
+        .collect();
+    b.push(Block::Table(header, rows, None));
+    let geometry = |c: &CaseResult| {
+        let mut l = format!("{} {}", c.model(), c.text("geometry"));
+        if key.starts_with("study ") {
+            let (m, re, _) = load_of(c);
+            l = format!(
+                "{l} {} {m} kg r_e {re:.0} mm",
+                c.text("materials.disc.name")
+            );
+        }
+        l
+    };
+    let mut rise: Vec<Series> = by_label(
+        cases,
+        |c| format!("FE {}", geometry(c)),
+        |c| c.number("seed_check.fe_surface_avg_rise"),
+    )
+    .into_iter()
+    .map(|(l, p)| Series::new(l, p, SeriesStyle::LineMarkers))
+    .collect();
+    // The formula does not depend on the geometry: one series per load.
+    let formula = by_label(
+        cases,
+        |c| {
+            if key.starts_with("study ") {
+                format!("seed formula {}", geometry(c))
+            } else {
+                "seed formula".into()
+            }
+        },
+        |c| c.number("seed_check.delta_t_avg_seed"),
+    );
+    let mut seen = Vec::new();
+    for (l, mut p) in formula {
+        p.dedup_by(|a, b| a.0 == b.0);
+        if !seen.contains(&p) {
+            seen.push(p.clone());
+            rise.push(Series::new(l, p, SeriesStyle::Dashed));
+        }
+    }
+    b.push(Block::Plot(Plot {
+        id: plot_id(key, "avg-rise"),
+        caption: format!("{key}: average surface temperature rise against the initial speed, FE (solid) and the seed formula (dashed)"),
+        chart: Chart {
+            title: format!("{key}: average surface rise"),
+            x_label: "initial speed V₁ (km/h)".into(),
+            y_label: "average surface rise (K = °C)".into(),
+            secondary: None,
+            series: rise,
+            legend: Legend::default(),
+        },
+    }));
+    let peak: Vec<Series> = by_label(
+        cases,
+        |c| geometry(c),
+        |c| c.number("max_temperature.value"),
+    )
+    .into_iter()
+    .map(|(l, p)| Series::new(l, p, SeriesStyle::LineMarkers))
+    .collect();
+    b.push(Block::Plot(Plot {
+        id: plot_id(key, "peak"),
+        caption: format!(
+            "{key}: peak temperature (over all nodes and steps) against the initial speed"
+        ),
+        chart: Chart {
+            title: format!("{key}: peak temperature"),
+            x_label: "initial speed V₁ (km/h)".into(),
+            y_label: "peak temperature (K)".into(),
+            secondary: Some((-KELVIN_OFFSET, "peak temperature (°C)".into())),
+            series: peak,
+            legend: Legend::default(),
+        },
+    }));
+    table_2d_3d(b, cases);
+}
+
+/// Table 6.10 layout: per sector case, the sector and both strips' peak temperature, its
+/// time, surface temperature at the stop and average rise, and sector − strip in %.
+fn table_2d_3d(b: &mut Vec<Block>, cases: &[&CaseResult]) {
+    let sectors: Vec<&&CaseResult> = cases
+        .iter()
+        .filter(|c| c.value("comparison_2d_3d").is_some_and(|v| !v.is_null()))
+        .collect();
+    if sectors.is_empty() {
+        return;
+    }
+    let header = [
+        "case",
+        "model",
+        "peak temperature (K)",
+        "peak time (s)",
+        "surface T at stop (K)",
+        "average rise (K)",
+        "sector − strip: peak (%)",
+        "at stop (%)",
+        "average rise (%)",
+    ]
+    .map(String::from)
+    .to_vec();
+    let mut rows = Vec::new();
+    for c in sectors {
+        for (model, label) in [
+            ("sector3d", "3D sector"),
+            ("strip2d_planar", "2D planar strip"),
+            ("strip2d_axisymmetric", "2D axisymmetric strip"),
+        ] {
+            let n = |k: &str| c.number(&format!("comparison_2d_3d.{model}.{k}"));
+            let f = |v: Option<f64>, d: usize| {
+                v.map_or_else(|| "–".to_string(), |v| format!("{v:.d$}"))
+            };
+            rows.push(vec![
+                c.name.clone(),
+                label.into(),
+                f(n("peak_temperature"), 2),
+                f(n("peak_time"), 3),
+                f(n("surface_temperature_at_stop"), 2),
+                f(n("avg_surface_rise"), 2),
+                f(n("sector_minus_strip.peak_temperature_pct"), 2),
+                f(n("sector_minus_strip.surface_temperature_at_stop_pct"), 2),
+                f(n("sector_minus_strip.avg_surface_rise_pct"), 2),
+            ]);
+        }
+    }
+    b.push(Block::Paragraph("2D against 3D (the layout of the source's Table 6.10): the sector and the planar and axisymmetric strips of the same section and load.".into()));
+    b.push(Block::Table(header, rows, None));
+}
+
+/// Fig. 6.16: average rise against speed per model/geometry and material, one FE (solid)
+/// and one formula (dashed) series per load.
+fn fig_616(b: &mut Vec<Block>, thermal: &[&CaseResult]) {
+    let mut by: BTreeMap<String, Vec<&CaseResult>> = BTreeMap::new();
+    for c in thermal {
+        by.entry(format!(
+            "{} {} · {}",
+            c.model(),
+            c.text("geometry"),
+            c.text("materials.disc.name")
+        ))
+        .or_default()
+        .push(c);
+    }
+    for (key, cases) in by {
+        let load = |c: &CaseResult| {
+            let (m, re, _) = load_of(c);
+            format!("{m} kg, r_e {re:.0} mm")
+        };
+        let mut series: Vec<Series> = by_label(
+            &cases,
+            |c| format!("FE {}", load(c)),
+            |c| c.number("seed_check.fe_surface_avg_rise"),
+        )
+        .into_iter()
+        .enumerate()
+        .map(|(k, (l, p))| Series::new(l, p, SeriesStyle::LineMarkers).with_colour(k))
+        .collect();
+        series.extend(
+            by_label(
+                &cases,
+                |c| format!("formula {}", load(c)),
+                |c| c.number("seed_check.delta_t_avg_seed"),
+            )
+            .into_iter()
+            .enumerate()
+            .map(|(k, (l, p))| Series::new(l, p, SeriesStyle::Dashed).with_colour(k)),
+        );
+        b.push(Block::Plot(Plot {
+            id: plot_id(&key, "fig-6-16"),
+            caption: format!("{key}: average surface rise against speed per load (the source's Fig. 6.16): FE solid, seed formula dashed"),
+            chart: Chart {
+                title: format!("average surface rise: {key}"),
+                x_label: "initial speed V₁ (km/h)".into(),
+                y_label: "average surface rise (K = °C)".into(),
+                secondary: None,
+                series,
+                legend: Legend::default(),
+            },
+        }));
+    }
+}
