@@ -8,8 +8,9 @@
 //!
 //! A reported curve r(t) against a history column b(t) (both piecewise linear) is compared
 //! over the overlap [t_a, t_b] of their time ranges, on the union of both time grids in
-//! it: max |d| and the time-weighted RMS, √((1/(t_b − t_a)) ∫ d² dt) with d² integrated by
-//! the trapezoidal rule on that grid; and the difference at the reported peak,
+//! it: max |d| and the time-weighted RMS, √((1/(t_b − t_a)) ∫ d² dt), exact for the
+//! piecewise-linear d (d is linear between union grid points, so each interval adds
+//! Δt (d₀² + d₀d₁ + d₁²)/3); and the difference at the reported peak,
 //! b(t*) − r(t*) with t* the time of the largest reported value. Its tolerance applies to
 //! max |d| (relative: to max |d_i| / |r_i|).
 
@@ -503,7 +504,7 @@ pub struct CurveStats {
     pub max_abs: f64,
     /// max |b − r| / |r|.
     pub max_rel: f64,
-    /// √((1/(t_b − t_a)) ∫ (b − r)² dt), trapezoidal on the union grid.
+    /// √((1/(t_b − t_a)) ∫ (b − r)² dt), exact for the piecewise-linear curves.
     pub rms: f64,
     /// t* of the largest reported value in the overlap.
     pub peak_time: f64,
