@@ -543,7 +543,8 @@ pub fn curve_stats(reported: &[(f64, f64)], computed: &[(f64, f64)]) -> Option<C
         let integral: f64 = d
             .windows(2)
             .map(|w| {
-                0.5 * (w[1].0 - w[0].0) * ((w[0].2 - w[0].1).powi(2) + (w[1].2 - w[1].1).powi(2))
+                let (d0, d1) = (w[0].2 - w[0].1, w[1].2 - w[1].1);
+                (w[1].0 - w[0].0) * (d0 * d0 + d0 * d1 + d1 * d1) / 3.0
             })
             .sum();
         (integral / (tb - ta)).sqrt()
