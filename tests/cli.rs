@@ -6,6 +6,9 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+#[path = "cli/report.rs"]
+mod report;
+
 const STRIP: &str = "cases/seeds/strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml";
 
 /// A fresh scratch directory under the target directory's tmp.

@@ -178,7 +178,14 @@ pub fn chart_svg(chart: &Chart) -> Result<String, OutputError> {
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
                 .collect();
             let line = colour.stroke_width(2);
-            let anno = match s.style {
+            // A line through one point draws nothing: show it as a marker.
+            let style = match s.style {
+                SeriesStyle::Line | SeriesStyle::Dashed if pts.len() < 2 => {
+                    SeriesStyle::LineMarkers
+                }
+                st => st,
+            };
+            let anno = match style {
                 SeriesStyle::Line => ctx.draw_series(LineSeries::new(pts, line)),
                 SeriesStyle::Dashed => ctx.draw_series(DashedLineSeries::new(pts, 8, 5, line)),
                 SeriesStyle::Markers => {
@@ -193,11 +200,15 @@ pub fn chart_svg(chart: &Chart) -> Result<String, OutputError> {
             .map_err(draw_err)?;
             // Legend sample: two segments (a gap between them for a dashed series) and a
             // marker (radius 0 for plain lines).
-            let (a, b, radius) = match s.style {
-                SeriesStyle::Markers => ((10, 10), (10, 10), 4),
-                SeriesStyle::LineMarkers => ((0, 10), (10, 20), 3),
-                SeriesStyle::Dashed => ((0, 7), (13, 20), 0),
-                SeriesStyle::Line => ((0, 10), (10, 20), 0),
+            let (a, b) = match s.style {
+                SeriesStyle::Markers => ((10, 10), (10, 10)),
+                SeriesStyle::Dashed => ((0, 7), (13, 20)),
+                SeriesStyle::Line | SeriesStyle::LineMarkers => ((0, 10), (10, 20)),
+            };
+            let radius = match style {
+                SeriesStyle::Markers => 4,
+                SeriesStyle::LineMarkers => 3,
+                _ => 0,
             };
             anno.label(s.label.as_str()).legend(move |(x, y)| {
                 EmptyElement::at((x, y))

@@ -109,11 +109,9 @@ fn evaluate(table: &ReportedTable, row: &Row, case: &CaseResult) -> Result<Outco
     let absolute =
         row.quantity.absolute_temperature() && row.unit.dim == crate::units::Dim::Temperature;
     let unit = row.unit;
-    if let Reported::Curve(curve) = &row.reported {
-        return compare_curve(table, row, case, &curve.points);
-    }
-    let Reported::Number(reported) = row.reported else {
-        unreachable!("curves handled above")
+    let reported = match &row.reported {
+        Reported::Curve(curve) => return compare_curve(table, row, case, &curve.points),
+        Reported::Number(v) => *v,
     };
     let (b_si, note) = brakefe_value(table, row, case)?;
     let r_si = unit.to_si(reported, absolute);
@@ -264,7 +262,7 @@ fn brakefe_value(
                     )
                 })
         }
-        Quantity::History => unreachable!("curves are compared in compare_curve"),
+        Quantity::History => Err(err("value", "a history row needs a curve file".into())),
     }
 }
 

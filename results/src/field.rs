@@ -141,7 +141,8 @@ pub fn field_near(
 /// nearest to that point, as `(depth m, T K)` sorted by depth.
 pub fn thickness_profile(case: &CaseResult, f: &VtuFields, r: f64) -> Vec<(f64, f64)> {
     let p = target(case, r, 0.0, None);
-    let (inplane, depth): (fn(&[f64; 3]) -> [f64; 2], usize) = if case.model() == "sector3d" {
+    type InPlane = fn(&[f64; 3]) -> [f64; 2];
+    let (inplane, depth): (InPlane, usize) = if case.model() == "sector3d" {
         (|q| [q[0], q[1]], 2)
     } else {
         (|q| [q[0], 0.0], 1)

@@ -6,7 +6,7 @@
 //! | [`case`]     | one case's `summary.json` and histories; a results directory      |
 //! | [`units`]    | units (K, °C, Pa, MPa, m, mm, s, …) and tolerances                |
 //! | [`reported`] | the reported-values table `case,quantity,value,unit,time,location,tolerance,source` |
-//! | [`compare`]  | each reported row against the results; `comparison.csv`           |
+//! | [`mod@compare`]  | each reported row against the results; `comparison.csv`           |
 //! | [`field`]    | values from stored field files (nearest node, profiles)           |
 //! | [`report`]   | the self-contained HTML report and its SVG plots                  |
 //!

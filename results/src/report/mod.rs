@@ -7,7 +7,7 @@
 //! the source's Tables 6.7/6.8), average rise and peak temperature against speed, and for
 //! sectors the 2D-vs-3D table (Table 6.10 layout); the average rise against speed per model
 //! and material (the source's Fig. 6.16); per thermal case its numbers and plots
-//! ([`thermal`]); per dynamics case ([`dynamics`]).
+//! (`thermal.rs`); per dynamics case (`dynamics.rs`).
 //!
 //! Plots are collected as [`output::Chart`]s first and drawn in parallel.
 
