@@ -42,7 +42,7 @@ table{border-collapse:collapse;margin:0.8em 0;font-size:0.9em}\
 td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}\
 th{background:#eee}td.t,th.t{text-align:left}\
 figure.plot{display:inline-block;margin:0.5em;vertical-align:top}\
-figcaption{font-size:0.85em;color:#555;max-width:720px}\
+figcaption{font-size:0.85em;color:#555;max-width:720px}nav{font-size:0.8em;line-height:1.6}\
 .bad{background:#fdd}.ok{background:#dfd}nav a{margin-right:1em}";
 
 /// An HTML document being built: body text and the number of figures so far.

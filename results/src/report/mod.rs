@@ -17,7 +17,7 @@ mod thermal;
 
 use std::path::{Path, PathBuf};
 
-use output::html::{slug, Page};
+use output::html::{escape, slug, Page};
 use output::{chart_svg, Chart};
 use rayon::prelude::*;
 
@@ -41,6 +41,8 @@ pub(crate) enum Block {
     Paragraph(String),
     Table(Vec<String>, Vec<Vec<String>>, Option<Vec<String>>),
     Plot(Plot),
+    /// Links `(element id, text)` to sections of the page.
+    Nav(Vec<(String, String)>),
 }
 
 /// What was written.
@@ -80,7 +82,12 @@ pub fn write_report(
     comparison: Option<&Comparison>,
     html: &Path,
 ) -> Result<ReportSummary, ResultsError> {
-    let blocks = build_blocks(results_dir, cases, comparison)?;
+    let plots_dir = plots_dir_for(html);
+    let plots_name = plots_dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let blocks = build_blocks(results_dir, cases, comparison, &plots_name)?;
     let plots: Vec<&Plot> = blocks
         .iter()
         .filter_map(|b| {
@@ -96,7 +103,6 @@ pub fn write_report(
         .map(|p| chart_svg(&p.chart))
         .collect::<Result<_, _>>()?;
 
-    let plots_dir = plots_dir_for(html);
     let staged = output::StagedDir::new(&plots_dir)?;
     plots.par_iter().zip(&svgs).try_for_each(|(p, svg)| {
         output::atomic_write(&staged.path().join(format!("{}.svg", p.id)), svg.as_bytes())
@@ -112,6 +118,13 @@ pub fn write_report(
             Block::Plot(p) => {
                 page.figure(&p.id, &p.caption, &svgs[k], p.chart.series.len());
                 k += 1;
+            }
+            Block::Nav(links) => {
+                let items: Vec<String> = links
+                    .iter()
+                    .map(|(id, t)| format!("<a href=\"#{}\">{}</a>", escape(&slug(id)), escape(t)))
+                    .collect();
+                page.raw(&format!("<nav>{}</nav>", items.join(" ")));
             }
         }
     }
@@ -133,6 +146,7 @@ fn build_blocks(
     results_dir: &Path,
     cases: &[CaseResult],
     comparison: Option<&Comparison>,
+    plots_name: &str,
 ) -> Result<Vec<Block>, ResultsError> {
     let mut b = vec![Block::Heading(
         1,
@@ -151,8 +165,21 @@ fn build_blocks(
         "{} thermal and {} dynamics cases. Temperatures in K with °C alongside (°C = K − 273.15; a rise is the same number in K and °C). Plots are also in the {} folder as SVG files.",
         thermal.len(),
         dynamic.len(),
-        "report_plots"
+        plots_name
     )));
+    let mut links = Vec::new();
+    if comparison.is_some() {
+        links.push(("comparison".to_string(), "comparison".to_string()));
+    }
+    if !thermal.is_empty() {
+        links.push(("groups".into(), "groups".into()));
+    }
+    links.extend(
+        cases
+            .iter()
+            .map(|c| (format!("case-{}", c.name), c.name.clone())),
+    );
+    b.push(Block::Nav(links));
     if let Some(c) = comparison {
         comparison_blocks(&mut b, c);
     }
