@@ -80,7 +80,7 @@ enum Command {
         /// Reported values to tabulate and overlay.
         #[arg(long)]
         reported: Option<PathBuf>,
-        /// The HTML file (default RESULTS/report.html; plots in <stem>_plots/ beside it).
+        /// The HTML file (default RESULTS/report.html; plots in STEM_plots/ beside it).
         #[arg(long)]
         out: Option<PathBuf>,
     },
