@@ -67,7 +67,10 @@ pub fn compare(results_dir: &Path, table: &ReportedTable) -> Result<Comparison, 
     for row in &table.rows {
         if !cases.contains_key(&row.case) {
             let dir = results_dir.join(&row.case);
-            if row.case.contains(['/', '\\']) || !dir.join("summary.json").is_file() {
+            if row.case.contains(['/', '\\'])
+                || row.case.starts_with('.')
+                || !dir.join("summary.json").is_file()
+            {
                 return Err(row_err(
                     table,
                     row,

@@ -15,6 +15,7 @@ use output::{Chart, Legend, Series, SeriesStyle};
 
 use super::{plot_id, Block, Plot, KELVIN_OFFSET};
 use crate::case::CaseResult;
+use crate::compare::{short, Comparison};
 
 fn group_key(c: &CaseResult) -> String {
     match c.study() {
@@ -59,7 +60,11 @@ fn by_label(
 }
 
 /// The group sections and the Fig. 6.16 plots.
-pub(crate) fn group_blocks(b: &mut Vec<Block>, thermal: &[&CaseResult]) {
+pub(crate) fn group_blocks(
+    b: &mut Vec<Block>,
+    thermal: &[&CaseResult],
+    comparison: Option<&Comparison>,
+) {
     if thermal.is_empty() {
         return;
     }
@@ -84,6 +89,9 @@ pub(crate) fn group_blocks(b: &mut Vec<Block>, thermal: &[&CaseResult]) {
                 .then(a.name.cmp(&b.name))
         });
         group_section(b, &key, &cases);
+        if let Some(c) = comparison {
+            group_comparison(b, &cases, c);
+        }
     }
 }
 
@@ -302,4 +310,49 @@ fn fig_616(b: &mut Vec<Block>, thermal: &[&CaseResult]) {
             },
         }));
     }
+}
+
+/// The comparison rows of the group's cases (reported, brakefe, difference, within).
+fn group_comparison(b: &mut Vec<Block>, cases: &[&CaseResult], c: &Comparison) {
+    let rows: Vec<Vec<String>> = c
+        .outcomes
+        .iter()
+        .filter(|o| cases.iter().any(|k| k.name == o.row.case))
+        .map(|o| {
+            let u = o.row.unit.name;
+            vec![
+                o.row.case.clone(),
+                o.row.quantity.name(),
+                o.row.location_text.clone(),
+                format!("{} {u}", short(o.reported)),
+                format!("{} {u}", short(o.brakefe)),
+                format!("{} {u}", short(o.difference)),
+                match o.within {
+                    Some(true) => "yes".into(),
+                    Some(false) => "no".into(),
+                    None => "-".into(),
+                },
+                o.row.source.clone(),
+            ]
+        })
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    b.push(Block::Paragraph(
+        "Reported values of this group's cases:".into(),
+    ));
+    let header = [
+        "case",
+        "quantity",
+        "location",
+        "reported",
+        "brakefe",
+        "difference",
+        "within",
+        "source",
+    ]
+    .map(String::from)
+    .to_vec();
+    b.push(Block::Table(header, rows, None));
 }

@@ -187,7 +187,7 @@ fn build_blocks(
         .par_iter()
         .map(|c| thermal::case_blocks(c, comparison))
         .collect::<Result<_, _>>()?;
-    groups::group_blocks(&mut b, &thermal);
+    groups::group_blocks(&mut b, &thermal, comparison);
     if !thermal.is_empty() {
         b.push(Block::Heading(
             2,
