@@ -1,7 +1,9 @@
 //! `brakefe`: the command line over the `cases` crate.
 //!
-//! - `brakefe run CASE.toml [--out DIR]`
-//! - `brakefe batch [CASES_OR_DIRS…] [--out DIR] [--jobs N]` (no inputs: the seed cases)
+//! - `brakefe run CASE.toml [--set KEY=VALUE…] [--case NAME] [--out DIR]`
+//! - `brakefe batch [CASES_STUDIES_OR_DIRS…] [--out DIR] [--jobs N]` (no inputs: the seeds)
+//! - `brakefe study STUDY.toml --list`
+//! - `brakefe check CASES_STUDIES_OR_DIRS…`
 //! - `brakefe mesh CASE.toml [--out DIR]`
 
 use anyhow::{Context, Result};
@@ -33,9 +35,33 @@ struct Cli {
 enum Command {
     /// Run one case; outputs go to `DIR/<case name>/` (default DIR = out).
     Run {
+        /// A case file, or a study file with `--case NAME`.
         case: PathBuf,
+        /// Override a value: dotted key = TOML value (`load.mass=261`,
+        /// `disc.material=stainless_steel`); repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// The case of a study file to run (see `brakefe study FILE --list`).
+        #[arg(long = "case", value_name = "NAME")]
+        case_name: Option<String>,
         #[arg(long, default_value = "out")]
         out: PathBuf,
+    },
+    /// Print the cases a study file generates (name and axis values), without running.
+    Study {
+        study: PathBuf,
+        /// List the cases (the default).
+        #[arg(long)]
+        list: bool,
+        /// Also write each case as `DIR/<name>.toml` (to inspect or run them one by one).
+        #[arg(long, value_name = "DIR")]
+        write: Option<PathBuf>,
+    },
+    /// Validate cases, studies and directories without running them; one line per case;
+    /// exit status 1 if any fails.
+    Check {
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
     },
     /// Run many cases in parallel (default: the shipped seed cases) and write DIR/summary.csv.
     Batch {
@@ -48,7 +74,8 @@ enum Command {
     },
     /// Time the stages of cases (median of --repeat runs, release build recommended).
     Bench {
-        /// Case files (default: the default strip and sector seed cases).
+        /// Case files (default: the strip and sector seed cases
+        /// strip2d-ci-191kg-r55-60kmph-planar and sector3d-ci-191kg-r55-60kmph).
         cases: Vec<PathBuf>,
         #[arg(long, default_value_t = 5)]
         repeat: usize,
@@ -76,19 +103,33 @@ fn main() -> ExitCode {
 fn real_main() -> Result<ExitCode> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { case, out } => {
-            let name = cases::case_name(&case)?;
-            cases::batch::prepare_out(&out)?;
-            let o = cases::run_case(&case, &out.join(name))?;
-            say!("{}: {} → {}", o.name, o.model, o.out_dir.display());
-            for (k, v) in &o.metrics {
-                say!("  {k:<24} {v}");
+        Command::Run {
+            case,
+            set,
+            case_name,
+            out,
+        } => run(&case, &set, case_name.as_deref(), &out),
+        Command::Study {
+            study,
+            list: _,
+            write,
+        } => {
+            let (st, generated) = cases::study::load(&study)?;
+            say!("study {} ({}): {} cases", st.name, study.display(), generated.len());
+            for c in &generated {
+                say!("{}  {}", c.name, c.values_text());
             }
-            for w in &o.warnings {
-                say!("warning: {w}");
+            if let Some(dir) = write {
+                std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+                for c in &generated {
+                    let path = dir.join(format!("{}.toml", c.name));
+                    output::atomic_write(&path, cases::trace::toml_text(&c.doc).as_bytes())?;
+                }
+                say!("{} case files written to {}", generated.len(), dir.display());
             }
             Ok(ExitCode::SUCCESS)
         }
+        Command::Check { inputs } => check(&inputs),
         Command::Mesh { case, out } => {
             let dir = out.join(format!("{}-mesh", cases::case_name(&case)?));
             cases::batch::prepare_out(&out)?;
@@ -102,13 +143,12 @@ fn real_main() -> Result<ExitCode> {
             out,
         } => {
             let files = if files.is_empty() {
-                let seeds = cases::batch::seed_dir();
-                vec![
-                    seeds.join("strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml"),
-                    seeds.join("sector3d/sector3d-ci-191kg-r55-60kmph.toml"),
-                ]
+                ["strip2d-ci-191kg-r55-60kmph-planar", "sector3d-ci-191kg-r55-60kmph"]
+                    .iter()
+                    .map(|n| cases::batch::seed_case(n).with_context(|| format!("no seed {n}")))
+                    .collect::<Result<Vec<_>>>()?
             } else {
-                files
+                cases::batch::collect_all(&files)?
             };
             bench(&files, repeat.max(1), &out)?;
             Ok(ExitCode::SUCCESS)
@@ -131,7 +171,7 @@ fn batch(inputs: Vec<PathBuf>, out: &std::path::Path, jobs: Option<usize>) -> Re
         .context("building the thread pool")?;
     // a bar on a terminal; plain lines (one per case) on a pipe or file
     let bar = if std::io::stderr().is_terminal() {
-        let (files, errors) = cases::batch::collect_lenient(&inputs);
+        let (files, errors) = cases::batch::collect_cases(&inputs);
         let bar = ProgressBar::new((files.len() + errors.len()) as u64);
         bar.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
@@ -181,6 +221,104 @@ fn batch(inputs: Vec<PathBuf>, out: &std::path::Path, jobs: Option<usize>) -> Re
     })
 }
 
+/// `brakefe run`: one case file (or one case of a study), with `--set` overrides checked
+/// before anything runs; prints the rounded summary with units.
+fn run(
+    file: &std::path::Path,
+    sets: &[String],
+    case_name: Option<&str>,
+    out: &std::path::Path,
+) -> Result<ExitCode> {
+    let input = if cases::batch::is_study_file(file) {
+        let all = cases::batch::study_inputs(file)?;
+        let names: Vec<String> = all.iter().filter_map(|c| c.name().ok()).collect();
+        match case_name {
+            Some(n) => all.into_iter().find(|c| c.name().is_ok_and(|m| m == n)).with_context(|| {
+                format!("{}: no case `{n}`; the study has {}", file.display(), names.join(", "))
+            })?,
+            None if all.len() == 1 => all.into_iter().next().context("one case")?,
+            None => anyhow::bail!(
+                "{} is a study of {} cases: pick one with --case NAME ({}), or run them all \
+                 with `brakefe batch`",
+                file.display(),
+                names.len(),
+                names.join(", ")
+            ),
+        }
+    } else {
+        if let Some(n) = case_name {
+            anyhow::bail!("--case {n}: {} is a case file, not a study", file.display());
+        }
+        cases::batch::CaseInput {
+            file: file.to_path_buf(),
+            generated: None,
+        }
+    };
+    let ctx = cases::CaseContext {
+        file: file.to_path_buf(),
+        out_dir: out.to_path_buf(),
+    };
+    let doc = cases::apply_overrides(&ctx, input.doc()?, sets)?;
+    let name = match doc.get("name") {
+        Some(toml::Value::String(n)) => {
+            cases::parse::check_name(&ctx, n)?;
+            n.clone()
+        }
+        _ => cases::case_name(file)?,
+    };
+    cases::batch::prepare_out(out)?;
+    let ctx = cases::CaseContext {
+        file: file.to_path_buf(),
+        out_dir: out.join(&name),
+    };
+    let trace = cases::trace::Trace {
+        case_toml: cases::trace::toml_text(&doc),
+        study: input.generated.as_ref().map(|g| g.info.clone()),
+    };
+    let o = cases::run_doc(&ctx, doc, &trace, std::time::Instant::now())?;
+    say!("{}: {} → {}", o.name, o.model, o.out_dir.display());
+    for line in cases::readout::terminal_lines(&o) {
+        say!("  {line}");
+    }
+    for w in &o.warnings {
+        say!("warning: {w}");
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `brakefe check`: validate every case (studies expanded) without running; one line per
+/// case, exit status 1 if any fails.
+fn check(inputs: &[PathBuf]) -> Result<ExitCode> {
+    let (found, errors) = cases::batch::collect_cases(inputs);
+    let mut failed = errors.len();
+    for (p, e) in &errors {
+        say!("FAILED {}: {e}", p.display());
+    }
+    for c in &found {
+        let ctx = cases::CaseContext {
+            file: c.file.clone(),
+            out_dir: PathBuf::new(),
+        };
+        let verdict = c
+            .doc()
+            .and_then(|d| cases::validate(&ctx, d))
+            .and_then(|m| c.name().map(|n| (n, m)));
+        match verdict {
+            Ok((name, model)) => say!("ok     {name} ({}) {}", model.name(), c.file.display()),
+            Err(e) => {
+                failed += 1;
+                say!("FAILED {}: {e}", c.label());
+            }
+        }
+    }
+    say!("{} cases checked, {failed} failed", found.len() + errors.len());
+    Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
 /// The line printed for a finished batch row: `[n] ok NAME (s)` or `[n] FAILED NAME: error`.
 fn row_line(n: usize, row: &cases::batch::BatchRow) -> String {
     match &row.result {
@@ -199,19 +337,19 @@ fn row_line(n: usize, row: &cases::batch::BatchRow) -> String {
 
 /// Run each case `repeat` times and print the median of every timing stage that the
 /// case's summary.json reports, with the machine's thread count.
-fn bench(files: &[PathBuf], repeat: usize, out: &std::path::Path) -> Result<()> {
+fn bench(files: &[cases::batch::CaseInput], repeat: usize, out: &std::path::Path) -> Result<()> {
     say!(
         "brakefe bench: {} threads, median of {repeat} runs (seconds)",
         rayon::current_num_threads()
     );
     for f in files {
-        let dir = out.join(cases::case_name(f)?);
+        let dir = out.join(f.name()?);
         let mut stages: Vec<(String, Vec<f64>)> = Vec::new();
         let mut wall = Vec::new();
         let mut info = String::new();
         for _ in 0..repeat {
             let clock = std::time::Instant::now();
-            cases::run_case(f, &dir)?;
+            f.run(&dir)?;
             wall.push(clock.elapsed().as_secs_f64());
             let text = std::fs::read_to_string(dir.join("summary.json"))
                 .context("reading summary.json")?;
@@ -231,7 +369,7 @@ fn bench(files: &[PathBuf], repeat: usize, out: &std::path::Path) -> Result<()> 
                 v["nodes"], v["elements"], v["dofs"], v["steps"]
             );
         }
-        say!("{}  ({info})", f.display());
+        say!("{}  ({info})", f.label());
         stages.push(("wall (incl. output)".into(), wall));
         for (k, mut xs) in stages {
             xs.sort_by(f64::total_cmp);

@@ -27,6 +27,14 @@ pub enum CaseError {
     /// The model was valid input but the analysis failed (singular system, bad mesh…).
     #[error("{file}: analysis failed: {reason}")]
     Analysis { file: PathBuf, reason: String },
+    /// A case derived from another file (a study case, a run with `--set`) was refused:
+    /// where it came from (the study case and its axis values, or the `--set` argument)
+    /// and the error of the derived document.
+    #[error("{origin}: {source}")]
+    Derived {
+        origin: String,
+        source: Box<CaseError>,
+    },
     /// Writing results failed; nothing was left half-written.
     #[error("{file}: writing results to {dir}: {reason}")]
     Output {

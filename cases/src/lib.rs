@@ -8,7 +8,10 @@ pub mod batch;
 pub mod dynamics;
 pub mod error;
 pub mod parse;
+pub mod readout;
+pub mod study;
 pub mod thermal;
+pub mod trace;
 
 pub use error::CaseError;
 
@@ -53,6 +56,16 @@ pub enum ModelKind {
 }
 
 impl ModelKind {
+    /// The `model` keyword.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Thermal(thermal::ThermalKind::Strip) => "strip2d",
+            ModelKind::Thermal(thermal::ThermalKind::Sector) => "sector3d",
+            ModelKind::Frame2d => "frame2d",
+            ModelKind::BouncePitch => "bounce_pitch",
+        }
+    }
+
     const ALL: &'static str = "strip2d, sector3d, frame2d, bounce_pitch";
 
     /// Read the `model` key of a document.
@@ -77,7 +90,7 @@ impl ModelKind {
     }
 }
 
-fn read(file: &Path) -> Result<String, CaseError> {
+pub(crate) fn read(file: &Path) -> Result<String, CaseError> {
     std::fs::read_to_string(file).map_err(|e| CaseError::File {
         file: file.to_path_buf(),
         reason: format!("cannot read: {e}"),
@@ -94,11 +107,104 @@ pub fn run_case(file: &Path, out_dir: &Path) -> Result<CaseOutcome, CaseError> {
         out_dir: out_dir.to_path_buf(),
     };
     let doc = parse::parse_toml(&ctx, &text)?;
-    match ModelKind::of(&ctx, &doc)? {
-        ModelKind::Thermal(kind) => thermal::run(&ctx, kind, doc, started),
-        ModelKind::Frame2d => dynamics::run_frame2d(&ctx, doc),
-        ModelKind::BouncePitch => dynamics::run_bounce_pitch(&ctx, doc),
+    let trace = trace::Trace::of(&doc);
+    run_doc(&ctx, doc, &trace, started)
+}
+
+/// Run a case document already in memory (a study case, a case with `--set` overrides):
+/// `ctx.file` is the file it came from (errors name it), `ctx.out_dir` where its outputs
+/// go; `trace` is recorded beside them (`case.toml`, `summary.json`'s `brakefe` and
+/// `study`). `started` is when the case began (for the timing).
+pub fn run_doc(
+    ctx: &CaseContext,
+    doc: toml::Table,
+    trace: &trace::Trace,
+    started: std::time::Instant,
+) -> Result<CaseOutcome, CaseError> {
+    match ModelKind::of(ctx, &doc)? {
+        ModelKind::Thermal(kind) => thermal::run(ctx, kind, doc, started, trace),
+        ModelKind::Frame2d => dynamics::run_frame2d_traced(ctx, doc, trace),
+        ModelKind::BouncePitch => dynamics::run_bounce_pitch_traced(ctx, doc, trace),
     }
+}
+
+/// Check a case document without running it: the typed schema of its model, the
+/// budgets that are known before meshing (strip mesh size, output files), and for a
+/// thermal case the resolved inputs (materials, pad band, load, time step); for a
+/// dynamics case its model is built (no integration). Returns the model.
+pub fn validate(ctx: &CaseContext, doc: toml::Table) -> Result<ModelKind, CaseError> {
+    let kind = ModelKind::of(ctx, &doc)?;
+    match kind {
+        ModelKind::Thermal(k) => {
+            let case = thermal::ThermalCase::parse(ctx, k, doc)?;
+            thermal::resolve::resolve(ctx, &case.common)?;
+        }
+        ModelKind::Frame2d => {
+            let case = dynamics::frame2d::parse_frame2d(ctx, doc)?;
+            dynamics::frame2d::build_frame_model(ctx, &case)?;
+        }
+        ModelKind::BouncePitch => {
+            let case = dynamics::bounce_pitch::parse_bounce_pitch(ctx, doc)?;
+            dynamics::bounce_pitch::build_bp_model(ctx, &case)?;
+        }
+    }
+    Ok(kind)
+}
+
+/// Read and parse a TOML file (syntax errors name the file, line and column).
+pub fn read_doc(file: &Path) -> Result<toml::Table, CaseError> {
+    let text = read(file)?;
+    let ctx = CaseContext {
+        file: file.to_path_buf(),
+        out_dir: PathBuf::new(),
+    };
+    parse::parse_toml(&ctx, &text)
+}
+
+/// The case of `file` with `--set KEY=VALUE` overrides applied ([`apply_overrides`]).
+pub fn with_overrides(file: &Path, sets: &[String]) -> Result<toml::Table, CaseError> {
+    let doc = read_doc(file)?;
+    let ctx = CaseContext {
+        file: file.to_path_buf(),
+        out_dir: PathBuf::new(),
+    };
+    apply_overrides(&ctx, doc, sets)
+}
+
+/// A case document (read from `ctx.file`) with `--set KEY=VALUE` overrides applied
+/// ([`study::parse_set`]), then checked with [`validate`]; an error caused by an override
+/// names its `--set` argument. Without overrides the document is returned unchecked.
+pub fn apply_overrides(
+    ctx: &CaseContext,
+    mut doc: toml::Table,
+    sets: &[String],
+) -> Result<toml::Table, CaseError> {
+    let file = &ctx.file;
+    let mut keys = Vec::new();
+    for arg in sets {
+        let (key, value) = study::parse_set(arg).map_err(|e| ctx.input_error("--set", e))?;
+        study::set_dotted(&mut doc, &key, value)
+            .map_err(|e| ctx.input_error(key.clone(), format!("`--set {arg}`: {e}")))?;
+        keys.push((key, arg.clone()));
+    }
+    if keys.is_empty() {
+        return Ok(doc);
+    }
+    validate(ctx, doc.clone()).map_err(|e| {
+        let set_keys: Vec<String> = keys.iter().map(|(k, _)| k.clone()).collect();
+        let origin = format!("{} with --set", file.display());
+        match study::blame(e, &set_keys, "--set", &origin) {
+            CaseError::Derived { origin, source } => {
+                // name the whole argument, not just its key
+                let origin = keys.iter().fold(origin, |o, (k, arg)| {
+                    o.replace(&format!("--set `{k}`"), &format!("`--set {arg}`"))
+                });
+                CaseError::Derived { origin, source }
+            }
+            other => other,
+        }
+    })?;
+    Ok(doc)
 }
 
 /// Mesh a thermal case and write only the mesh; returns the VTU path.

@@ -21,8 +21,8 @@ pub mod summary;
 pub mod table;
 pub mod vehicle;
 
-pub use bounce_pitch::run_bounce_pitch;
-pub use frame2d::run_frame2d;
+pub use bounce_pitch::{run_bounce_pitch, run_bounce_pitch_traced};
+pub use frame2d::{run_frame2d, run_frame2d_traced};
 
 #[cfg(test)]
 mod tests {

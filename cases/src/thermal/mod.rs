@@ -64,12 +64,14 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<ThermalSetup, CaseError> {
 
 /// Run a thermal case end to end — model, transient, stress pass, 2D-vs-3D comparison,
 /// summary — and write its result directory. `started` is when the case began (for
-/// `timing.total`).
+/// `timing.total`). `trace` is recorded beside the results (`case.toml`, the `brakefe` and
+/// `study` blocks of `summary.json`).
 pub fn run(
     ctx: &CaseContext,
     kind: ThermalKind,
     doc: toml::Table,
     started: Instant,
+    trace: &crate::trace::Trace,
 ) -> Result<CaseOutcome, CaseError> {
     let case = ThermalCase::parse(ctx, kind, doc)?;
     let setup = setup_case(ctx, &case)?;
@@ -94,7 +96,7 @@ pub fn run(
         warnings,
     );
     summary.timing.total = started.elapsed().as_secs_f64();
-    write::write_thermal(ctx, &setup, &result, stress.as_ref(), &summary)?;
+    write::write_thermal(ctx, &setup, &result, stress.as_ref(), &summary, trace)?;
     Ok(CaseOutcome {
         name: summary.case.clone(),
         model: summary.model.to_string(),

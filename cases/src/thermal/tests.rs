@@ -315,7 +315,14 @@ fn non_finite_summary_is_refused_and_nothing_is_committed() {
         let result = super::run_thermal(&ctx, &setup).unwrap();
         let mut summary = super::ThermalSummary::new(&setup, &result, None, None, Vec::new());
         poison(&mut summary);
-        let e = super::write::write_thermal(&ctx, &setup, &result, None, &summary).unwrap_err();
+        let e = super::write::write_thermal(
+            &ctx,
+            &setup,
+            &result,
+            None,
+            &summary,
+            &crate::trace::Trace::of(&toml::Table::new()),
+        ).unwrap_err();
         let msg = e.to_string();
         assert!(matches!(e, CaseError::Output { .. }), "{msg}");
         assert!(

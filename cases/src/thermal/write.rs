@@ -101,6 +101,7 @@ pub fn write_thermal(
     result: &ThermalResult,
     stress: Option<&StressOutputs>,
     summary: &ThermalSummary,
+    trace: &crate::trace::Trace,
 ) -> Result<PathBuf, CaseError> {
     let staged = StagedDir::new(&ctx.out_dir).map_err(|e| out_err(ctx, e))?;
     let dir = staged.path().to_path_buf();
@@ -112,7 +113,7 @@ pub fn write_thermal(
         write_stress_series(ctx, &dir, setup, result, st)?;
         write_stress_history(ctx, &dir, result, st)?;
     }
-    output::write_json(&dir.join("summary.json"), summary).map_err(|e| out_err(ctx, e))?;
+    crate::trace::write_traced(&dir, summary, trace).map_err(|e| out_err(ctx, e))?;
     staged.commit().map_err(|e| out_err(ctx, e))
 }
 

@@ -55,6 +55,17 @@ pub struct BpModalSummary {
 /// Run a `bounce_pitch` case from its parsed document: writes `history.csv` and
 /// `summary.json` into a staged directory that replaces `ctx.out_dir` when complete.
 pub fn run_bounce_pitch(ctx: &CaseContext, doc: toml::Table) -> Result<CaseOutcome, CaseError> {
+    let trace = crate::trace::Trace::of(&doc);
+    run_bounce_pitch_traced(ctx, doc, &trace)
+}
+
+/// [`run_bounce_pitch`] recording `trace` beside the results (`case.toml`, the `brakefe`
+/// and `study` blocks of `summary.json`).
+pub fn run_bounce_pitch_traced(
+    ctx: &CaseContext,
+    doc: toml::Table,
+    trace: &crate::trace::Trace,
+) -> Result<CaseOutcome, CaseError> {
     let case = parse_bounce_pitch(ctx, doc)?;
     let model = build_bp_model(ctx, &case)?;
     let res = analyse_bp(ctx, &case, &model)?;
@@ -70,7 +81,7 @@ pub fn run_bounce_pitch(ctx: &CaseContext, doc: toml::Table) -> Result<CaseOutco
     )
     .map_err(oe)?;
     let summary = bp_summary(&case, &model, &res, nm);
-    output::write_json(&dir.join("summary.json"), &summary).map_err(oe)?;
+    crate::trace::write_traced(dir, &summary, trace).map_err(oe)?;
     let out_dir = staged.commit().map_err(oe)?;
     Ok(CaseOutcome {
         name: case.name,

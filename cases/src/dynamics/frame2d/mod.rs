@@ -26,7 +26,7 @@ mod vtk;
 pub use analysis::{analyse_frame, FrameResults, FrameSolution};
 pub use lab::{LabComparison, LabInputs};
 pub use model::{build_frame_model, FrameModel};
-pub use run::run_frame2d;
+pub use run::{run_frame2d, run_frame2d_traced};
 pub use schema::{
     parse_frame2d, BeamLineSpec, BeamSpec, ConstraintSpec, DofOutputSpec, DofRef,
     ElementOutputSpec, ElementSpec, Frame2dCase, FrameLoadStepSpec, FrameTransientSpec, LabFormula,

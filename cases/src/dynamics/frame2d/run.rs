@@ -15,6 +15,17 @@ use std::time::Instant;
 /// (+ `history_reduced.csv`), `summary.json`, `frame.pvd` + `frame_NNNN.vtu`, `modes.pvd` +
 /// `mode_N.vtu` into a staged directory that replaces `ctx.out_dir` when complete.
 pub fn run_frame2d(ctx: &CaseContext, doc: toml::Table) -> Result<CaseOutcome, CaseError> {
+    let trace = crate::trace::Trace::of(&doc);
+    run_frame2d_traced(ctx, doc, &trace)
+}
+
+/// [`run_frame2d`] recording `trace` beside the results (`case.toml`, the `brakefe` and
+/// `study` blocks of `summary.json`).
+pub fn run_frame2d_traced(
+    ctx: &CaseContext,
+    doc: toml::Table,
+    trace: &crate::trace::Trace,
+) -> Result<CaseOutcome, CaseError> {
     let start = Instant::now();
     let case = parse_frame2d(ctx, doc)?;
     let model = build_frame_model(ctx, &case)?;
@@ -34,7 +45,7 @@ pub fn run_frame2d(ctx: &CaseContext, doc: toml::Table) -> Result<CaseOutcome, C
     let staged = output::StagedDir::new(&ctx.out_dir).map_err(oe)?;
     write_fields(staged.path(), &case, &model, &res).map_err(oe)?;
     let summary = frame_summary(&case, &model, &res, nm, start.elapsed().as_secs_f64());
-    output::write_json(&staged.path().join("summary.json"), &summary).map_err(oe)?;
+    crate::trace::write_traced(staged.path(), &summary, trace).map_err(oe)?;
     let out_dir = staged.commit().map_err(oe)?;
     Ok(CaseOutcome {
         name: case.name,

@@ -1,0 +1,223 @@
+//! What a person reads of a finished case: the rounded terminal summary of `run`/`batch`
+//! and the fixed, unit-labelled columns of `summary.csv`. Both are read back from the
+//! case's own `summary.json` and `case.toml`, so they show exactly what was written.
+
+use crate::CaseOutcome;
+use serde_json::Value;
+
+/// 0 °C in K.
+const ZERO_CELSIUS: f64 = 273.15;
+
+/// A case's `summary.json` and `case.toml` as read back (empty when missing).
+pub struct Written {
+    pub summary: Value,
+    pub case: toml::Table,
+}
+
+impl Written {
+    /// Read the files of a finished case.
+    pub fn read(o: &CaseOutcome) -> Self {
+        let summary = std::fs::read_to_string(o.out_dir.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .unwrap_or(Value::Null);
+        let case = std::fs::read_to_string(o.out_dir.join(crate::trace::CASE_COPY))
+            .ok()
+            .and_then(|t| t.parse().ok())
+            .unwrap_or_default();
+        Written { summary, case }
+    }
+
+    fn num(&self, path: &[&str]) -> Option<f64> {
+        path.iter()
+            .try_fold(&self.summary, |v, k| v.get(k))
+            .and_then(Value::as_f64)
+    }
+
+    fn text(&self, path: &[&str]) -> Option<String> {
+        path.iter()
+            .try_fold(&self.summary, |v, k| v.get(k))
+            .and_then(Value::as_str)
+            .map(str::to_string)
+    }
+
+    fn case_num(&self, table: &str, key: &str) -> Option<f64> {
+        match self.case.get(table)?.get(key)? {
+            toml::Value::Float(x) => Some(*x),
+            toml::Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        }
+    }
+}
+
+/// `429.75 K (156.60 °C)`.
+pub fn kelvin(t: f64) -> String {
+    format!("{t:.2} K ({:.2} °C)", t - ZERO_CELSIUS)
+}
+
+/// The rounded, unit-labelled lines `run` prints for a finished case.
+pub fn terminal_lines(o: &CaseOutcome) -> Vec<String> {
+    let w = Written::read(o);
+    if o.model == "strip2d" || o.model == "sector3d" {
+        thermal_lines(&w)
+    } else {
+        o.metrics
+            .iter()
+            .map(|(k, v)| format!("{k:<22} {}", significant(*v)))
+            .collect()
+    }
+}
+
+/// A number to 6 significant digits, without trailing zeros in the exponent form.
+pub fn significant(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        let digits = (5 - x.abs().log10().floor() as i32).clamp(0, 9) as usize;
+        format!("{x:.digits$}")
+    } else {
+        format!("{x:.5e}")
+    }
+}
+
+fn thermal_lines(w: &Written) -> Vec<String> {
+    let mut lines = Vec::new();
+    if let (Some(t), Some(at)) = (
+        w.num(&["max_temperature", "value"]),
+        w.num(&["max_temperature", "time"]),
+    ) {
+        let mut where_ = Vec::new();
+        for (k, label) in [("r", "r"), ("x", "x")] {
+            if let Some(v) = w.num(&["max_temperature", "location", k]) {
+                where_.push(format!("{label} = {:.1} mm", v * 1e3));
+            }
+        }
+        if let Some(th) = w.num(&["max_temperature", "location", "theta_deg"]) {
+            where_.push(format!("θ = {th:.1}°"));
+        }
+        lines.push(format!(
+            "peak temperature {} at {at:.2} s, {}",
+            kelvin(t),
+            where_.join(", ")
+        ));
+    }
+    if let (Some(ts), Some(a)) = (
+        w.num(&["load", "stop_time"]),
+        w.num(&["load", "deceleration"]),
+    ) {
+        lines.push(format!("stop after {ts:.2} s at {a:.3} m/s²"));
+    }
+    if let Some(fe) = w.num(&["seed_check", "fe_surface_avg_rise"]) {
+        let seed = w
+            .num(&["seed_check", "delta_t_avg_seed"])
+            .map(|s| format!(" (seed formula {s:.2} K)"))
+            .unwrap_or_default();
+        lines.push(format!("average surface rise at r_e {fe:.2} K{seed}"));
+    }
+    if let Some(q) = w.num(&["load", "total_heat_face"]) {
+        lines.push(format!("heat into one face {:.1} kJ", q / 1e3));
+    }
+    if let (Some(s), Some(at)) = (
+        w.num(&["stress", "max_von_mises", "value"]),
+        w.num(&["stress", "max_von_mises", "time"]),
+    ) {
+        lines.push(format!("peak von Mises stress {:.1} MPa at {at:.2} s", s / 1e6));
+    }
+    for (key, label) in [
+        ("strip2d_planar", "planar"),
+        ("strip2d_axisymmetric", "axisymmetric"),
+    ] {
+        if let Some(p) = w.num(&[
+            "comparison_2d_3d",
+            key,
+            "sector_minus_strip",
+            "peak_temperature_pct",
+        ]) {
+            lines.push(format!("sector peak vs {label} strip {p:+.2} %"));
+        }
+    }
+    if let Some(r) = w.num(&["energy", "balance_residual"]) {
+        lines.push(format!("energy balance residual {r:.1e}"));
+    }
+    lines
+}
+
+/// The input columns of `summary.csv` (filled for thermal cases).
+pub const INPUT_COLUMNS: [&str; 9] = [
+    "geometry",
+    "disc_material",
+    "pad_material",
+    "mass [kg]",
+    "speed [km/h]",
+    "effective_radius [m]",
+    "pad_width [m]",
+    "half_thickness [m]",
+    "film_coefficient [W/(m^2 K)]",
+];
+
+/// The thermal metrics and their column headers, in order.
+pub const THERMAL_METRICS: [(&str, &str); 17] = [
+    ("max_temperature", "max_temperature [K]"),
+    ("max_temperature_time", "max_temperature_time [s]"),
+    ("deceleration", "deceleration [m/s^2]"),
+    ("k1", "k1 [-]"),
+    ("stop_time", "stop_time [s]"),
+    ("partition", "partition [-]"),
+    ("swept_area", "swept_area [m^2]"),
+    ("q0", "q0 [W/m^2]"),
+    ("total_heat_face", "total_heat_face [J]"),
+    ("fe_surface_avg_rise", "fe_surface_avg_rise [K]"),
+    ("seed_delta_t_avg", "seed_delta_t_avg [K]"),
+    ("balance_residual", "balance_residual [-]"),
+    ("max_von_mises", "max_von_mises [Pa]"),
+    ("max_von_mises_time", "max_von_mises_time [s]"),
+    ("peak_vs_planar_pct", "peak_vs_planar_pct [%]"),
+    ("peak_vs_axisymmetric_pct", "peak_vs_axisymmetric_pct [%]"),
+    ("max_temperature_r", "max_temperature_r [m]"),
+];
+
+/// The dynamics metrics and their column headers: the fixed ones, then the peaks of the
+/// seed cases' named outputs. A peak of another output is appended after these.
+pub const DYNAMICS_METRICS: [(&str, &str); 12] = [
+    ("mode1_hz", "mode1 [Hz]"),
+    ("mode2_hz", "mode2 [Hz]"),
+    ("zeta1", "zeta1 [-]"),
+    ("zeta2", "zeta2 [-]"),
+    ("y_peak", "y_peak [m]"),
+    ("theta_peak", "theta_peak [rad]"),
+    ("guyan_vs_full_rel", "guyan_vs_full_rel [-]"),
+    ("fe_vs_lab_rel", "fe_vs_lab_rel [-]"),
+    ("UY_CG_peak", "UY_CG_peak [m]"),
+    ("ROTZ_CG_peak", "ROTZ_CG_peak [rad]"),
+    ("rotor_angle_peak", "rotor_angle_peak [rad]"),
+    ("shaft_torque_peak", "shaft_torque_peak [N m]"),
+];
+
+/// The input cells of a finished case ([`INPUT_COLUMNS`]; empty for a dynamics case).
+pub fn input_cells(o: &CaseOutcome, w: &Written) -> Vec<String> {
+    if !(o.model == "strip2d" || o.model == "sector3d") {
+        return vec![String::new(); INPUT_COLUMNS.len()];
+    }
+    let num = |x: Option<f64>| x.map(|v| format!("{v}")).unwrap_or_default();
+    let speed = w
+        .case_num("load", "speed_kmph")
+        .or_else(|| w.num(&["load", "speed"]).map(|v| v * 3.6));
+    vec![
+        w.text(&["geometry"]).unwrap_or_default(),
+        w.text(&["materials", "disc", "name"]).unwrap_or_default(),
+        w.text(&["materials", "pad", "name"]).unwrap_or_default(),
+        num(w.num(&["load", "mass"])),
+        num(speed),
+        num(w.num(&["pad_band", "effective_radius"])),
+        num(w.num(&["pad_band", "width"])),
+        num(w.case_num("disc", "half_thickness")),
+        num(w.num(&["convection", "film_coefficient"])),
+    ]
+}
+
+/// The metrics of a case with `max_temperature_r` added (the radius of the peak).
+pub fn metrics_with_location(o: &CaseOutcome, w: &Written) -> Vec<(String, f64)> {
+    let mut m = o.metrics.clone();
+    if let Some(r) = w.num(&["max_temperature", "location", "r"]) {
+        m.push(("max_temperature_r".into(), r));
+    }
+    m
+}
