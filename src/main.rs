@@ -115,17 +115,27 @@ fn real_main() -> Result<ExitCode> {
             write,
         } => {
             let (st, generated) = cases::study::load(&study)?;
-            say!("study {} ({}): {} cases", st.name, study.display(), generated.len());
+            say!(
+                "study {} ({}): {} cases",
+                st.name,
+                study.display(),
+                generated.len()
+            );
             for c in &generated {
                 say!("{}  {}", c.name, c.values_text());
             }
             if let Some(dir) = write {
-                std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+                std::fs::create_dir_all(&dir)
+                    .with_context(|| format!("creating {}", dir.display()))?;
                 for c in &generated {
                     let path = dir.join(format!("{}.toml", c.name));
                     output::atomic_write(&path, cases::trace::toml_text(&c.doc).as_bytes())?;
                 }
-                say!("{} case files written to {}", generated.len(), dir.display());
+                say!(
+                    "{} case files written to {}",
+                    generated.len(),
+                    dir.display()
+                );
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -143,10 +153,13 @@ fn real_main() -> Result<ExitCode> {
             out,
         } => {
             let files = if files.is_empty() {
-                ["strip2d-ci-191kg-r55-60kmph-planar", "sector3d-ci-191kg-r55-60kmph"]
-                    .iter()
-                    .map(|n| cases::batch::seed_case(n).with_context(|| format!("no seed {n}")))
-                    .collect::<Result<Vec<_>>>()?
+                [
+                    "strip2d-ci-191kg-r55-60kmph-planar",
+                    "sector3d-ci-191kg-r55-60kmph",
+                ]
+                .iter()
+                .map(|n| cases::batch::seed_case(n).with_context(|| format!("no seed {n}")))
+                .collect::<Result<Vec<_>>>()?
             } else {
                 cases::batch::collect_all(&files)?
             };
@@ -233,9 +246,16 @@ fn run(
         let all = cases::batch::study_inputs(file)?;
         let names: Vec<String> = all.iter().filter_map(|c| c.name().ok()).collect();
         match case_name {
-            Some(n) => all.into_iter().find(|c| c.name().is_ok_and(|m| m == n)).with_context(|| {
-                format!("{}: no case `{n}`; the study has {}", file.display(), names.join(", "))
-            })?,
+            Some(n) => all
+                .into_iter()
+                .find(|c| c.name().is_ok_and(|m| m == n))
+                .with_context(|| {
+                    format!(
+                        "{}: no case `{n}`; the study has {}",
+                        file.display(),
+                        names.join(", ")
+                    )
+                })?,
             None if all.len() == 1 => all.into_iter().next().context("one case")?,
             None => anyhow::bail!(
                 "{} is a study of {} cases: pick one with --case NAME ({}), or run them all \
@@ -311,7 +331,10 @@ fn check(inputs: &[PathBuf]) -> Result<ExitCode> {
             }
         }
     }
-    say!("{} cases checked, {failed} failed", found.len() + errors.len());
+    say!(
+        "{} cases checked, {failed} failed",
+        found.len() + errors.len()
+    );
     Ok(if failed == 0 {
         ExitCode::SUCCESS
     } else {

@@ -6,7 +6,19 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const STRIP: &str = "cases/seeds/strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml";
+/// The seed case strip2d-ci-191kg-r55-60kmph-planar (a case of the strip seed study),
+/// written once as a case file.
+fn strip() -> &'static str {
+    static FILE: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    FILE.get_or_init(|| {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli-seed");
+        fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("strip2d-ci-191kg-r55-60kmph-planar.toml");
+        let text = cases::batch::seed_text("strip2d-ci-191kg-r55-60kmph-planar");
+        output::atomic_write(&path, text.as_bytes()).unwrap();
+        path.display().to_string()
+    })
+}
 
 /// A fresh scratch directory under the target directory's tmp.
 fn scratch(tag: &str) -> PathBuf {
@@ -30,7 +42,7 @@ fn text(b: &[u8]) -> String {
 
 /// A seed case copied with another `name`.
 fn renamed(dir: &Path, file: &str, name: &str) -> PathBuf {
-    let src = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(STRIP)).unwrap();
+    let src = fs::read_to_string(strip()).unwrap();
     let mut lines: Vec<String> = src.lines().map(str::to_string).collect();
     let at = lines.iter().position(|l| l.starts_with("name =")).unwrap();
     lines[at] = format!("name = \"{name}\"");
@@ -102,12 +114,12 @@ fn batch_into_unwritable_output_fails_first() {
     let file = dir.join("plain-file");
     fs::write(&file, b"x").unwrap();
     let out = file.join("out");
-    let o = brakefe(&["batch", STRIP, "--out", out.to_str().unwrap()]);
+    let o = brakefe(&["batch", strip(), "--out", out.to_str().unwrap()]);
     let err = text(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains(&out.display().to_string()), "{err}");
     assert!(!err.contains("] ok") && !err.contains("FAILED"), "{err}");
-    let o = brakefe(&["run", STRIP, "--out", out.to_str().unwrap()]);
+    let o = brakefe(&["run", strip(), "--out", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains(&out.display().to_string()));
 }
@@ -135,7 +147,7 @@ fn racing_runs_of_one_case_all_succeed() {
         for _ in 0..2 {
             s.spawn(|| {
                 for _ in 0..8 {
-                    let o = brakefe(&["run", STRIP, "--out", out]);
+                    let o = brakefe(&["run", strip(), "--out", out]);
                     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
                 }
             });

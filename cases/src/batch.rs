@@ -98,7 +98,11 @@ impl CaseInput {
 
     /// The sort key: the directory of the file, then [`Self::sort_name`], then the file.
     fn key(&self) -> (PathBuf, String, PathBuf) {
-        let dir = self.file.parent().map(Path::to_path_buf).unwrap_or_default();
+        let dir = self
+            .file
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
         (dir, self.sort_name(), self.file.clone())
     }
 
@@ -132,6 +136,23 @@ impl CaseInput {
             Some(g) => format!("{} [{}]", self.file.display(), g.name),
             None => self.file.display().to_string(),
         }
+    }
+
+    /// The case as a file: a case file itself, a generated case written to
+    /// `dir/<name>.toml` (for tools that take files).
+    pub fn as_file(&self, dir: &Path) -> Result<PathBuf, CaseError> {
+        let Some(g) = &self.generated else {
+            return Ok(self.file.clone());
+        };
+        let path = dir.join(format!("{}.toml", g.name));
+        output::atomic_write(&path, crate::trace::toml_text(&g.doc).as_bytes()).map_err(|e| {
+            CaseError::Output {
+                file: self.file.clone(),
+                dir: dir.to_path_buf(),
+                reason: e.to_string(),
+            }
+        })?;
+        Ok(path)
     }
 
     /// Run the case into `out_dir`, recording its trace.
@@ -217,7 +238,9 @@ pub fn collect_all(inputs: &[PathBuf]) -> Result<Vec<CaseInput>, CaseError> {
 pub fn seed_case(name: &str) -> Option<CaseInput> {
     let cases = collect_all(&[seed_dir()]).ok()?;
     let stem = Path::new(name).file_stem()?.to_string_lossy().into_owned();
-    cases.into_iter().find(|c| c.name().is_ok_and(|n| n == stem))
+    cases
+        .into_iter()
+        .find(|c| c.name().is_ok_and(|n| n == stem))
 }
 
 /// The TOML text of the seed case `name` (see [`seed_case`]; `strip2d/NAME.toml` and
@@ -251,7 +274,11 @@ impl BatchRow {
 impl BatchRow {
     /// The order of rows: directory of the file, case name, file (as [`CaseInput`]s).
     fn key(&self) -> (PathBuf, String, PathBuf) {
-        let dir = self.file.parent().map(Path::to_path_buf).unwrap_or_default();
+        let dir = self
+            .file
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
         (dir, self.name.clone(), self.file.clone())
     }
 }
@@ -306,8 +333,7 @@ pub fn batch(
 /// makes it a failed row (an invalid name, or a name already taken by an earlier file
 /// of the batch: no case overwrites another).
 fn batch_names(files: &[CaseInput]) -> Vec<Result<String, CaseError>> {
-    let mut names: Vec<Result<String, CaseError>> =
-        files.par_iter().map(CaseInput::name).collect();
+    let mut names: Vec<Result<String, CaseError>> = files.par_iter().map(CaseInput::name).collect();
     for i in 0..names.len() {
         let Ok(n) = &names[i] else { continue };
         let first = names[..i]
@@ -453,7 +479,11 @@ fn summary_row(
                 String::new(),
                 "failed".into(),
                 format!("{:.4}", r.seconds),
-                result.as_ref().err().map(|e| e.to_string()).unwrap_or_default(),
+                result
+                    .as_ref()
+                    .err()
+                    .map(|e| e.to_string())
+                    .unwrap_or_default(),
                 String::new(),
             ]);
             v.extend((0..crate::readout::INPUT_COLUMNS.len()).map(|_| String::new()));

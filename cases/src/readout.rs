@@ -119,7 +119,10 @@ fn thermal_lines(w: &Written) -> Vec<String> {
         w.num(&["stress", "max_von_mises", "value"]),
         w.num(&["stress", "max_von_mises", "time"]),
     ) {
-        lines.push(format!("peak von Mises stress {:.1} MPa at {at:.2} s", s / 1e6));
+        lines.push(format!(
+            "peak von Mises stress {:.1} MPa at {at:.2} s",
+            s / 1e6
+        ));
     }
     for (key, label) in [
         ("strip2d_planar", "planar"),

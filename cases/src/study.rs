@@ -14,8 +14,8 @@
 //! "disc.material" = ["ci", "ss"]
 //! ```
 //!
-//! The cases are the full product of the factors: the `[axes]` keys in key order (a TOML
-//! table has no order), then the `[[zip]]` groups in file order; the last factor varies
+//! The cases are the full product of the factors: the `[axes]` keys in dotted-key order
+//! (a TOML table has no order), then the `[[zip]]` groups in file order; the last factor varies
 //! fastest. Each case is the base document with every axis key set to its value (a
 //! missing intermediate table is created), named by the template, and checked like a
 //! case file ([`crate::validate`]) before any case runs.
@@ -199,7 +199,9 @@ impl Study {
         }
         let template = match doc.remove("name") {
             Some(toml::Value::String(s)) => Some(s),
-            Some(v) => return Err(ctx.input_error("name", format!("{} must be a string", v.type_str()))),
+            Some(v) => {
+                return Err(ctx.input_error("name", format!("{} must be a string", v.type_str())))
+            }
             None => None,
         };
         let factors = parse_factors(ctx, &mut doc)?;
@@ -265,7 +267,10 @@ impl Study {
             )),
             many => Err(format!(
                 "`{{{p}}}` could be {}; write the whole key",
-                many.iter().map(|k| format!("`{{{k}}}`")).collect::<Vec<_>>().join(" or ")
+                many.iter()
+                    .map(|k| format!("`{{{k}}}`"))
+                    .collect::<Vec<_>>()
+                    .join(" or ")
             )),
         }
     }
@@ -280,11 +285,7 @@ impl Study {
 
     /// The name of a case from the template, or `study-<label>-<label>…` without one
     /// (the study name alone for a single case).
-    fn case_name(
-        &self,
-        ctx: &CaseContext,
-        picks: &[(usize, usize)],
-    ) -> Result<String, CaseError> {
+    fn case_name(&self, ctx: &CaseContext, picks: &[(usize, usize)]) -> Result<String, CaseError> {
         let label = |key: &str| -> Result<String, CaseError> {
             let (fi, row) = picks
                 .iter()
@@ -324,7 +325,10 @@ impl Study {
             out.push_str(&rest[..open]);
             let close = rest[open..].find('}').map_or(rest.len(), |c| open + c);
             let p = &rest[open + 1..close];
-            match self.placeholder_key(p).map_err(|e| ctx.input_error("name", e))? {
+            match self
+                .placeholder_key(p)
+                .map_err(|e| ctx.input_error("name", e))?
+            {
                 None => out.push_str(&self.name),
                 Some(key) => out.push_str(&label(&key)?),
             }
@@ -373,7 +377,11 @@ impl Study {
     }
 
     /// One case: the base with the picked rows set, named, then validated.
-    fn make_case(&self, ctx: &CaseContext, picks: &[(usize, usize)]) -> Result<StudyCase, CaseError> {
+    fn make_case(
+        &self,
+        ctx: &CaseContext,
+        picks: &[(usize, usize)],
+    ) -> Result<StudyCase, CaseError> {
         let mut doc = self.base.clone();
         let mut values = Vec::new();
         for &(fi, row) in picks {
@@ -398,8 +406,7 @@ impl Study {
         })?;
         case.doc.insert("name".into(), toml::Value::String(name));
         let keys: Vec<String> = case.values.iter().map(|(k, _)| k.clone()).collect();
-        crate::validate(ctx, case.doc.clone())
-            .map_err(|e| blame(e, &keys, "axis", &origin))?;
+        crate::validate(ctx, case.doc.clone()).map_err(|e| blame(e, &keys, "axis", &origin))?;
         Ok(case)
     }
 }
@@ -472,7 +479,10 @@ fn read_base(ctx: &CaseContext, rel: &str) -> Result<toml::Table, CaseError> {
     let dir = ctx.file.parent().unwrap_or(Path::new("."));
     let path = dir.join(rel);
     let text = std::fs::read_to_string(&path).map_err(|e| {
-        ctx.input_error("base", format!("cannot read the base case {}: {e}", path.display()))
+        ctx.input_error(
+            "base",
+            format!("cannot read the base case {}: {e}", path.display()),
+        )
     })?;
     let bctx = CaseContext {
         file: path,
@@ -480,7 +490,10 @@ fn read_base(ctx: &CaseContext, rel: &str) -> Result<toml::Table, CaseError> {
     };
     let doc = crate::parse::parse_toml(&bctx, &text)?;
     if is_study(&doc) {
-        return Err(ctx.input_error("base", format!("{} is a study, not a case", bctx.file.display())));
+        return Err(ctx.input_error(
+            "base",
+            format!("{} is a study, not a case", bctx.file.display()),
+        ));
     }
     Ok(doc)
 }
@@ -503,23 +516,35 @@ fn parse_factors(ctx: &CaseContext, doc: &mut toml::Table) -> Result<Vec<Factor>
             .enumerate()
             .map(|(i, v)| match v {
                 toml::Value::Table(t) => Ok(t),
-                v => Err(ctx.input_error(format!("zip[{i}]"), format!("{} must be a table", v.type_str()))),
+                v => Err(ctx.input_error(
+                    format!("zip[{i}]"),
+                    format!("{} must be a table", v.type_str()),
+                )),
             })
             .collect::<Result<_, _>>()?,
         Some(v) => {
-            return Err(ctx.input_error("zip", format!("{} must be an array of tables ([[zip]])", v.type_str())))
+            return Err(ctx.input_error(
+                "zip",
+                format!("{} must be an array of tables ([[zip]])", v.type_str()),
+            ))
         }
     };
     let mut factors = Vec::new();
     let mut list = Vec::new();
     flatten_lists(ctx, "axes", "", &axes, &mut list)?;
+    list.sort_by(|a, b| a.0.cmp(&b.0));
     for (key, values) in list {
-        factors.push((format!("axes.{key}"), vec![key], values.into_iter().map(|v| vec![v]).collect()));
+        factors.push((
+            format!("axes.{key}"),
+            vec![key],
+            values.into_iter().map(|v| vec![v]).collect(),
+        ));
     }
     for (i, z) in zips.iter().enumerate() {
         let at = format!("zip[{i}]");
         let mut list = Vec::new();
         flatten_lists(ctx, &at, "", z, &mut list)?;
+        list.sort_by(|a, b| a.0.cmp(&b.0));
         let Some(n) = list.first().map(|(_, v)| v.len()) else {
             return Err(ctx.input_error(at, "a zipped group needs keys"));
         };
@@ -530,7 +555,9 @@ fn parse_factors(ctx: &CaseContext, doc: &mut toml::Table) -> Result<Vec<Factor>
             ));
         }
         let keys: Vec<String> = list.iter().map(|(k, _)| k.clone()).collect();
-        let rows = (0..n).map(|r| list.iter().map(|(_, v)| v[r].clone()).collect()).collect();
+        let rows = (0..n)
+            .map(|r| list.iter().map(|(_, v)| v[r].clone()).collect())
+            .collect();
         factors.push((at, keys, rows));
     }
     let mut labels = Vec::new();
@@ -550,7 +577,9 @@ fn build_factors(
             if NOT_AXES.contains(&k.as_str()) {
                 return Err(ctx.input_error(
                     at.clone(),
-                    format!("`{k}` cannot be an axis (the name comes from the study's `name` template)"),
+                    format!(
+                        "`{k}` cannot be an axis (the name comes from the study's `name` template)"
+                    ),
                 ));
             }
             if seen.contains(&k.as_str()) {
@@ -579,16 +608,25 @@ fn build_factors(
                 Some((_, l)) => Some(
                     l.iter()
                         .map(|v| {
-                            plain(v).filter(|_| !matches!(v, toml::Value::Float(_))).ok_or_else(|| {
-                                ctx.input_error(format!("labels.{k}"), "labels are strings or integers")
-                            })
+                            plain(v)
+                                .filter(|_| !matches!(v, toml::Value::Float(_)))
+                                .ok_or_else(|| {
+                                    ctx.input_error(
+                                        format!("labels.{k}"),
+                                        "labels are strings or integers",
+                                    )
+                                })
                         })
                         .collect::<Result<Vec<_>, _>>()?,
                 ),
             };
             ls.push(l);
         }
-        out.push(Factor { keys, rows, labels: ls });
+        out.push(Factor {
+            keys,
+            rows,
+            labels: ls,
+        });
     }
     Ok(out)
 }
@@ -620,7 +658,9 @@ pub fn from_doc(ctx: &CaseContext, doc: toml::Table) -> Result<(Study, Vec<Study
 /// (`--set x=[1,`) is an error naming the argument.
 pub fn parse_set(arg: &str) -> Result<(String, toml::Value), String> {
     let Some((key, raw)) = arg.split_once('=') else {
-        return Err(format!("`--set {arg}`: expected KEY=VALUE (e.g. load.mass=261)"));
+        return Err(format!(
+            "`--set {arg}`: expected KEY=VALUE (e.g. load.mass=261)"
+        ));
     };
     let (key, raw) = (key.trim(), raw.trim());
     if key.is_empty() || key.split('.').any(|p| p.trim().is_empty()) {
@@ -635,7 +675,9 @@ pub fn parse_set(arg: &str) -> Result<(String, toml::Value), String> {
         }
     }
     let bare = raw.starts_with(|c: char| c.is_ascii_alphabetic())
-        && raw.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c));
+        && raw
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c));
     if bare {
         return Ok((key.to_string(), toml::Value::String(raw.to_string())));
     }

@@ -43,8 +43,7 @@ fn repo() -> PathBuf {
 
 /// A seed case with `edits` (from, to) applied and `append` added, run into `out`.
 fn run_edited(seed: &str, edits: &[(&str, &str)], append: &str, tmp: &Path, out: &str) -> PathBuf {
-    let file = cases::batch::seed_dir().join(seed);
-    let mut text = std::fs::read_to_string(&file).unwrap();
+    let mut text = cases::batch::seed_text(seed);
     for (from, to) in edits {
         assert!(text.contains(from), "{seed}: no {from:?} to edit");
         text = text.replace(from, to);

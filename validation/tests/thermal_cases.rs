@@ -23,7 +23,7 @@
 //! each with `steps = 10` (mesh, loads and everything else as shipped); set
 //! `BRAKEFE_FULL_CASES=1` to run them as shipped.
 
-use cases::batch::{collect, seed_dir};
+use cases::batch::{collect_all, seed_dir};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -204,13 +204,20 @@ fn coarse_copy(file: &Path, model: &str, copy: &Path) -> PathBuf {
 
 #[test]
 fn every_shipped_case_runs_and_its_outputs_parse() {
-    let files: Vec<PathBuf> = collect(&[seed_dir()]).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    // the study cases as files (the study's case written out), the dynamics files as they are
+    let gen = tmp.path().join("generated");
+    std::fs::create_dir_all(&gen).unwrap();
+    let files: Vec<PathBuf> = collect_all(&[seed_dir()])
+        .unwrap()
+        .iter()
+        .map(|c| c.as_file(&gen).unwrap())
+        .collect();
     assert!(
         !files.is_empty(),
         "no shipped cases under {}",
         seed_dir().display()
     );
-    let tmp = tempfile::tempdir().unwrap();
     let clock = Instant::now();
     let results: Vec<(PathBuf, String, f64, Result<String, String>)> = files
         .par_iter()
@@ -231,6 +238,7 @@ fn every_shipped_case_runs_and_its_outputs_parse() {
     for (f, model, secs, r) in &results {
         let name = f
             .strip_prefix(seed_dir())
+            .or_else(|_| f.strip_prefix(&gen))
             .unwrap_or(f)
             .display()
             .to_string();

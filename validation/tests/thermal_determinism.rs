@@ -14,7 +14,6 @@
 //! 400 × 8 mesh (3200 cells, more than one 2048-element assembly batch) with 20 steps
 //! covers the batched scatter. Tolerance: none (bit-for-bit).
 
-use cases::batch::seed_dir;
 use std::path::Path;
 
 fn run_in_pool(threads: usize, case: &Path, out: &Path) {
@@ -48,11 +47,10 @@ fn strip_timing(v: &mut serde_json::Value) {
 }
 
 fn check_case(name: &str, stress: bool) {
-    check_file(
-        name,
-        &seed_dir().join("strip2d").join(format!("{name}.toml")),
-        stress,
-    );
+    let tmp = tempfile::tempdir().unwrap();
+    let case = tmp.path().join(format!("{name}.toml"));
+    std::fs::write(&case, cases::batch::seed_text(name)).unwrap();
+    check_file(name, &case, stress);
 }
 
 fn check_file(name: &str, case: &Path, stress: bool) {
@@ -107,8 +105,7 @@ fn one_and_four_threads_give_identical_outputs_axisymmetric() {
 
 #[test]
 fn one_and_four_threads_give_identical_outputs_over_several_assembly_batches() {
-    let seed = seed_dir().join("strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml");
-    let text = std::fs::read_to_string(seed).unwrap();
+    let text = cases::batch::seed_text("strip2d-ci-191kg-r55-60kmph-planar");
     let fine = text
         .replace("radial_elements = 57", "radial_elements = 400")
         .replace("axial_elements = 2", "axial_elements = 8")

@@ -18,7 +18,7 @@
 //!
 //! Tolerances: 1e-8 is the issue's; measured values are ~1e-14.
 
-use cases::batch::{collect, seed_dir};
+use cases::batch::{collect_all, seed_dir};
 use cases::thermal::run_thermal;
 use cases::thermal::setup;
 use cases::CaseContext;
@@ -89,12 +89,13 @@ fn model_of(text: &str) -> Option<String> {
 
 #[test]
 fn every_shipped_strip_case_balances_energy() {
-    let files = collect(&[seed_dir()]).unwrap();
+    let files = collect_all(&[seed_dir()]).unwrap();
     let strips: Vec<(PathBuf, String)> = files
         .into_iter()
-        .filter_map(|f| {
-            let text = std::fs::read_to_string(&f).unwrap();
-            (model_of(&text).as_deref() == Some("strip2d")).then_some((f, text))
+        .filter_map(|c| {
+            let text = c.text().unwrap();
+            let name = PathBuf::from(format!("{}.toml", c.name().unwrap()));
+            (model_of(&text).as_deref() == Some("strip2d")).then_some((name, text))
         })
         .collect();
     println!("{} shipped strip2d cases", strips.len());

@@ -20,7 +20,7 @@ fn ctx(file: &Path) -> CaseContext {
 
 /// The seed text with the line starting `prefix` replaced by `line`.
 fn seed_with(prefix: &str, line: &str) -> String {
-    let text = std::fs::read_to_string(cases::batch::seed_dir().join(SEED)).expect("seed case");
+    let text = cases::batch::seed_text(SEED);
     let mut found = false;
     let out: Vec<String> = text
         .lines()
@@ -114,8 +114,13 @@ fn thermal_sanity_inline_material_limit() {
     assert!(w[0].message.contains("301 K"), "{}", w[0].message);
 }
 
-fn seeds(dir: &str) -> Vec<PathBuf> {
-    cases::batch::collect(&[cases::batch::seed_dir().join(dir)]).expect("seed directory")
+/// The seed cases under `cases/seeds/<dir>` (study cases expanded): a label and the text.
+fn seeds(dir: &str) -> Vec<(PathBuf, String)> {
+    cases::batch::collect_all(&[cases::batch::seed_dir().join(dir)])
+        .expect("seed directory")
+        .into_iter()
+        .map(|c| (PathBuf::from(c.label()), c.text().expect("seed case")))
+        .collect()
 }
 
 /// Every strip seed, and the first sector seed (the batch of all 72 is checked by
@@ -125,8 +130,7 @@ fn thermal_sanity_seeds_give_no_warnings() {
     let mut files = seeds("strip2d");
     assert_eq!(files.len(), 48);
     files.extend(seeds("sector3d").into_iter().take(1));
-    for f in files {
-        let text = std::fs::read_to_string(&f).expect("seed case");
+    for (f, text) in files {
         let (_, verdict) = run(&f, &text);
         let w = verdict.unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         assert!(w.is_empty(), "{}: {w:?}", f.display());

@@ -26,9 +26,7 @@ fn f(v: &serde_json::Value) -> f64 {
 
 #[test]
 fn meshio_reads_the_strip_result_collection() {
-    let seed = cases::batch::seed_dir().join("strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml");
-    let text = std::fs::read_to_string(seed)
-        .unwrap()
+    let text = cases::batch::seed_text("strip2d-ci-191kg-r55-60kmph-planar")
         .replace("steps = 200", "steps = 20")
         .replace("output_every = 10", "output_every = 1");
     assert!(text.contains("steps = 20\n") && text.contains("output_every = 1\n"));

@@ -275,13 +275,13 @@ fn missing_and_mistyped_values_keep_their_key() {
 /// Every shipped thermal seed case parses and resolves.
 #[test]
 fn seed_cases_parse() {
-    let files = crate::batch::collect(&[crate::batch::seed_dir()]).unwrap();
+    let files = crate::batch::collect_all(&[crate::batch::seed_dir()]).unwrap();
     let mut n = 0;
     for f in files {
-        let text = std::fs::read_to_string(&f).unwrap();
+        let text = f.text().unwrap();
         let table = crate::parse::parse_toml(&ctx(), &text).unwrap();
         if let crate::ModelKind::Thermal(kind) = crate::ModelKind::of(&ctx(), &table).unwrap() {
-            parse(kind, &text).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+            parse(kind, &text).unwrap_or_else(|e| panic!("{}: {e}", f.label()));
             n += 1;
         }
     }
@@ -322,7 +322,8 @@ fn non_finite_summary_is_refused_and_nothing_is_committed() {
             None,
             &summary,
             &crate::trace::Trace::of(&toml::Table::new()),
-        ).unwrap_err();
+        )
+        .unwrap_err();
         let msg = e.to_string();
         assert!(matches!(e, CaseError::Output { .. }), "{msg}");
         assert!(

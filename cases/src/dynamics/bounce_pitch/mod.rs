@@ -20,8 +20,8 @@ mod schema;
 pub use analysis::{analyse_bp, BpResults};
 pub use model::{bp_matrices, build_bp_model, BpModel};
 pub use run::{
-    bp_metrics, bp_summary, run_bounce_pitch, run_bounce_pitch_traced, BpModalSummary, BpSummary, BpTransientSummary,
-    StaticResponse,
+    bp_metrics, bp_summary, run_bounce_pitch, run_bounce_pitch_traced, BpModalSummary, BpSummary,
+    BpTransientSummary, StaticResponse,
 };
 pub use schema::{
     parse_bounce_pitch, BodySpec, BouncePitchCase, BpLoadStepSpec, BpTransientSpec, SupportSpec,
