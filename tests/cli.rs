@@ -227,3 +227,128 @@ fn doubtful_runs_warn_or_fail() {
     let fast_row = summary.lines().find(|l| l.starts_with("fast,")).unwrap();
     assert_eq!(fast_row.split(',').nth(col), Some("1"), "{summary}");
 }
+
+/// A small study in `dir`: the seed strip case as an inline base, 2 masses (zipped with
+/// their rear load fraction) × 2 materials.
+fn small_study(dir: &Path, extra_axis: &str) -> PathBuf {
+    let base: toml::Table = fs::read_to_string(strip()).unwrap().parse().unwrap();
+    let mut doc = toml::Table::new();
+    doc.insert("study".into(), "small".into());
+    doc.insert("name".into(), "small-{material}-{mass}kg".into());
+    doc.insert("base".into(), toml::Value::Table(base));
+    let text = format!(
+        "{}\n[axes]\n\"disc.material\" = [\"cast_iron\", \"stainless_steel\"]\n{extra_axis}\n\
+         [[zip]]\n\"load.mass\" = [191.0, 261.0]\n\"load.rear_load_fraction\" = [0.6283, 0.7145]\n",
+        toml::to_string(&doc).unwrap()
+    );
+    // `[axes]` after the base's tables starts a new top-level table
+    let path = dir.join("small.study.toml");
+    fs::write(&path, text).unwrap();
+    path
+}
+
+/// `study --list` prints the generated cases with their values; `check` validates a
+/// study and a case file (exit 0), and names the study file and the axis of an unknown
+/// key (exit 1); `batch STUDY` runs every case, records `case.toml` and the `study` and
+/// `brakefe` blocks, and writes the study column of summary.csv.
+#[test]
+fn study_list_check_and_batch() {
+    let dir = scratch("study");
+    let study = small_study(&dir, "");
+    let o = brakefe(&["study", study.to_str().unwrap(), "--list"]);
+    let said = text(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(said.contains("4 cases"), "{said}");
+    assert!(
+        said.contains("small-stainless_steel-261kg  disc.material = \"stainless_steel\", load.mass = 261.0, load.rear_load_fraction = 0.7145"),
+        "{said}"
+    );
+    let o = brakefe(&["check", study.to_str().unwrap(), strip()]);
+    let said = text(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{said}");
+    assert_eq!(said.lines().filter(|l| l.starts_with("ok ")).count(), 5, "{said}");
+    let bad = small_study(&dir, "\"disc.colour\" = [\"red\"]\n");
+    let o = brakefe(&["check", bad.to_str().unwrap()]);
+    let said = text(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{said}");
+    assert!(
+        said.contains("FAILED") && said.contains("small.study.toml") && said.contains("axis `disc.colour`"),
+        "{said}"
+    );
+    let study = small_study(&dir, "");
+    let out = dir.join("out");
+    let o = brakefe(&["batch", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let case: toml::Table = fs::read_to_string(out.join("small-cast_iron-261kg/case.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(case["load"]["mass"].as_float(), Some(261.0));
+    assert_eq!(case["name"].as_str(), Some("small-cast_iron-261kg"));
+    let s: serde_json::Value = serde_json::from_str(
+        &fs::read_to_string(out.join("small-cast_iron-261kg/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(s["study"]["name"], "small");
+    assert_eq!(s["study"]["values"]["load.rear_load_fraction"], 0.7145);
+    assert_eq!(s["brakefe"]["version"], env!("CARGO_PKG_VERSION"));
+    assert!(s["brakefe"]["git_revision"].is_string());
+    let csv = fs::read_to_string(out.join("summary.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for col in ["study", "disc_material", "mass [kg]", "max_temperature [K]"] {
+        assert!(header.contains(&col), "{col}: {header:?}");
+    }
+    assert_eq!(csv.lines().filter(|l| l.contains(",small,strip2d,ok,")).count(), 4, "{csv}");
+}
+
+/// `run --set` overrides a value (recorded in case.toml) and prints the rounded summary
+/// with units; a refused override names the `--set` argument; `run STUDY --case NAME`
+/// runs one case of a study.
+#[test]
+fn run_with_set_and_study_case() {
+    let dir = scratch("set");
+    let out = dir.join("out");
+    let o = brakefe(&[
+        "run",
+        strip(),
+        "--set",
+        "load.mass=261",
+        "--set",
+        "disc.material=stainless_steel",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let said = text(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(said.contains("peak temperature") && said.contains(" K (") && said.contains("°C) at "), "{said}");
+    let case: toml::Table =
+        fs::read_to_string(out.join("strip2d-ci-191kg-r55-60kmph-planar/case.toml"))
+            .unwrap()
+            .parse()
+            .unwrap();
+    assert_eq!(case["load"]["mass"].as_integer(), Some(261));
+    assert_eq!(case["disc"]["material"].as_str(), Some("stainless_steel"));
+    for (arg, needle) in [
+        ("load.mass=-3", "`--set load.mass=-3`"),
+        ("disc.colour=red", "`--set disc.colour=red`"),
+        ("load.mass", "`--set load.mass`: expected KEY=VALUE"),
+    ] {
+        let o = brakefe(&["run", strip(), "--set", arg, "--out", out.to_str().unwrap()]);
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(needle), "{arg}: {err}");
+    }
+    let study = small_study(&dir, "");
+    let o = brakefe(&[
+        "run",
+        study.to_str().unwrap(),
+        "--case",
+        "small-stainless_steel-191kg",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(out.join("small-stainless_steel-191kg/summary.json").exists());
+    let o = brakefe(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(text(&o.stderr).contains("--case NAME"), "{}", text(&o.stderr));
+}
