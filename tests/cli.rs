@@ -266,18 +266,29 @@ fn study_list_check_and_batch() {
     let o = brakefe(&["check", study.to_str().unwrap(), strip()]);
     let said = text(&o.stdout);
     assert_eq!(o.status.code(), Some(0), "{said}");
-    assert_eq!(said.lines().filter(|l| l.starts_with("ok ")).count(), 5, "{said}");
+    assert_eq!(
+        said.lines().filter(|l| l.starts_with("ok ")).count(),
+        5,
+        "{said}"
+    );
     let bad = small_study(&dir, "\"disc.colour\" = [\"red\"]\n");
     let o = brakefe(&["check", bad.to_str().unwrap()]);
     let said = text(&o.stdout);
     assert_eq!(o.status.code(), Some(1), "{said}");
     assert!(
-        said.contains("FAILED") && said.contains("small.study.toml") && said.contains("axis `disc.colour`"),
+        said.contains("FAILED")
+            && said.contains("small.study.toml")
+            && said.contains("axis `disc.colour`"),
         "{said}"
     );
     let study = small_study(&dir, "");
     let out = dir.join("out");
-    let o = brakefe(&["batch", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = brakefe(&[
+        "batch",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let case: toml::Table = fs::read_to_string(out.join("small-cast_iron-261kg/case.toml"))
         .unwrap()
@@ -298,7 +309,13 @@ fn study_list_check_and_batch() {
     for col in ["study", "disc_material", "mass [kg]", "max_temperature [K]"] {
         assert!(header.contains(&col), "{col}: {header:?}");
     }
-    assert_eq!(csv.lines().filter(|l| l.contains(",small,strip2d,ok,")).count(), 4, "{csv}");
+    assert_eq!(
+        csv.lines()
+            .filter(|l| l.contains(",small,strip2d,ok,"))
+            .count(),
+        4,
+        "{csv}"
+    );
 }
 
 /// `run --set` overrides a value (recorded in case.toml) and prints the rounded summary
@@ -320,7 +337,10 @@ fn run_with_set_and_study_case() {
     ]);
     let said = text(&o.stdout);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
-    assert!(said.contains("peak temperature") && said.contains(" K (") && said.contains("°C) at "), "{said}");
+    assert!(
+        said.contains("peak temperature") && said.contains(" K (") && said.contains("°C) at "),
+        "{said}"
+    );
     let case: toml::Table =
         fs::read_to_string(out.join("strip2d-ci-191kg-r55-60kmph-planar/case.toml"))
             .unwrap()
@@ -348,7 +368,18 @@ fn run_with_set_and_study_case() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
-    assert!(out.join("small-stainless_steel-191kg/summary.json").exists());
-    let o = brakefe(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
-    assert!(text(&o.stderr).contains("--case NAME"), "{}", text(&o.stderr));
+    assert!(out
+        .join("small-stainless_steel-191kg/summary.json")
+        .exists());
+    let o = brakefe(&[
+        "run",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        text(&o.stderr).contains("--case NAME"),
+        "{}",
+        text(&o.stderr)
+    );
 }

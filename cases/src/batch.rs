@@ -398,7 +398,7 @@ pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::Outpu
         .chain(DYNAMICS_METRICS.iter())
         .copied()
         .collect();
-    let written: Vec<Option<(Written, Vec<(String, f64)>)>> = rows
+    let written: Vec<Option<WrittenRow>> = rows
         .iter()
         .map(|r| {
             r.result.as_ref().ok().map(|o| {
@@ -439,10 +439,13 @@ pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::Outpu
     output::write_csv_table(path, &header, &table)
 }
 
+/// What a finished case wrote (read back) and its metrics.
+type WrittenRow = (crate::readout::Written, Vec<(String, f64)>);
+
 /// One row of `summary.csv` (see [`write_summary`]).
 fn summary_row(
     r: &BatchRow,
-    written: Option<&(crate::readout::Written, Vec<(String, f64)>)>,
+    written: Option<&WrittenRow>,
     metric_keys: &[&str],
 ) -> Vec<String> {
     let mut v = vec![r.name.clone(), r.file.display().to_string()];

@@ -30,10 +30,10 @@ pub enum CaseError {
     /// A case derived from another file (a study case, a run with `--set`) was refused:
     /// where it came from (the study case and its axis values, or the `--set` argument)
     /// and the error of the derived document.
-    #[error("{origin}: {source}")]
+    #[error("{origin}: {inner}")]
     Derived {
         origin: String,
-        source: Box<CaseError>,
+        inner: Box<CaseError>,
     },
     /// Writing results failed; nothing was left half-written.
     #[error("{file}: writing results to {dir}: {reason}")]

@@ -194,12 +194,12 @@ pub fn apply_overrides(
         let set_keys: Vec<String> = keys.iter().map(|(k, _)| k.clone()).collect();
         let origin = format!("{} with --set", file.display());
         match study::blame(e, &set_keys, "--set", &origin) {
-            CaseError::Derived { origin, source } => {
+            CaseError::Derived { origin, inner } => {
                 // name the whole argument, not just its key
                 let origin = keys.iter().fold(origin, |o, (k, arg)| {
                     o.replace(&format!("--set `{k}`"), &format!("`--set {arg}`"))
                 });
-                CaseError::Derived { origin, source }
+                CaseError::Derived { origin, inner }
             }
             other => other,
         }

@@ -402,7 +402,7 @@ impl Study {
         let origin = format!("study case `{name}` ({})", case.values_text());
         crate::parse::check_name(ctx, &name).map_err(|e| CaseError::Derived {
             origin: origin.clone(),
-            source: Box::new(rekey(e, "name (the study's name template)")),
+            inner: Box::new(rekey(e, "name (the study's name template)")),
         })?;
         case.doc.insert("name".into(), toml::Value::String(name));
         let keys: Vec<String> = case.values.iter().map(|(k, _)| k.clone()).collect();
@@ -470,7 +470,7 @@ pub fn blame(e: CaseError, keys: &[String], what: &str, origin: &str) -> CaseErr
     };
     CaseError::Derived {
         origin,
-        source: Box::new(e),
+        inner: Box::new(e),
     }
 }
 
