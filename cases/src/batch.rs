@@ -443,11 +443,7 @@ pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::Outpu
 type WrittenRow = (crate::readout::Written, Vec<(String, f64)>);
 
 /// One row of `summary.csv` (see [`write_summary`]).
-fn summary_row(
-    r: &BatchRow,
-    written: Option<&WrittenRow>,
-    metric_keys: &[&str],
-) -> Vec<String> {
+fn summary_row(r: &BatchRow, written: Option<&WrittenRow>, metric_keys: &[&str]) -> Vec<String> {
     let mut v = vec![r.name.clone(), r.file.display().to_string()];
     match (&r.result, written) {
         (Ok(o), Some((w, metrics))) => {

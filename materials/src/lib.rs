@@ -40,6 +40,15 @@ pub struct Material {
     /// point). A run whose peak exceeds it is flagged as doubtful.
     #[serde(default)]
     pub max_service_temperature: Option<f64>,
+    /// Yield strength (0.2 % proof stress) R_p0.2, Pa, of a ductile material. A stress
+    /// pass whose peak von Mises stress exceeds it is flagged (the elastic analysis no
+    /// longer holds there).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yield_strength: Option<f64>,
+    /// Ultimate tensile strength R_m, Pa: the limit used for a brittle material without a
+    /// yield point (grey cast iron), flagged like the yield strength.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tensile_strength: Option<f64>,
 }
 
 /// A material property outside its physical range.
@@ -97,6 +106,16 @@ impl Material {
                 return Err(err("thermal_expansion", a, "must be finite and >= 0 1/K"));
             }
         }
+        for (key, v) in [
+            ("yield_strength", self.yield_strength),
+            ("tensile_strength", self.tensile_strength),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0 && v <= 1e11) {
+                    return Err(err(key, v, "must be finite and in (0, 1e11] Pa"));
+                }
+            }
+        }
         if let Some(t) = self.max_service_temperature {
             if !(t.is_finite() && t > 0.0 && t <= 1e4) {
                 return Err(err(
@@ -128,6 +147,14 @@ pub const LIBRARY: [&str; 3] = ["cast_iron", "stainless_steel", "pad"];
 ///   intermittent service in air (scaling), far below melting (~1700 K);
 /// - `pad` (organic friction material): 623 K (350 °C); above it the resin binder
 ///   decomposes and the pad fades.
+///
+/// Strengths (minimum values of the material standards; the grades are assumed, the
+/// source study names none; docs/physics.md#strength):
+/// - `cast_iron`: grey cast iron EN-GJL-250 (the usual brake-disc grade), tensile strength
+///   R_m ≥ 250 MPa (EN 1561); brittle, no yield strength;
+/// - `stainless_steel`: type 304 (1.4301), yield strength R_p0.2 ≥ 205 MPa and tensile
+///   strength R_m ≥ 515 MPa (ASTM A240, annealed plate and sheet);
+/// - `pad`: none (no stress is solved in the pad).
 pub fn library(name: &str) -> Option<Material> {
     let m = |name: &str,
              density,
@@ -145,28 +172,37 @@ pub fn library(name: &str) -> Option<Material> {
         poisson_ratio: nu,
         thermal_expansion: a,
         max_service_temperature: Some(t_max),
+        yield_strength: None,
+        tensile_strength: None,
     };
     match name {
-        "cast_iron" => Some(m(
-            name,
-            7228.0,
-            419.0,
-            48.0,
-            Some(1.0e11),
-            Some(0.3),
-            Some(9e-6),
-            973.0,
-        )),
-        "stainless_steel" => Some(m(
-            name,
-            7800.0,
-            460.0,
-            25.0,
-            Some(2.0e11),
-            Some(0.3),
-            Some(11e-6),
-            1143.0,
-        )),
+        "cast_iron" => Some(Material {
+            tensile_strength: Some(250e6),
+            ..m(
+                name,
+                7228.0,
+                419.0,
+                48.0,
+                Some(1.0e11),
+                Some(0.3),
+                Some(9e-6),
+                973.0,
+            )
+        }),
+        "stainless_steel" => Some(Material {
+            yield_strength: Some(205e6),
+            tensile_strength: Some(515e6),
+            ..m(
+                name,
+                7800.0,
+                460.0,
+                25.0,
+                Some(2.0e11),
+                Some(0.3),
+                Some(11e-6),
+                1143.0,
+            )
+        }),
         "pad" => Some(m(name, 2592.0, 1465.0, 1.61, None, None, None, 623.0)),
         _ => None,
     }

@@ -146,3 +146,85 @@ impl History {
             .fold(0.0_f64, |a, b| if b.abs() > a.abs() { b } else { a })
     }
 }
+
+/// `warnings[i]` of a dynamics `summary.json`: a doubtful aspect of the result
+/// (`tyre_lift_off`: a tyre normal reaction below zero).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct DynWarning {
+    pub kind: &'static str,
+    pub message: String,
+    /// the history column
+    pub column: String,
+    /// s, the first time the column is negative
+    pub time: f64,
+    /// N, its lowest value
+    pub min: f64,
+}
+
+/// Tyre lift-off in `history`: for each of `columns` (tyre normal reactions, N, positive
+/// when the road pushes the tyre up), the first time t with R(t) < 0 and min R. A linear
+/// model lets the reaction go negative, as if the road held the tyre down: past that time
+/// the tyre has left the road and the results no longer describe the vehicle.
+pub fn lift_offs(history: &History, columns: &[String]) -> Vec<DynWarning> {
+    let mut out = Vec::new();
+    for name in columns {
+        let Some(j) = history.names.iter().position(|n| n == name) else {
+            continue;
+        };
+        let first = history.rows.iter().find(|r| r[j] < 0.0);
+        let min = history.column(j).fold(f64::INFINITY, f64::min);
+        if let Some(row) = first {
+            out.push(DynWarning {
+                kind: "tyre_lift_off",
+                message: format!(
+                    "`{name}` is negative from {:.3} s (lowest {min:.1} N): the tyre lifts off \
+                     the road, which the linear model does not represent",
+                    row[0]
+                ),
+                column: name.clone(),
+                time: row[0],
+                min,
+            });
+        }
+    }
+    out
+}
+
+/// A dynamics summary with its `warnings` (left out when there are none).
+#[derive(serde::Serialize)]
+pub struct WithWarnings<'a, T: Serialize> {
+    #[serde(flatten)]
+    pub summary: &'a T,
+    #[serde(skip_serializing_if = "<[DynWarning]>::is_empty")]
+    pub warnings: &'a [DynWarning],
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Lift-off: the first sample below zero and the lowest value, per column; a column
+    /// that stays ≥ 0 or is not in the history gives nothing.
+    #[test]
+    fn lift_off_first_negative_time() {
+        let h = History {
+            names: vec!["time".into(), "rear".into(), "front".into()],
+            rows: vec![
+                vec![0.0, 10.0, 5.0],
+                vec![0.5, 0.0, 5.0],
+                vec![1.0, -2.0, 0.0],
+                vec![1.5, -7.5, 1.0],
+                vec![2.0, 3.0, 2.0],
+            ],
+        };
+        let cols = ["rear", "front", "missing"].map(String::from);
+        let w = lift_offs(&h, &cols);
+        assert_eq!(w.len(), 1);
+        assert_eq!(
+            (w[0].column.as_str(), w[0].time, w[0].min),
+            ("rear", 1.0, -7.5)
+        );
+        assert_eq!(w[0].kind, "tyre_lift_off");
+        assert!(w[0].message.contains("from 1.000 s"), "{}", w[0].message);
+    }
+}

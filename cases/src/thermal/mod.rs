@@ -77,11 +77,19 @@ pub fn run(
     let setup = setup_case(ctx, &case)?;
     let mut plan = stress::prepare(ctx, &setup)?;
     let mut result = run_thermal(ctx, &setup)?;
-    let warnings = sanity::check(ctx, &setup, &result)?;
+    let mut warnings = sanity::check(ctx, &setup, &result)?;
     let stress = match plan.as_mut() {
         Some(p) => Some(stress::stress_pass(ctx, &setup, &mut result, p)?),
         None => None,
     };
+    if let Some(st) = &stress {
+        let peak = &st.summary.max_von_mises;
+        warnings.extend(sanity::check_strength(
+            &setup.inputs.disc,
+            peak.value,
+            peak.time,
+        ));
+    }
     let comparison = match &case.model {
         ModelSpec::Sector { mesh, compare, .. } if compare.strip => {
             Some(compare::compare(ctx, &setup, mesh, compare, &result)?)

@@ -181,6 +181,8 @@ pub fn resolve_material(
                 max_service_temperature: t
                     .max_service_temperature
                     .or(b.and_then(|b| b.max_service_temperature)),
+                yield_strength: t.yield_strength.or(b.and_then(|b| b.yield_strength)),
+                tensile_strength: t.tensile_strength.or(b.and_then(|b| b.tensile_strength)),
             }
         }
     };

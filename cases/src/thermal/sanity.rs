@@ -37,7 +37,8 @@ pub const NO_HEAT_FRACTION: f64 = 1e-9;
 /// One doubtful aspect of a finished run (summary.json `warnings[i]`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Warning {
-    /// `max_service_temperature`, `energy_balance`, `no_heat_in`, `time_step` or `axial_mesh`
+    /// `max_service_temperature`, `energy_balance`, `no_heat_in`, `time_step`,
+    /// `axial_mesh` or `strength`
     pub kind: &'static str,
     pub message: String,
 }
@@ -151,5 +152,73 @@ fn below_zero(ctx: &CaseContext, r: &ThermalResult, l_e: f64) -> Result<(), Case
         })
     } else {
         Ok(())
+    }
+}
+
+/// `strength`: the peak von Mises stress σ_vM,max of the stress pass (at time `time`)
+/// above the disc material's yield strength R_p0.2 or, for a material without one (grey
+/// cast iron), its tensile strength R_m. Past it the linear elastic stresses no longer
+/// describe the disc (it yields or cracks there). `None` when below, or when the material
+/// has neither value.
+pub fn check_strength(
+    disc: &materials::Material,
+    max_von_mises: f64,
+    time: f64,
+) -> Option<Warning> {
+    let (limit, what) = match (disc.yield_strength, disc.tensile_strength) {
+        (Some(y), _) => (y, "yield strength"),
+        (None, Some(t)) => (t, "tensile strength"),
+        (None, None) => return None,
+    };
+    (max_von_mises > limit).then(|| Warning {
+        kind: "strength",
+        message: format!(
+            "peak von Mises stress {:.1} MPa at {time:.2} s exceeds the {what} {:.1} MPa of \
+             `{}`: the disc yields or cracks there and the elastic stresses no longer apply",
+            max_von_mises / 1e6,
+            limit / 1e6,
+            disc.name
+        ),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::check_strength;
+
+    /// The limit is the yield strength when the material has one, else the tensile
+    /// strength; the library values are the standards' minima (EN 1561 EN-GJL-250: R_m
+    /// 250 MPa; ASTM A240 type 304: R_p0.2 205 MPa, R_m 515 MPa).
+    #[test]
+    fn strength_limits() {
+        let ci = materials::library("cast_iron").unwrap();
+        let ss = materials::library("stainless_steel").unwrap();
+        let pad = materials::library("pad").unwrap();
+        assert_eq!(
+            (ci.yield_strength, ci.tensile_strength),
+            (None, Some(250e6))
+        );
+        assert_eq!(
+            (ss.yield_strength, ss.tensile_strength),
+            (Some(205e6), Some(515e6))
+        );
+        assert!(check_strength(&ci, 249.9e6, 1.0).is_none());
+        let w = check_strength(&ci, 250.1e6, 3.63).expect("above R_m");
+        assert_eq!(w.kind, "strength");
+        assert!(
+            w.message.contains("250.1 MPa at 3.63 s")
+                && w.message.contains("tensile strength 250.0 MPa"),
+            "{}",
+            w.message
+        );
+        // stainless: the yield strength governs, far below R_m
+        assert!(check_strength(&ss, 204e6, 1.0).is_none());
+        let w = check_strength(&ss, 406.46e6, 3.6).expect("above R_p0.2");
+        assert!(
+            w.message.contains("yield strength 205.0 MPa"),
+            "{}",
+            w.message
+        );
+        assert!(check_strength(&pad, 1e12, 1.0).is_none());
     }
 }

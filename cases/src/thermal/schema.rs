@@ -116,6 +116,10 @@ pub struct MaterialTable {
     pub thermal_expansion: Option<f64>,
     /// K; an engineering limit (not the melting point), see [`materials::library`]
     pub max_service_temperature: Option<f64>,
+    /// Pa; the peak von Mises stress is flagged above it
+    pub yield_strength: Option<f64>,
+    /// Pa; flagged above it when there is no yield strength
+    pub tensile_strength: Option<f64>,
 }
 
 fn default_cast_iron() -> MaterialSpec {

@@ -81,14 +81,36 @@ pub fn run_bounce_pitch_traced(
     )
     .map_err(oe)?;
     let summary = bp_summary(&case, &model, &res, nm);
-    crate::trace::write_traced(dir, &summary, trace).map_err(oe)?;
+    // with gravity the support forces are the tyre normal reactions
+    let reactions: Vec<String> = match case.gravity > 0.0 {
+        true => case
+            .supports
+            .iter()
+            .flat_map(|s| {
+                [
+                    format!("{}_force", s.name),
+                    format!("{}_force_rigid", s.name),
+                ]
+            })
+            .collect(),
+        false => Vec::new(),
+    };
+    let warnings = lift_offs(&res.history, &reactions);
+    let traced = WithWarnings {
+        summary: &summary,
+        warnings: &warnings,
+    };
+    crate::trace::write_traced(dir, &traced, trace).map_err(oe)?;
     let out_dir = staged.commit().map_err(oe)?;
     Ok(CaseOutcome {
         name: case.name,
         model: "bounce_pitch".into(),
         out_dir,
         metrics: bp_metrics(&res),
-        warnings: Vec::new(),
+        warnings: warnings
+            .iter()
+            .map(|w| format!("{}: {}", w.kind, w.message))
+            .collect(),
     })
 }
 

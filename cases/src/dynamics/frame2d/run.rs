@@ -45,15 +45,45 @@ pub fn run_frame2d_traced(
     let staged = output::StagedDir::new(&ctx.out_dir).map_err(oe)?;
     write_fields(staged.path(), &case, &model, &res).map_err(oe)?;
     let summary = frame_summary(&case, &model, &res, nm, start.elapsed().as_secs_f64());
-    crate::trace::write_traced(staged.path(), &summary, trace).map_err(oe)?;
+    let warnings = frame_lift_offs(&case, &res);
+    let traced = crate::dynamics::summary::WithWarnings {
+        summary: &summary,
+        warnings: &warnings,
+    };
+    crate::trace::write_traced(staged.path(), &traced, trace).map_err(oe)?;
     let out_dir = staged.commit().map_err(oe)?;
     Ok(CaseOutcome {
         name: case.name,
         model: "frame2d".into(),
         out_dir,
         metrics: frame_metrics(&res),
-        warnings: Vec::new(),
+        warnings: warnings
+            .iter()
+            .map(|w| format!("{}: {}", w.kind, w.message))
+            .collect(),
     })
+}
+
+/// Tyre lift-off of a frame: the vertical (`UY`) support reactions are the tyre normal
+/// reactions; see [`crate::dynamics::summary::lift_offs`] (on the full model's history,
+/// else the reduced one's).
+fn frame_lift_offs(
+    case: &Frame2dCase,
+    res: &FrameResults,
+) -> Vec<crate::dynamics::summary::DynWarning> {
+    use super::schema::OutputSpec;
+    let Some(p) = res.full.as_ref().or(res.reduced.as_ref()) else {
+        return Vec::new();
+    };
+    let columns: Vec<String> = case
+        .outputs
+        .iter()
+        .filter_map(|o| match o {
+            OutputSpec::Reaction(r) if r.dof == "UY" && r.scale > 0.0 => Some(r.name.clone()),
+            _ => None,
+        })
+        .collect();
+    crate::dynamics::summary::lift_offs(&p.history, &columns)
 }
 
 /// The histories, the displacement series (every `frame_every`-th step, `frame.pvd`) and
