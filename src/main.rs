@@ -342,18 +342,28 @@ fn check(inputs: &[PathBuf]) -> Result<ExitCode> {
     })
 }
 
-/// The line printed for a finished batch row: `[n] ok NAME (s)` or `[n] FAILED NAME: error`.
+/// The line printed for a finished batch row: `[n] ok NAME (s) <result>` (the peak
+/// temperature or first frequency, rounded, with units) and its warnings, or
+/// `[n] FAILED NAME: error`.
 fn row_line(n: usize, row: &cases::batch::BatchRow) -> String {
     match &row.result {
-        Ok(o) if !o.warnings.is_empty() => format!(
-            "[{n}] ok {} ({:.2} s) [{} warning{}: {}]",
-            row.name,
-            row.seconds,
-            o.warnings.len(),
-            if o.warnings.len() == 1 { "" } else { "s" },
-            o.warnings.join("; ")
-        ),
-        Ok(_) => format!("[{n}] ok {} ({:.2} s)", row.name, row.seconds),
+        Ok(o) => {
+            let mut line = format!("[{n}] ok {} ({:.2} s)", row.name, row.seconds);
+            let result = cases::readout::short_line(o);
+            if !result.is_empty() {
+                line.push(' ');
+                line.push_str(&result);
+            }
+            if !o.warnings.is_empty() {
+                line.push_str(&format!(
+                    " [{} warning{}: {}]",
+                    o.warnings.len(),
+                    if o.warnings.len() == 1 { "" } else { "s" },
+                    o.warnings.join("; ")
+                ));
+            }
+            line
+        }
         Err(e) => format!("[{n}] FAILED {}: {e}", row.name),
     }
 }

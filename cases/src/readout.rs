@@ -68,6 +68,23 @@ pub fn terminal_lines(o: &CaseOutcome) -> Vec<String> {
     }
 }
 
+/// The one-line result of a finished case for the batch line: the peak temperature with
+/// its time (thermal), or the first frequency (dynamics); empty when unknown.
+pub fn short_line(o: &CaseOutcome) -> String {
+    let w = Written::read(o);
+    if let (Some(t), Some(at)) = (
+        w.num(&["max_temperature", "value"]),
+        w.num(&["max_temperature", "time"]),
+    ) {
+        return format!("peak {} at {at:.2} s", kelvin(t));
+    }
+    o.metrics
+        .iter()
+        .find(|(k, _)| k == "mode1_hz")
+        .map(|(_, f)| format!("mode 1 {f:.4} Hz"))
+        .unwrap_or_default()
+}
+
 /// A number to 6 significant digits, without trailing zeros in the exponent form.
 pub fn significant(x: f64) -> String {
     if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
