@@ -29,8 +29,15 @@ fn results() -> &'static Path {
     DIR.get_or_init(|| {
         let dir = scratch("report-batch");
         let out = dir.join("out");
+        // the thermal seeds are cases of seed studies: write each one out as a case file
+        let files = dir.join("cases");
+        fs::create_dir_all(&files).unwrap();
         let mut args = vec!["batch".to_string()];
-        args.extend(CASES.iter().map(|c| format!("cases/seeds/{c}")));
+        for c in CASES {
+            let path = files.join(Path::new(c).file_name().unwrap());
+            fs::write(&path, cases::batch::seed_text(c)).unwrap();
+            args.push(path.to_str().unwrap().into());
+        }
         args.extend(["--out".into(), out.to_str().unwrap().into()]);
         let a: Vec<&str> = args.iter().map(String::as_str).collect();
         let o = brakefe(&a);
