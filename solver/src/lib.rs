@@ -7,7 +7,8 @@
 //!   assembly; [`linsolve`]: the linear-solver trait and the faer Cholesky behind it;
 //! - [`heat`]: heat-conduction kernels and assembly of the semi-discrete system
 //!   C·dT/dt + K·T = f(t); [`transient`]: θ-method, BDF2 and steady solves with an
-//!   energy ledger and an observer;
+//!   energy ledger and an observer; [`nonlinear`]: Newton per step for k(T), ρc(T),
+//!   radiation and time-dependent film coefficients, with its own closed ledger;
 //! - [`elastic`]: thermo-elastic statics K u = f_th (factorised once); [`recovery`]: stresses to nodes.
 
 // Index loops mirror the index notation of the formulas (Σ_a Σ_b J⁻¹_ba ∂N/∂ξ_b …);
@@ -18,6 +19,7 @@ pub mod elastic;
 pub mod heat;
 pub mod linsolve;
 pub mod mapping;
+pub mod nonlinear;
 pub mod pcg;
 pub mod quadrature;
 pub mod recovery;
@@ -56,4 +58,18 @@ pub enum SolverError {
     },
     #[error("non-finite value in the solution at step {step} (t = {time} s)")]
     NonFinite { step: usize, time: f64 },
+    /// Newton's iterations of a nonlinear step did not meet the convergence criteria.
+    #[error(
+        "Newton did not converge at step {step} (t = {time} s) after {iterations} \
+         iterations and {cuts} step halvings: relative residual {residual:.3e}, last update \
+         {update:.3e} K; allow step cutting or use a smaller time step"
+    )]
+    NoConvergence {
+        step: usize,
+        time: f64,
+        iterations: usize,
+        residual: f64,
+        update: f64,
+        cuts: usize,
+    },
 }

@@ -7,6 +7,7 @@ mod dynamics_halfcar;
 mod dynamics_modal;
 mod dynamics_sdof;
 mod fixtures;
+mod nonlinear_heat;
 mod paraview_results;
 mod sector_convergence;
 mod sector_energy;

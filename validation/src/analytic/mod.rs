@@ -24,11 +24,13 @@
 //! | [`thin_disc`] | thermal stress in a thin free annular disc (plane stress) |
 //! | [`restrained`] | restrained thermal stress and free thermal expansion fields |
 //! | [`manufactured`] | smooth exact 2D fields for convergence tests |
+//! | [`nonlinear`] | radiation and k(T), ρc(T): NAFEMS T2 bar, Kirchhoff slab, lumped radiation cooling, manufactured field |
 //! | [`seed`] | the seed thesis' average-temperature energy check |
 //! | [`special`] | erfc and its repeated integrals, Gauss–Legendre quadrature |
 
 pub mod annulus;
 pub mod manufactured;
+pub mod nonlinear;
 pub mod restrained;
 pub mod seed;
 pub mod slab;

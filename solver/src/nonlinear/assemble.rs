@@ -1,0 +1,374 @@
+//! Residual and consistent tangent of the nonlinear heat equation, element by element.
+//!
+//! ```text
+//!   R_i(T) = ∫ N_i (a H(T) − b₁ H(Tⁿ) + b₂ H(Tⁿ⁻¹))/Δt dΩ         capacity (enthalpy form)
+//!          + ∫ k(T) ∇N_i·∇T dΩ                                   conduction
+//!          + ∫_Γc h(t) (T − T∞) N_i dΓ + ∫_Γr εσ (T⁴ − T_sur⁴) N_i dΓ   convection, radiation
+//!          − F_i(t)                                              fluxes and sources
+//!   J_ij   = ∫ a ρc(T)/Δt N_i N_j + k(T) ∇N_i·∇N_j + k'(T) N_j ∇N_i·∇T dΩ
+//!          + ∫_Γc h N_i N_j dΓ + ∫_Γr 4εσT³ N_i N_j dΓ
+//! ```
+//!
+//! with T, ∇T interpolated at the Gauss points, H(T) = ∫ρc dT the enthalpy of the
+//! volumetric heat-capacity table and (a, b₁, b₂) = (1, 1, 0) for backward Euler,
+//! (3/2, 2, 1/2) for BDF2, a = 0 for steady state. Because Σ_i N_i = 1, the sum of the
+//! capacity rows is exactly Σ_q w_q (a H(T_q) − …)/Δt, which is what the energy ledger
+//! books as the stored-energy rate: the discrete balance closes to the Newton residual.
+//!
+//! Assembly follows [`crate::sparse`]: element work in parallel batches, scattered
+//! sequentially in element order (bit-identical for any thread count). One pass computes
+//! the element residual, a magnitude vector (Σ of the absolute contributions, the scale
+//! of the residual test), up to three scalar totals and, on request, the tangent.
+
+use super::{NonlinearModel, STEFAN_BOLTZMANN};
+use crate::mapping::{map_cell, map_face, Mapped, ShapeTable};
+use crate::sparse::{ElementDofs, SymMatrix};
+use crate::SolverError;
+use rayon::prelude::*;
+
+/// Elements per parallel batch (as in [`crate::sparse`]).
+const BATCH: usize = 1024;
+
+/// The time-discrete capacity term: coefficients and the previous temperatures.
+#[derive(Clone, Copy)]
+pub(super) struct Capacity<'h> {
+    /// a/Δt multiplies H(T), b₁/Δt H(Tⁿ), b₂/Δt H(Tⁿ⁻¹); a = 0 for steady state.
+    pub a: f64,
+    pub b1: f64,
+    pub b2: f64,
+    pub dt: f64,
+    pub t_cur: &'h [f64],
+    pub t_prev: &'h [f64],
+    /// T⁰, for the magnitude of the stored energy.
+    pub t_initial: &'h [f64],
+}
+
+/// The result of one evaluation.
+pub(super) struct Evaluation {
+    pub residual: Vec<f64>,
+    pub magnitude: Vec<f64>,
+    pub tangent: SymMatrix,
+    /// Σ_q w_q (a H(T_q) − b₁ H(Tⁿ_q) + b₂ H(Tⁿ⁻¹_q))/Δt, W.
+    pub capacity_rate: f64,
+    /// E(T) = Σ_q w_q H(T_q), J.
+    pub enthalpy: f64,
+    /// Σ_q w_q |H(T_q) − H(T⁰_q)|, J.
+    pub enthalpy_magnitude: f64,
+    /// ∫_Γc h (T − T∞) dΓ and ∫_Γr εσ(T⁴ − T_sur⁴) dΓ, W.
+    pub convection: f64,
+    pub radiation: f64,
+}
+
+impl Evaluation {
+    pub fn new(tangent: SymMatrix) -> Self {
+        let n = tangent.n();
+        Evaluation {
+            residual: vec![0.0; n],
+            magnitude: vec![0.0; n],
+            tangent,
+            capacity_rate: 0.0,
+            enthalpy: 0.0,
+            enthalpy_magnitude: 0.0,
+            convection: 0.0,
+            radiation: 0.0,
+        }
+    }
+}
+
+/// Per-thread scratch.
+#[derive(Default)]
+struct Scratch {
+    nodes: Vec<[f64; 3]>,
+    mapped: Mapped,
+    /// Element temperatures: current iterate, Tⁿ, Tⁿ⁻¹, T⁰.
+    te: [Vec<f64>; 4],
+}
+
+impl Scratch {
+    fn gather(&mut self, model: &NonlinearModel, ids: &[usize], fields: &[&[f64]]) {
+        self.nodes.clear();
+        self.nodes.extend(ids.iter().map(|&i| model.mesh.coords[i]));
+        for (slot, field) in self.te.iter_mut().zip(fields) {
+            slot.clear();
+            slot.extend(ids.iter().map(|&i| field[i]));
+        }
+    }
+}
+
+/// One element's outputs inside the batch buffer.
+struct ElementOut<'b> {
+    fe: &'b mut [f64],
+    fref: &'b mut [f64],
+    totals: &'b mut [f64],
+    ae: Option<&'b mut [f64]>,
+}
+
+/// Run `kernel` over `elements` and add into `ev` (residual, magnitude, tangent if
+/// `tangent`); returns the three totals summed in element order.
+fn assemble_family<F>(
+    elements: &ElementDofs,
+    tangent: bool,
+    ev: &mut Evaluation,
+    kernel: F,
+) -> Result<[f64; 3], SolverError>
+where
+    F: Fn(&mut Scratch, usize, &mut ElementOut) -> Result<(), SolverError> + Sync,
+{
+    let nd = elements.per_element;
+    let mat = if tangent { nd * nd } else { 0 };
+    let chunk = 2 * nd + 3 + mat;
+    let mut totals = [0.0; 3];
+    let mut buf = vec![0.0; BATCH.min(elements.count()) * chunk];
+    let mut start = 0;
+    while start < elements.count() {
+        let count = BATCH.min(elements.count() - start);
+        buf[..count * chunk]
+            .par_chunks_mut(chunk)
+            .enumerate()
+            .try_for_each_init(Scratch::default, |s, (k, c)| {
+                c.iter_mut().for_each(|v| *v = 0.0);
+                let (fe, rest) = c.split_at_mut(nd);
+                let (fref, rest) = rest.split_at_mut(nd);
+                let (tot, ae) = rest.split_at_mut(3);
+                let mut out = ElementOut {
+                    fe,
+                    fref,
+                    totals: tot,
+                    ae: tangent.then_some(ae),
+                };
+                kernel(s, start + k, &mut out)
+            })?;
+        for k in 0..count {
+            let dofs = elements.element(start + k);
+            let c = &buf[k * chunk..(k + 1) * chunk];
+            for (a, &d) in dofs.iter().enumerate() {
+                ev.residual[d] += c[a];
+                ev.magnitude[d] += c[nd + a];
+            }
+            for (t, v) in totals.iter_mut().zip(&c[2 * nd..2 * nd + 3]) {
+                *t += v;
+            }
+            if tangent {
+                let ae = &c[2 * nd + 3..];
+                for (a, &ca) in dofs.iter().enumerate() {
+                    for (b, &rb) in dofs.iter().enumerate() {
+                        let pos = ev
+                            .tangent
+                            .pattern
+                            .find(rb, ca)
+                            .expect("element entry outside the pattern");
+                        ev.tangent.values[pos] += ae[b * nd + a];
+                    }
+                }
+            }
+        }
+        start += count;
+    }
+    Ok(totals)
+}
+
+/// Interpolate the element field `te` at point q: (T_q, and ∇T_q if `grad`).
+fn interpolate(
+    table: &ShapeTable,
+    m: &Mapped,
+    te: &[f64],
+    q: usize,
+    grad: bool,
+) -> (f64, [f64; 3]) {
+    let nn = table.nnode();
+    let n = table.values(q);
+    let t = n.iter().zip(te).map(|(a, b)| a * b).sum();
+    let mut g = [0.0; 3];
+    if grad {
+        for i in 0..nn {
+            let gi = m.grad[q * nn + i];
+            for d in 0..3 {
+                g[d] += gi[d] * te[i];
+            }
+        }
+    }
+    (t, g)
+}
+
+/// The volume terms of one cell: capacity (if a ≠ 0) and conduction, residual and
+/// tangent; totals = [capacity rate, enthalpy, |enthalpy − enthalpy at T⁰|].
+///
+/// The magnitude of each row is the sum of the absolute values of the quantities that
+/// cancel in it (|aH| + |b₁Hⁿ| + |b₂Hⁿ⁻¹| over Δt for the capacity, k |∇N_i|·Σ_j|∇N_j T_j|
+/// for the conduction), so that the residual test is relative to its round-off floor.
+fn cell_terms(
+    model: &NonlinearModel,
+    table: &ShapeTable,
+    cap: &Capacity,
+    s: &Scratch,
+    out: &mut ElementOut,
+) {
+    let nn = table.nnode();
+    let m = &s.mapped;
+    let (kt, ct) = (&model.material.conductivity, &model.material.heat_capacity);
+    let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let adot = |a: &[f64; 3], b: &[f64; 3]| {
+        (a[0] * b[0]).abs() + (a[1] * b[1]).abs() + (a[2] * b[2]).abs()
+    };
+    for q in 0..table.npoints() {
+        let n = table.values(q);
+        let w = m.dmeasure[q];
+        let (t, g) = interpolate(table, m, &s.te[0], q, true);
+        let grads = &m.grad[q * nn..(q + 1) * nn];
+        let mut gabs = [0.0; 3];
+        for (gj, tj) in grads.iter().zip(&s.te[0]) {
+            for d in 0..3 {
+                gabs[d] += (gj[d] * tj).abs();
+            }
+        }
+        let h = ct.integral(t);
+        out.totals[1] += w * h;
+        let h0 = ct.integral(interpolate(table, m, &s.te[3], q, false).0);
+        out.totals[2] += w * (h - h0).abs();
+        let (mut rate, mut rate_mag) = (0.0, 0.0);
+        if cap.a != 0.0 {
+            let hn = ct.integral(interpolate(table, m, &s.te[1], q, false).0);
+            let hp = if cap.b2 != 0.0 {
+                ct.integral(interpolate(table, m, &s.te[2], q, false).0)
+            } else {
+                0.0
+            };
+            rate = (cap.a * h - cap.b1 * hn + cap.b2 * hp) / cap.dt;
+            rate_mag = ((cap.a * h).abs() + (cap.b1 * hn).abs() + (cap.b2 * hp).abs()) / cap.dt;
+            out.totals[0] += w * rate;
+        }
+        let (k, dk) = kt.eval(t);
+        for i in 0..nn {
+            out.fe[i] += w * (rate * n[i] + k * dot(&grads[i], &g));
+            out.fref[i] += w * (rate_mag * n[i].abs() + k * adot(&grads[i], &gabs));
+        }
+        if let Some(ae) = out.ae.as_deref_mut() {
+            let wc = w * cap.a / cap.dt * ct.value(t);
+            for i in 0..nn {
+                let gi_g = w * dk * dot(&grads[i], &g);
+                for j in 0..nn {
+                    ae[i * nn + j] +=
+                        wc * n[i] * n[j] + w * k * dot(&grads[i], &grads[j]) + gi_g * n[j];
+                }
+            }
+        }
+    }
+}
+
+/// A boundary term σ(T) N_i with derivative σ'(T) N_i N_j on one face; totals[0] += ∫σ.
+/// `sigma(T)` returns (σ, σ', the magnitude of the terms that cancel in σ).
+fn face_terms(
+    table: &ShapeTable,
+    s: &Scratch,
+    out: &mut ElementOut,
+    sigma: &dyn Fn(f64) -> (f64, f64, f64),
+) {
+    let nn = table.nnode();
+    for q in 0..table.npoints() {
+        let n = table.values(q);
+        let w = s.mapped.dmeasure[q];
+        let (t, _) = interpolate(table, &s.mapped, &s.te[0], q, false);
+        let (v, dv, mag) = sigma(t);
+        out.totals[0] += w * v;
+        for i in 0..nn {
+            out.fe[i] += w * v * n[i];
+            out.fref[i] += w * mag * n[i].abs();
+        }
+        if let Some(ae) = out.ae.as_deref_mut() {
+            for i in 0..nn {
+                for j in 0..nn {
+                    ae[i * nn + j] += w * dv * n[i] * n[j];
+                }
+            }
+        }
+    }
+}
+
+/// The mesh-dependent pieces of the assembly, built once.
+pub(super) struct Assembler<'m> {
+    pub model: &'m NonlinearModel<'m>,
+    pub cells: ElementDofs,
+    pub cell_table: ShapeTable,
+    pub face_table: ShapeTable,
+    pub convection_faces: Vec<ElementDofs>,
+    pub radiation_faces: Vec<ElementDofs>,
+}
+
+impl Assembler<'_> {
+    /// Residual, magnitude, totals and (if `tangent`) the tangent at temperature `x`,
+    /// time `time` (for h(t)), into `ev` (zeroed first). The external loads are not
+    /// included: the caller subtracts F(t).
+    pub fn evaluate(
+        &self,
+        x: &[f64],
+        time: f64,
+        cap: &Capacity,
+        tangent: bool,
+        ev: &mut Evaluation,
+    ) -> Result<(), SolverError> {
+        ev.residual.iter_mut().for_each(|v| *v = 0.0);
+        ev.magnitude.iter_mut().for_each(|v| *v = 0.0);
+        if tangent {
+            ev.tangent.values.iter_mut().for_each(|v| *v = 0.0);
+        }
+        let model = self.model;
+        let fields = [x, cap.t_cur, cap.t_prev, cap.t_initial];
+        let ct = &self.cell_table;
+        let tot = assemble_family(&self.cells, tangent, ev, |s, e, out| {
+            s.gather(model, self.cells.element(e), &fields);
+            map_cell(ct, &s.nodes, model.geometry, &mut s.mapped)
+                .map_err(|det| SolverError::InvertedElement { element: e, det })?;
+            cell_terms(model, ct, cap, s, out);
+            Ok(())
+        })?;
+        ev.capacity_rate = tot[0];
+        ev.enthalpy = tot[1];
+        ev.enthalpy_magnitude = tot[2];
+        ev.convection = 0.0;
+        for (bc, faces) in model.convection.iter().zip(&self.convection_faces) {
+            let (h, ta) = ((bc.film)(time), bc.ambient);
+            let sigma = move |t: f64| (h * (t - ta), h, h * (t.abs() + ta.abs()));
+            ev.convection += self.faces(faces, &bc.set, &fields, tangent, ev, &sigma)?;
+        }
+        ev.radiation = 0.0;
+        for (bc, faces) in model.radiation.iter().zip(&self.radiation_faces) {
+            let (es, ts4) = (bc.emissivity * STEFAN_BOLTZMANN, bc.surroundings.powi(4));
+            let sigma = move |t: f64| {
+                (
+                    es * (t.powi(4) - ts4),
+                    4.0 * es * t.powi(3),
+                    es * (t.powi(4) + ts4),
+                )
+            };
+            ev.radiation += self.faces(faces, &bc.set, &fields, tangent, ev, &sigma)?;
+        }
+        Ok(())
+    }
+
+    /// One boundary term over a face family; returns its integral.
+    fn faces(
+        &self,
+        faces: &ElementDofs,
+        set: &str,
+        fields: &[&[f64]],
+        tangent: bool,
+        ev: &mut Evaluation,
+        sigma: &(dyn Fn(f64) -> (f64, f64, f64) + Sync),
+    ) -> Result<f64, SolverError> {
+        let model = self.model;
+        let ft = &self.face_table;
+        let tot = assemble_family(faces, tangent, ev, |s, f, out| {
+            s.gather(model, faces.element(f), &fields[..1]);
+            map_face(ft, &s.nodes, model.geometry, &mut s.mapped).map_err(|jac| {
+                SolverError::DegenerateFace {
+                    set: set.to_string(),
+                    face: f,
+                    jac,
+                }
+            })?;
+            face_terms(ft, s, out, sigma);
+            Ok(())
+        })?;
+        Ok(tot[0])
+    }
+}

@@ -1,0 +1,631 @@
+//! Newton per time step, step cutting, the energy ledger, and the steady solve.
+//!
+//! Per step (time tⁿ⁺¹, capacity coefficients (a, b₁, b₂)): start from Tⁿ (prescribed
+//! values imposed), then repeat — evaluate R(T) = internal terms − F(tⁿ⁺¹); stop when
+//! ‖R‖₂ ≤ tol_R ‖|R|‖₂ over the free dofs and the last update max|δT| ≤ tol_δ (or at
+//! once when the start already satisfies the residual test); otherwise solve
+//! J δT = −R (δT = 0 at prescribed dofs) and update T ← T + δT. After
+//! `max_iterations` updates, or on a non-finite value, the step fails; with cuts allowed
+//! its interval is redone as two backward-Euler halves (recursively).
+
+use super::assemble::{Assembler, Capacity, Evaluation};
+use super::lu::SparseLu;
+use super::{
+    NewtonOptions, NewtonStats, NonlinearLedger, NonlinearModel, NonlinearReport,
+    NonlinearStepState, TangentUpdate,
+};
+use crate::heat::{boundary_load_kernel, cell_dofs, TimeFn};
+use crate::linsolve::{Dirichlet, LinearSolver};
+use crate::mapping::{map_cell, ShapeTable};
+use crate::quadrature::Rule;
+use crate::sparse::{assemble_vector, ElementDofs, SparsePattern, SymMatrix};
+use crate::transient::{Prescribed, Scheme, TimeGrid};
+use crate::SolverError;
+use mesh::shape::{cell_shape, face_shape};
+use std::sync::Arc;
+
+/// Why a Newton solve stopped without converging.
+struct Failure {
+    iterations: usize,
+    residual: f64,
+    update: f64,
+}
+
+/// The converged step's energy terms.
+struct Converged {
+    capacity_rate: f64,
+    convection: f64,
+    radiation: f64,
+    enthalpy: f64,
+    enthalpy_magnitude: f64,
+    /// Σ_p R_p over the prescribed dofs (heat supplied there per unit time).
+    reaction: f64,
+}
+
+/// Everything the Newton iterations reuse between steps.
+struct Newton<'m, 's> {
+    asm: Assembler<'m>,
+    /// Flux loads: (account index, ∫ q̂ Nᵀ dΓ, g(t)).
+    loads: Vec<(usize, Vec<f64>, TimeFn)>,
+    /// Account index of each volume source.
+    source_accounts: Vec<usize>,
+    accounts: Vec<String>,
+    bc: Dirichlet,
+    bc_values: Vec<f64>,
+    symmetric: bool,
+    options: NewtonOptions,
+    solver: &'s mut dyn LinearSolver,
+    lu: SparseLu,
+    /// a/Δt of the factorisation the solver holds (for tangent reuse).
+    factored: Option<f64>,
+    factorizations: usize,
+    factor_seconds: f64,
+    ev: Evaluation,
+    /// F(t) and its total per account.
+    ext: Vec<f64>,
+    ext_totals: Vec<f64>,
+    delta: Vec<f64>,
+}
+
+fn face_dofs(model: &NonlinearModel, set: &str) -> Result<ElementDofs, SolverError> {
+    let fs = model
+        .mesh
+        .face_sets
+        .get(set)
+        .ok_or_else(|| SolverError::UnknownSet(set.to_string()))?;
+    Ok(ElementDofs::new(
+        model.mesh.face_kind().nodes(),
+        fs.nodes.clone(),
+    ))
+}
+
+/// Positive tables, ε ∈ (0, 1], T_sur > 0, and h(t) checked where it is used.
+fn check_model(model: &NonlinearModel) -> Result<(), SolverError> {
+    let m = &model.material;
+    for (name, t) in [
+        ("conductivity", &m.conductivity),
+        ("heat capacity", &m.heat_capacity),
+    ] {
+        let lo = t.range().0;
+        if lo.is_nan() || lo <= 0.0 {
+            return Err(SolverError::Input(format!("{name} table has a value ≤ 0")));
+        }
+    }
+    for r in &model.radiation {
+        if !(r.emissivity > 0.0 && r.emissivity <= 1.0) {
+            return Err(SolverError::Input(format!(
+                "radiation on `{}`: emissivity {} outside (0, 1]",
+                r.set, r.emissivity
+            )));
+        }
+        if !(r.surroundings > 0.0 && r.surroundings.is_finite()) {
+            return Err(SolverError::Input(format!(
+                "radiation on `{}`: surroundings {} K must be > 0",
+                r.set, r.surroundings
+            )));
+        }
+    }
+    Ok(())
+}
+
+impl<'m, 's> Newton<'m, 's> {
+    fn new(
+        model: &'m NonlinearModel<'m>,
+        prescribed: Option<&Prescribed>,
+        options: NewtonOptions,
+        solver: &'s mut dyn LinearSolver,
+    ) -> Result<Self, SolverError> {
+        check_model(model)?;
+        let n = model.mesh.num_nodes();
+        let cells = cell_dofs(model.mesh);
+        let pattern = Arc::new(SparsePattern::from_elements(n, &cells));
+        let cshape = cell_shape(model.mesh.kind);
+        let fshape = face_shape(model.mesh.face_kind());
+        let asm = Assembler {
+            model,
+            cells,
+            cell_table: ShapeTable::new(cshape, Rule::gauss(cshape, model.cell_points)),
+            face_table: ShapeTable::new(fshape, Rule::gauss(fshape, model.face_points)),
+            convection_faces: model
+                .convection
+                .iter()
+                .map(|c| face_dofs(model, &c.set))
+                .collect::<Result<_, _>>()?,
+            radiation_faces: model
+                .radiation
+                .iter()
+                .map(|r| face_dofs(model, &r.set))
+                .collect::<Result<_, _>>()?,
+        };
+        let mut accounts: Vec<String> = Vec::new();
+        let mut account = |name: &str| match accounts.iter().position(|a| a == name) {
+            Some(i) => i,
+            None => {
+                accounts.push(name.to_string());
+                accounts.len() - 1
+            }
+        };
+        let mut loads = Vec::new();
+        for bc in &model.fluxes {
+            let vector = flux_vector(&asm, bc)?;
+            loads.push((account(&bc.account), vector, bc.time.clone()));
+        }
+        let source_accounts = model.sources.iter().map(|s| account(&s.account)).collect();
+        let (bc, bc_values) = dirichlet(n, prescribed);
+        let na = accounts.len();
+        Ok(Newton {
+            asm,
+            loads,
+            source_accounts,
+            accounts,
+            bc,
+            bc_values,
+            symmetric: model.material.conductivity.is_constant(),
+            options,
+            solver,
+            lu: SparseLu::new(),
+            factored: None,
+            factorizations: 0,
+            factor_seconds: 0.0,
+            ev: Evaluation::new(SymMatrix::zeros(pattern)),
+            ext: vec![0.0; n],
+            ext_totals: vec![0.0; na],
+            delta: vec![0.0; n],
+        })
+    }
+
+    /// F(t) = Σ g_l(t) f_l + ∫ q_v(x, t) Nᵀ dΩ into `ext`, totals per account.
+    fn load_at(&mut self, t: f64) -> Result<(), SolverError> {
+        self.ext.iter_mut().for_each(|v| *v = 0.0);
+        self.ext_totals.iter_mut().for_each(|v| *v = 0.0);
+        for (acc, vector, time) in &self.loads {
+            let g = time(t);
+            if g != 0.0 {
+                self.ext
+                    .iter_mut()
+                    .zip(vector)
+                    .for_each(|(o, f)| *o += g * f);
+                self.ext_totals[*acc] += g * vector.iter().sum::<f64>();
+            }
+        }
+        let asm = &self.asm;
+        for (src, &acc) in asm.model.sources.iter().zip(&self.source_accounts) {
+            let q = src.density.clone();
+            let v = cell_vector(asm, &|x| q(x, t))?;
+            self.ext_totals[acc] += v.iter().sum::<f64>();
+            self.ext.iter_mut().zip(&v).for_each(|(o, f)| *o += f);
+        }
+        Ok(())
+    }
+
+    /// ‖R‖₂ / ‖magnitude + |F|‖₂ over the free dofs, R = residual − F held in
+    /// `ev.residual` after the call.
+    fn relative_residual(&mut self) -> f64 {
+        let (mut r2, mut s2) = (0.0, 0.0);
+        for i in 0..self.ext.len() {
+            self.ev.residual[i] -= self.ext[i];
+            if !self.bc.is_constrained(i) {
+                r2 += self.ev.residual[i] * self.ev.residual[i];
+                let s = self.ev.magnitude[i] + self.ext[i].abs();
+                s2 += s * s;
+            }
+        }
+        if s2 == 0.0 {
+            r2.sqrt()
+        } else {
+            (r2 / s2).sqrt()
+        }
+    }
+
+    /// Factorise the tangent held in `ev` (prescribed dofs eliminated).
+    fn factorize(&mut self, coef: f64) -> Result<(), SolverError> {
+        let clock = std::time::Instant::now();
+        self.bc.apply_to_matrix(&mut self.ev.tangent);
+        if self.symmetric {
+            self.solver.factorize(&self.ev.tangent)?;
+        } else {
+            self.lu.factorize(&self.ev.tangent)?;
+        }
+        self.factored = Some(coef);
+        self.factorizations += 1;
+        self.factor_seconds += clock.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// δT = −J⁻¹R (0 at prescribed dofs) into `delta`; returns max |δT|.
+    fn solve_update(&mut self) -> Result<f64, SolverError> {
+        for i in 0..self.delta.len() {
+            self.delta[i] = -self.ev.residual[i];
+        }
+        for &p in &self.bc.dofs {
+            self.delta[p] = 0.0;
+        }
+        if self.symmetric {
+            self.solver.solve_in_place(&mut self.delta)?;
+        } else {
+            self.lu.solve_in_place(&mut self.delta)?;
+        }
+        Ok(self.delta.iter().fold(0.0, |m: f64, v| m.max(v.abs())))
+    }
+
+    /// Newton's iterations for one step to `time`; `x` holds the start on entry and the
+    /// solution on success. `stats` receives the residual and update history.
+    fn solve(
+        &mut self,
+        x: &mut [f64],
+        time: f64,
+        cap: &Capacity,
+        stats: &mut NewtonStats,
+    ) -> Result<Result<Converged, Failure>, SolverError> {
+        self.load_at(time)?;
+        for (k, &p) in self.bc.dofs.iter().enumerate() {
+            x[p] = self.bc_values[k];
+        }
+        stats.residuals.clear();
+        stats.updates.clear();
+        let coef = cap.a / cap.dt;
+        let opts = self.options;
+        let mut last_update = f64::INFINITY;
+        for it in 0..=opts.max_iterations {
+            let full = opts.tangent == TangentUpdate::EveryIteration;
+            self.asm.evaluate(x, time, cap, full, &mut self.ev)?;
+            let r = self.relative_residual();
+            if !r.is_finite() {
+                return Ok(Err(Failure {
+                    iterations: it,
+                    residual: r,
+                    update: last_update,
+                }));
+            }
+            let prev = stats.residuals.last().copied();
+            stats.residuals.push(r);
+            if r <= opts.residual_tolerance && (it == 0 || last_update <= opts.update_tolerance) {
+                return Ok(Ok(self.converged()));
+            }
+            if it == opts.max_iterations {
+                return Ok(Err(Failure {
+                    iterations: it,
+                    residual: r,
+                    update: last_update,
+                }));
+            }
+            let refactor = match opts.tangent {
+                TangentUpdate::EveryIteration => true,
+                TangentUpdate::Reuse { max_contraction } => {
+                    self.factored != Some(coef) || prev.is_some_and(|p| r > max_contraction * p)
+                }
+            };
+            if refactor {
+                if !full {
+                    self.asm.evaluate(x, time, cap, true, &mut self.ev)?;
+                    self.relative_residual();
+                }
+                self.factorize(coef)?;
+                stats.factorizations += 1;
+            }
+            last_update = self.solve_update()?;
+            stats.iterations += 1;
+            stats.updates.push(last_update);
+            x.iter_mut().zip(&self.delta).for_each(|(t, d)| *t += d);
+        }
+        unreachable!("the loop returns at it == max_iterations")
+    }
+
+    fn converged(&self) -> Converged {
+        let ev = &self.ev;
+        Converged {
+            capacity_rate: ev.capacity_rate,
+            convection: ev.convection,
+            radiation: ev.radiation,
+            enthalpy: ev.enthalpy,
+            enthalpy_magnitude: ev.enthalpy_magnitude,
+            reaction: self.bc.dofs.iter().map(|&p| ev.residual[p]).sum(),
+        }
+    }
+}
+
+/// ∫_Γ q̂(x) Nᵀ dΓ of a flux.
+fn flux_vector(asm: &Assembler, bc: &crate::heat::FluxBc) -> Result<Vec<f64>, SolverError> {
+    let model = asm.model;
+    let faces = face_dofs(model, &bc.set)?;
+    let q = bc.spatial.clone();
+    let table = &asm.face_table;
+    assemble_vector(model.mesh.num_nodes(), &faces, |s: &mut Pts, f, fe| {
+        s.gather(model, faces.element(f));
+        crate::mapping::map_face(table, &s.nodes, model.geometry, &mut s.mapped).map_err(
+            |jac| SolverError::DegenerateFace {
+                set: bc.set.clone(),
+                face: f,
+                jac,
+            },
+        )?;
+        boundary_load_kernel(table, &s.mapped, &|x| q(x), fe);
+        Ok(())
+    })
+}
+
+/// ∫ q(x) Nᵀ dΩ over the cells.
+fn cell_vector(
+    asm: &Assembler,
+    q: &(dyn Fn(&[f64; 3]) -> f64 + Sync),
+) -> Result<Vec<f64>, SolverError> {
+    let model = asm.model;
+    let table = &asm.cell_table;
+    assemble_vector(model.mesh.num_nodes(), &asm.cells, |s: &mut Pts, e, fe| {
+        s.gather(model, asm.cells.element(e));
+        map_cell(table, &s.nodes, model.geometry, &mut s.mapped)
+            .map_err(|det| SolverError::InvertedElement { element: e, det })?;
+        boundary_load_kernel(table, &s.mapped, q, fe);
+        Ok(())
+    })
+}
+
+/// Node coordinates and mapping scratch for the load vectors.
+#[derive(Default)]
+struct Pts {
+    nodes: Vec<[f64; 3]>,
+    mapped: crate::mapping::Mapped,
+}
+
+impl Pts {
+    fn gather(&mut self, model: &NonlinearModel, ids: &[usize]) {
+        self.nodes.clear();
+        self.nodes.extend(ids.iter().map(|&i| model.mesh.coords[i]));
+    }
+}
+
+/// The constraint and its values in the order of the sorted dofs (first value kept
+/// for a repeated dof, as in the linear path).
+fn dirichlet(n: usize, prescribed: Option<&Prescribed>) -> (Dirichlet, Vec<f64>) {
+    let Some(p) = prescribed else {
+        return (Dirichlet::new(n, Vec::new()), Vec::new());
+    };
+    let mut pairs: Vec<(usize, f64)> = p
+        .dofs
+        .iter()
+        .copied()
+        .zip(p.values.iter().copied())
+        .collect();
+    pairs.sort_by_key(|x| x.0);
+    pairs.dedup_by_key(|x| x.0);
+    let bc = Dirichlet::new(n, pairs.iter().map(|x| x.0).collect());
+    (bc, pairs.into_iter().map(|x| x.1).collect())
+}
+
+/// (a, b₁, b₂) of backward Euler and BDF2.
+const BACKWARD_EULER: (f64, f64, f64) = (1.0, 1.0, 0.0);
+const BDF2: (f64, f64, f64) = (1.5, 2.0, 0.5);
+
+/// The state of the run between grid steps.
+struct Run<'r> {
+    ledger: NonlinearLedger,
+    /// E(T⁰).
+    e0: f64,
+    t_initial: &'r [f64],
+    step: usize,
+}
+
+impl Run<'_> {
+    /// Book one converged (sub-)step of length `dt`.
+    fn record(&mut self, nt: &Newton, c: &Converged, dt: f64) {
+        let l = &mut self.ledger;
+        for (k, v) in nt.ext_totals.iter().enumerate() {
+            l.accounts[k].1 += dt * v;
+        }
+        l.convection_out += dt * c.convection;
+        l.radiation_out += dt * c.radiation;
+        l.prescribed += dt * c.reaction;
+        l.stored_scheme += dt * c.capacity_rate;
+        l.stored = c.enthalpy - self.e0;
+        l.stored_magnitude = l.stored_magnitude.max(c.enthalpy_magnitude);
+    }
+
+    /// Integrate [t0, t1] from (Tⁿ = `t_cur`, Tⁿ⁻¹ = `t_prev`) with coefficients `coef`
+    /// into `x_out`, halving on failure while `depth < max_cuts`.
+    #[allow(clippy::too_many_arguments)]
+    fn advance(
+        &mut self,
+        nt: &mut Newton,
+        x_out: &mut [f64],
+        (t_cur, t_prev): (&[f64], &[f64]),
+        (t0, t1): (f64, f64),
+        coef: (f64, f64, f64),
+        depth: usize,
+        stats: &mut NewtonStats,
+    ) -> Result<(), SolverError> {
+        let dt = t1 - t0;
+        let cap = Capacity {
+            a: coef.0,
+            b1: coef.1,
+            b2: coef.2,
+            dt,
+            t_cur,
+            t_prev,
+            t_initial: self.t_initial,
+        };
+        x_out.copy_from_slice(t_cur);
+        match nt.solve(x_out, t1, &cap, stats)? {
+            Ok(c) => {
+                self.record(nt, &c, dt);
+                Ok(())
+            }
+            Err(_) if depth < nt.options.max_cuts => {
+                stats.cuts += 1;
+                let mid = 0.5 * (t0 + t1);
+                let mut xm = t_cur.to_vec();
+                let be = BACKWARD_EULER;
+                self.advance(nt, &mut xm, (t_cur, t_cur), (t0, mid), be, depth + 1, stats)?;
+                self.advance(nt, x_out, (&xm, &xm), (mid, t1), be, depth + 1, stats)
+            }
+            Err(f) => Err(SolverError::NoConvergence {
+                step: self.step,
+                time: t1,
+                iterations: f.iterations,
+                residual: f.residual,
+                update: f.update,
+                cuts: depth,
+            }),
+        }
+    }
+}
+
+/// Integrate the nonlinear model from `initial` over `grid` with backward Euler
+/// (`Scheme::Theta { theta: 1.0 }`) or BDF2, Newton per step.
+///
+/// The tangent is solved with `solver` when it is symmetric (constant conductivity)
+/// and with a sparse LU otherwise. The observer sees every grid step.
+// The arguments are those of `transient::solve_transient` plus the Newton options; a
+// bundling struct would only rename them.
+#[allow(clippy::too_many_arguments)]
+pub fn solve_nonlinear_transient(
+    model: &NonlinearModel,
+    initial: &[f64],
+    scheme: Scheme,
+    grid: TimeGrid,
+    prescribed: Option<&Prescribed>,
+    options: NewtonOptions,
+    solver: &mut dyn LinearSolver,
+    observer: &mut dyn FnMut(&NonlinearStepState) -> Result<(), SolverError>,
+) -> Result<NonlinearReport, SolverError> {
+    check_inputs(model.mesh.num_nodes(), initial, scheme, grid)?;
+    let clock = std::time::Instant::now();
+    let mut nt = Newton::new(model, prescribed, options, solver)?;
+    let zero = Capacity {
+        a: 0.0,
+        b1: 0.0,
+        b2: 0.0,
+        dt: 1.0,
+        t_cur: initial,
+        t_prev: initial,
+        t_initial: initial,
+    };
+    nt.asm
+        .evaluate(initial, grid.time(0), &zero, false, &mut nt.ev)?;
+    let mut run = Run {
+        ledger: NonlinearLedger {
+            accounts: nt.accounts.iter().map(|a| (a.clone(), 0.0)).collect(),
+            ..Default::default()
+        },
+        e0: nt.ev.enthalpy,
+        t_initial: initial,
+        step: 0,
+    };
+    let mut stats = NewtonStats::default();
+    let (mut t_prev, mut t_cur, mut x) = (initial.to_vec(), initial.to_vec(), initial.to_vec());
+    observer(&NonlinearStepState {
+        step: 0,
+        time: grid.time(0),
+        temperature: &t_cur,
+        energy: &run.ledger,
+        newton: &stats,
+    })?;
+    let mut report = NonlinearReport::default();
+    for step in 1..=grid.steps {
+        run.step = step;
+        let coef = match scheme {
+            Scheme::Bdf2 if step > 1 => BDF2,
+            _ => BACKWARD_EULER,
+        };
+        stats = NewtonStats::default();
+        let span = (grid.time(step - 1), grid.time(step));
+        run.advance(
+            &mut nt,
+            &mut x,
+            (&t_cur, &t_prev),
+            span,
+            coef,
+            0,
+            &mut stats,
+        )?;
+        std::mem::swap(&mut t_prev, &mut t_cur);
+        t_cur.copy_from_slice(&x);
+        report.max_residual = report.max_residual.max(run.ledger.residual());
+        report.iterations += stats.iterations;
+        report.max_step_iterations = report.max_step_iterations.max(stats.iterations);
+        report.cuts += stats.cuts;
+        observer(&NonlinearStepState {
+            step,
+            time: span.1,
+            temperature: &t_cur,
+            energy: &run.ledger,
+            newton: &stats,
+        })?;
+    }
+    report.energy = run.ledger;
+    report.factorizations = nt.factorizations;
+    report.factor_seconds = nt.factor_seconds;
+    report.step_seconds = clock.elapsed().as_secs_f64();
+    Ok(report)
+}
+
+/// Reject a wrong-length initial field, an empty grid, Δt ≤ 0, and schemes other than
+/// backward Euler and BDF2.
+fn check_inputs(
+    n: usize,
+    initial: &[f64],
+    scheme: Scheme,
+    grid: TimeGrid,
+) -> Result<(), SolverError> {
+    if initial.len() != n {
+        return Err(SolverError::Input(format!(
+            "initial field has {} values for {n} dofs",
+            initial.len()
+        )));
+    }
+    if !(grid.dt > 0.0 && grid.dt.is_finite()) || grid.steps == 0 {
+        return Err(SolverError::Input(format!(
+            "time grid needs dt > 0 and steps ≥ 1 (dt = {}, steps = {})",
+            grid.dt, grid.steps
+        )));
+    }
+    if let Scheme::Theta { theta } = scheme {
+        if theta != 1.0 {
+            return Err(SolverError::Input(format!(
+                "the nonlinear solver integrates with backward Euler (theta = 1) or BDF2, not theta = {theta}"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Steady state R(T) = 0 (no capacity term) at time `t_eval`, Newton from `guess`.
+/// Returns the field and the Newton history.
+pub fn solve_nonlinear_steady(
+    model: &NonlinearModel,
+    guess: &[f64],
+    t_eval: f64,
+    prescribed: Option<&Prescribed>,
+    options: NewtonOptions,
+    solver: &mut dyn LinearSolver,
+) -> Result<(Vec<f64>, NewtonStats), SolverError> {
+    if guess.len() != model.mesh.num_nodes() {
+        return Err(SolverError::Input(format!(
+            "initial guess has {} values for {} dofs",
+            guess.len(),
+            model.mesh.num_nodes()
+        )));
+    }
+    let mut nt = Newton::new(model, prescribed, options, solver)?;
+    let cap = Capacity {
+        a: 0.0,
+        b1: 0.0,
+        b2: 0.0,
+        dt: 1.0,
+        t_cur: guess,
+        t_prev: guess,
+        t_initial: guess,
+    };
+    let mut x = guess.to_vec();
+    let mut stats = NewtonStats::default();
+    match nt.solve(&mut x, t_eval, &cap, &mut stats)? {
+        Ok(_) => Ok((x, stats)),
+        Err(f) => Err(SolverError::NoConvergence {
+            step: 0,
+            time: t_eval,
+            iterations: f.iterations,
+            residual: f.residual,
+            update: f.update,
+            cuts: 0,
+        }),
+    }
+}
