@@ -41,7 +41,8 @@ use solver::linsolve::Cholesky;
 use solver::mapping::Geometry;
 use solver::nonlinear::{
     solve_nonlinear_steady, solve_nonlinear_transient, FilmBc, NewtonOptions, NonlinearMaterial,
-    NonlinearModel, PiecewiseLinear, RadiationBc, VolumeSource, STEFAN_BOLTZMANN,
+    NonlinearModel, NonlinearReport, PiecewiseLinear, RadiationBc, TangentUpdate, VolumeSource,
+    STEFAN_BOLTZMANN,
 };
 use solver::transient::{solve_transient, Prescribed, Scheme, TimeGrid};
 use solver::SolverError;
@@ -207,7 +208,7 @@ fn kirchhoff_slab_k_of_t() {
 
 /// Max |T − T_exact| over the steps of the lumped radiation-cooling plate, and the
 /// ledger residual and radiated-vs-stored mismatch at the end.
-fn cooling_run(dt: f64) -> (f64, f64, f64) {
+fn cooling_run(dt: f64, options: NewtonOptions) -> (f64, f64, f64, NonlinearReport) {
     let (l, w, rho_c, eps, t_sur, t0) = (0.002, 0.01, 3.6e6, 0.8, 300.0, 900.0);
     let mesh = bar(l, w, 1);
     let mut m = model(&mesh, constant(1e6, rho_c));
@@ -247,14 +248,14 @@ fn cooling_run(dt: f64) -> (f64, f64, f64) {
         Scheme::Bdf2,
         grid,
         None,
-        NewtonOptions::default(),
+        options,
         &mut Cholesky::new(),
         &mut obs,
     )
     .unwrap();
     let e = &rep.energy;
     let mismatch = (e.stored + e.radiation_out).abs() / e.radiation_out;
-    (max_err, rep.max_residual, mismatch)
+    (max_err, rep.max_residual, mismatch, rep)
 }
 
 #[test]
@@ -262,7 +263,7 @@ fn lumped_radiation_cooling() {
     let dts = [2.0, 1.0, 0.5];
     let mut errs = Vec::new();
     for &dt in &dts {
-        let (e, res, mismatch) = cooling_run(dt);
+        let (e, res, mismatch, _) = cooling_run(dt, NewtonOptions::default());
         println!("cooling dt = {dt}: max error {e:.3e} K, ledger residual {res:.2e}, stored+radiated {mismatch:.2e}");
         assert!(res < 1e-9, "ledger residual {res}");
         errs.push(e);
@@ -271,6 +272,30 @@ fn lumped_radiation_cooling() {
     println!("cooling order {order:.2}");
     assert!(errs[2] < 0.05, "{errs:?}");
     assert!((1.8..=2.3).contains(&order), "order {order} from {errs:?}");
+}
+
+/// Modified Newton (tangent kept while the residual contracts by 0.1 per iteration)
+/// reaches the same solution: the lumped-cooling error agrees with full Newton's to 1e-6
+/// K, with fewer factorisations than steps. Its ledger closes to the accumulated Newton
+/// tolerance (300 steps × 1e-10), as modified Newton stops just below the tolerance
+/// instead of overshooting it quadratically.
+#[test]
+fn tangent_reuse_agrees_with_full_newton() {
+    let reuse = NewtonOptions {
+        tangent: TangentUpdate::Reuse {
+            max_contraction: 0.1,
+        },
+        ..Default::default()
+    };
+    let (e_full, _, _, full) = cooling_run(1.0, NewtonOptions::default());
+    let (e_reuse, res, _, rep) = cooling_run(1.0, reuse);
+    println!(
+        "full Newton: {} iterations, {} factorisations; reuse: {} iterations, {} factorisations",
+        full.iterations, full.factorizations, rep.iterations, rep.factorizations
+    );
+    assert!((e_full - e_reuse).abs() < 1e-6, "{e_full} vs {e_reuse}");
+    assert!(res < 300.0 * 1e-10, "{res}");
+    assert!(rep.factorizations < 300 && rep.factorizations < full.factorizations);
 }
 
 #[test]
