@@ -40,6 +40,62 @@ pub struct Material {
     /// point). A run whose peak exceeds it is flagged as doubtful.
     #[serde(default)]
     pub max_service_temperature: Option<f64>,
+    /// Temperature tables of the thermal properties (empty: constant properties).
+    #[serde(default, skip_serializing_if = "TemperatureTables::is_empty")]
+    pub tables: TemperatureTables,
+}
+
+/// One table: rows `[T (K), value]`, T strictly increasing.
+pub type Table = Vec<[f64; 2]>;
+
+/// Thermal properties as functions of temperature, interpolated linearly between the
+/// rows and clamped (held constant) outside them. A property without a table is the
+/// constant of the [`Material`]. The constants stay the values of the single-number
+/// formulas (diffusivity, effusivity and the partition factor σ, the penetration time);
+/// the tables are what the thermal solve uses (docs/physics.md#temperature-dependent-materials).
+///
+/// Young's modulus and the expansion coefficient have no tables: the stress solve
+/// uses the constants.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TemperatureTables {
+    /// ρ(T), kg/m³
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<Table>,
+    /// c(T), J/(kg K)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specific_heat: Option<Table>,
+    /// k(T), W/(m K)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub conductivity: Option<Table>,
+}
+
+impl TemperatureTables {
+    pub fn is_empty(&self) -> bool {
+        self.density.is_none() && self.specific_heat.is_none() && self.conductivity.is_none()
+    }
+    fn named(&self) -> [(&'static str, Option<&Table>); 3] {
+        [
+            ("tables.density", self.density.as_ref()),
+            ("tables.specific_heat", self.specific_heat.as_ref()),
+            ("tables.conductivity", self.conductivity.as_ref()),
+        ]
+    }
+}
+
+/// Linear interpolation in a table, clamped outside (the table is non-empty).
+pub fn interpolate(table: &[[f64; 2]], t: f64) -> f64 {
+    let last = table.len() - 1;
+    if t <= table[0][0] {
+        return table[0][1];
+    }
+    if t >= table[last][0] {
+        return table[last][1];
+    }
+    let i = table.partition_point(|r| r[0] <= t) - 1;
+    let [t0, v0] = table[i];
+    let [t1, v1] = table[i + 1];
+    v0 + (v1 - v0) * (t - t0) / (t1 - t0)
 }
 
 /// A material property outside its physical range.
@@ -47,7 +103,8 @@ pub struct Material {
 #[error("material `{material}`: `{key}` = {value} {reason}")]
 pub struct MaterialError {
     pub material: String,
-    pub key: &'static str,
+    /// The key inside the material table, e.g. `density` or `tables.conductivity[2]`.
+    pub key: String,
     pub value: f64,
     pub reason: &'static str,
 }
@@ -65,11 +122,46 @@ impl Material {
     pub fn penetration_time(&self, thickness: f64) -> f64 {
         thickness * thickness / (5.0 * self.diffusivity())
     }
+    /// True if any thermal property has a temperature table.
+    pub fn is_temperature_dependent(&self) -> bool {
+        !self.tables.is_empty()
+    }
+    /// k(T) rows: the table, or the constant as one row.
+    pub fn conductivity_rows(&self) -> Table {
+        self.tables
+            .conductivity
+            .clone()
+            .unwrap_or_else(|| vec![[0.0, self.conductivity]])
+    }
+    /// ρc(T) rows, J/(m³ K): ρ(T)·c(T) at the union of the temperatures of the density
+    /// and specific-heat tables (exact at those rows, interpolated linearly between).
+    pub fn heat_capacity_rows(&self) -> Table {
+        let rho = self
+            .tables
+            .density
+            .clone()
+            .unwrap_or_else(|| vec![[0.0, self.density]]);
+        let c = self
+            .tables
+            .specific_heat
+            .clone()
+            .unwrap_or_else(|| vec![[0.0, self.specific_heat]]);
+        let mut temps: Vec<f64> = rho.iter().chain(&c).map(|r| r[0]).collect();
+        temps.sort_by(f64::total_cmp);
+        temps.dedup();
+        if self.tables.density.is_none() && self.tables.specific_heat.is_none() {
+            temps = vec![0.0];
+        }
+        temps
+            .into_iter()
+            .map(|t| [t, interpolate(&rho, t) * interpolate(&c, t)])
+            .collect()
+    }
     /// Check that every given value is finite and in its physical range.
     pub fn validate(&self) -> Result<(), MaterialError> {
-        let err = |key, value, reason| MaterialError {
+        let err = |key: &str, value, reason| MaterialError {
             material: self.name.clone(),
-            key,
+            key: key.to_string(),
             value,
             reason,
         };
@@ -97,6 +189,7 @@ impl Material {
                 return Err(err("thermal_expansion", a, "must be finite and >= 0 1/K"));
             }
         }
+        self.validate_tables()?;
         if let Some(t) = self.max_service_temperature {
             if !(t.is_finite() && t > 0.0 && t <= 1e4) {
                 return Err(err(
@@ -110,13 +203,69 @@ impl Material {
     }
 }
 
+impl Material {
+    /// Each table: at least one row, T finite, > 0 and strictly increasing, values
+    /// finite and > 0. The error's key names the table and the row, e.g.
+    /// `tables.conductivity[2]`.
+    fn validate_tables(&self) -> Result<(), MaterialError> {
+        for (key, table) in self.tables.named() {
+            let Some(rows) = table else { continue };
+            let err = |key: String, value, reason| MaterialError {
+                material: self.name.clone(),
+                key,
+                value,
+                reason,
+            };
+            if rows.is_empty() {
+                return Err(err(
+                    key.to_string(),
+                    0.0,
+                    "has no rows (give [[T, value], …])",
+                ));
+            }
+            for (i, &[t, v]) in rows.iter().enumerate() {
+                let row = |k: &str| format!("{k}[{i}]");
+                if !(t.is_finite() && t > 0.0) {
+                    return Err(err(row(key), t, "temperature must be finite and > 0 K"));
+                }
+                if i > 0 && t <= rows[i - 1][0] {
+                    return Err(err(
+                        row(key),
+                        t,
+                        "temperature must increase strictly from row to row",
+                    ));
+                }
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(err(row(key), v, "value must be finite and > 0"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Heat partition factor σ = 1/(1 + √(ρ_p c_p k_p/(ρ_d c_d k_d))) (seed eq. 6.22).
 pub fn partition_factor(disc: &Material, pad: &Material) -> f64 {
     1.0 / (1.0 + pad.effusivity() / disc.effusivity())
 }
 
 /// The names in the built-in library.
-pub const LIBRARY: [&str; 3] = ["cast_iron", "stainless_steel", "pad"];
+pub const LIBRARY: [&str; 4] = ["cast_iron", "stainless_steel", "pad", "stainless_steel_304"];
+
+/// AISI 304 stainless steel with temperature-dependent conductivity and specific heat:
+/// Incropera, DeWitt, Bergman & Lavine, *Fundamentals of Heat and Mass Transfer*, 6th
+/// ed., Wiley, 2007, Table A.1 (ρ = 7900 kg/m³ at 300 K; k and c_p at 100–1000 K).
+/// No elastic constants are given (the table has none): a stress run names them.
+pub const AISI_304_ROWS: [[f64; 3]; 7] = [
+    // T (K), k (W/(m K)), c_p (J/(kg K))
+    [100.0, 9.2, 272.0],
+    [200.0, 12.6, 402.0],
+    [300.0, 14.9, 477.0],
+    [400.0, 16.6, 515.0],
+    [600.0, 19.8, 557.0],
+    [800.0, 22.6, 582.0],
+    [1000.0, 25.4, 611.0],
+];
 
 /// A material of the built-in library by name.
 ///
@@ -127,7 +276,9 @@ pub const LIBRARY: [&str; 3] = ["cast_iron", "stainless_steel", "pad"];
 /// - `stainless_steel` (austenitic, e.g. 304): 1143 K (870 °C), the usual limit for
 ///   intermittent service in air (scaling), far below melting (~1700 K);
 /// - `pad` (organic friction material): 623 K (350 °C); above it the resin binder
-///   decomposes and the pad fades.
+///   decomposes and the pad fades;
+/// - `stainless_steel_304` ([`AISI_304_ROWS`], temperature tables): 1143 K as
+///   `stainless_steel`; its constants are the 300 K values.
 pub fn library(name: &str) -> Option<Material> {
     let m = |name: &str,
              density,
@@ -145,6 +296,7 @@ pub fn library(name: &str) -> Option<Material> {
         poisson_ratio: nu,
         thermal_expansion: a,
         max_service_temperature: Some(t_max),
+        tables: TemperatureTables::default(),
     };
     match name {
         "cast_iron" => Some(m(
@@ -168,6 +320,15 @@ pub fn library(name: &str) -> Option<Material> {
             1143.0,
         )),
         "pad" => Some(m(name, 2592.0, 1465.0, 1.61, None, None, None, 623.0)),
+        "stainless_steel_304" => {
+            let mut s = m(name, 7900.0, 477.0, 14.9, None, None, None, 1143.0);
+            s.tables = TemperatureTables {
+                density: None,
+                specific_heat: Some(AISI_304_ROWS.iter().map(|r| [r[0], r[2]]).collect()),
+                conductivity: Some(AISI_304_ROWS.iter().map(|r| [r[0], r[1]]).collect()),
+            };
+            Some(s)
+        }
         _ => None,
     }
 }
@@ -190,6 +351,56 @@ mod tests {
         assert!((ci.penetration_time(0.003) - 0.1137).abs() < 5e-4);
         // the seed computed 0.2592 s from the rounded 0.025 m²/h; exact k/(ρc) gives 0.2583 s
         assert!((ss.penetration_time(0.003) - 0.2592).abs() < 1.5e-3);
+    }
+
+    #[test]
+    fn tables_interpolate_and_combine() {
+        let t = vec![[300.0, 10.0], [500.0, 20.0]];
+        assert_eq!(interpolate(&t, 200.0), 10.0);
+        assert_eq!(interpolate(&t, 400.0), 15.0);
+        assert_eq!(interpolate(&t, 900.0), 20.0);
+        let mut m = library("cast_iron").unwrap();
+        assert!(!m.is_temperature_dependent());
+        assert_eq!(m.heat_capacity_rows(), vec![[0.0, 7228.0 * 419.0]]);
+        assert_eq!(m.conductivity_rows(), vec![[0.0, 48.0]]);
+        m.tables.density = Some(vec![[300.0, 7200.0], [700.0, 7000.0]]);
+        m.tables.specific_heat = Some(vec![[500.0, 500.0], [900.0, 700.0]]);
+        // union of the rows; ρ and c each clamped outside their own table
+        let rows = m.heat_capacity_rows();
+        let expect = [
+            [300.0, 7200.0 * 500.0],
+            [500.0, 7100.0 * 500.0],
+            [700.0, 7000.0 * 600.0],
+            [900.0, 7000.0 * 700.0],
+        ];
+        assert_eq!(rows.len(), 4);
+        for (r, e) in rows.iter().zip(&expect) {
+            assert_eq!(r[0], e[0]);
+            assert!((r[1] - e[1]).abs() < 1e-6 * e[1], "{r:?} {e:?}");
+        }
+        let s = library("stainless_steel_304").unwrap();
+        assert!(s.is_temperature_dependent());
+        assert_eq!(interpolate(&s.conductivity_rows(), 300.0), s.conductivity);
+        assert_eq!(interpolate(&s.heat_capacity_rows(), 300.0), 7900.0 * 477.0);
+    }
+
+    #[test]
+    fn tables_refuse_bad_rows_naming_them() {
+        let mut m = library("cast_iron").unwrap();
+        m.tables.conductivity = Some(vec![[300.0, 48.0], [300.0, 47.0]]);
+        let e = m.validate().unwrap_err();
+        assert_eq!(e.key, "tables.conductivity[1]");
+        assert!(e.reason.contains("increase"), "{e}");
+        m.tables.conductivity = Some(vec![[300.0, 48.0], [600.0, 0.0]]);
+        assert_eq!(m.validate().unwrap_err().key, "tables.conductivity[1]");
+        m.tables.conductivity = None;
+        m.tables.specific_heat = Some(vec![]);
+        assert_eq!(m.validate().unwrap_err().key, "tables.specific_heat");
+        m.tables.specific_heat = Some(vec![[-5.0, 400.0]]);
+        assert_eq!(m.validate().unwrap_err().key, "tables.specific_heat[0]");
+        m.tables.specific_heat = None;
+        m.tables.density = Some(vec![[300.0, f64::NAN]]);
+        assert_eq!(m.validate().unwrap_err().key, "tables.density[0]");
     }
 
     #[test]

@@ -14,6 +14,10 @@ use crate::{CaseContext, CaseError};
 use serde::Serialize;
 use solver::heat::{assemble_heat, ConvectionBc, FluxBc, HeatModel, ThermalMaterial};
 use solver::linsolve::{Cholesky, LinearSolver};
+use solver::nonlinear::{
+    solve_nonlinear_transient, FilmBc, NewtonOptions, NonlinearMaterial, NonlinearModel,
+    NonlinearReport, NonlinearStepState, PiecewiseLinear, RadiationBc,
+};
 use solver::transient::{solve_transient, StepState, TimeGrid, TransientReport};
 use std::sync::Arc;
 use std::time::Instant;
@@ -26,7 +30,10 @@ pub struct Energy {
     /// the exact integral of the load model over the modelled band and [0, end], J
     pub heat_in_exact: Option<f64>,
     pub convection_out: f64,
-    /// ∫ρc(T − T₀)dΩ at the end, J
+    /// heat out by radiation, trapezoidal in time, J (nonlinear path with radiation)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radiation_out: Option<f64>,
+    /// ∫ρc(T − T₀)dΩ at the end (nonlinear path: ∫(H(T) − H(T₀))dΩ), J
     pub stored: f64,
     pub balance_residual: f64,
     pub max_step_residual: f64,
@@ -39,7 +46,24 @@ pub struct Energy {
 pub struct SchemeLedger {
     pub heat_in: f64,
     pub convection_out: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radiation_out: Option<f64>,
     pub stored: f64,
+}
+
+/// Which thermal solve ran (summary.json `thermal_solver`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "path", rename_all = "snake_case")]
+pub enum ThermalPath {
+    /// C dT/dt + K T = f, factorised once per step size.
+    Linear,
+    /// Newton per step (temperature tables or radiation).
+    Nonlinear {
+        newton_iterations: usize,
+        max_step_iterations: usize,
+        factorizations: usize,
+        step_cuts: usize,
+    },
 }
 
 /// Wall times of the analysis stages, s.
@@ -75,6 +99,7 @@ pub struct ThermalResult {
     pub timing: AnalysisTiming,
     /// The linear solver used.
     pub linear_solver: &'static str,
+    pub path: ThermalPath,
 }
 
 /// The step of the grid nearest to time t.
@@ -146,8 +171,15 @@ struct Recorder<'a> {
     peak_step: usize,
 }
 
+/// One step as the recorder sees it (from either path).
+struct Step<'a> {
+    step: usize,
+    time: f64,
+    temperature: &'a [f64],
+}
+
 impl Recorder<'_> {
-    fn observe(&mut self, st: &StepState) {
+    fn observe(&mut self, st: &Step) {
         let s = self.s;
         let mut row = Vec::with_capacity(s.probes.len() + 1);
         row.push(st.time);
@@ -219,6 +251,7 @@ fn energy(s: &ThermalSetup, report: &TransientReport) -> Energy {
             .flux_integral_exact
             .map(|q| q * i.load.time.integral_to(i.end_time)),
         convection_out: e.boundary_exchange_trapezoid - e.account_trapezoid("convection"),
+        radiation_out: None,
         stored: e.stored,
         balance_residual: e.residual(),
         max_step_residual: report.max_residual,
@@ -226,9 +259,79 @@ fn energy(s: &ThermalSetup, report: &TransientReport) -> Energy {
         scheme_ledger: SchemeLedger {
             heat_in: e.account("heat_in"),
             convection_out: e.boundary_exchange - e.account("convection"),
+            radiation_out: None,
             stored: e.stored_scheme,
         },
     }
+}
+
+/// The energy ledger of a finished nonlinear run.
+fn energy_nonlinear(s: &ThermalSetup, report: &NonlinearReport) -> Energy {
+    let e = &report.energy;
+    let i = &s.inputs;
+    let radiates = !s.radiation.is_empty();
+    Energy {
+        heat_in: e.account_trapezoid("heat_in"),
+        heat_in_exact: s
+            .flux_integral_exact
+            .map(|q| q * i.load.time.integral_to(i.end_time)),
+        convection_out: e.convection_trapezoid,
+        radiation_out: radiates.then_some(e.radiation_trapezoid),
+        stored: e.stored,
+        balance_residual: e.residual(),
+        max_step_residual: report.max_residual,
+        time_discretisation_residual: e.physical_residual(),
+        scheme_ledger: SchemeLedger {
+            heat_in: e.account("heat_in"),
+            convection_out: e.convection_out,
+            radiation_out: radiates.then_some(e.radiation_out),
+            stored: e.stored_scheme,
+        },
+    }
+}
+
+/// The nonlinear model of a setup: the disc's k(T) and ρc(T) tables, convection and
+/// radiation on their sets, the load's flux on the pad band.
+fn nonlinear_model(s: &ThermalSetup) -> Result<NonlinearModel<'_>, solver::SolverError> {
+    let lin = heat_model(s);
+    let d = &s.inputs.disc;
+    let table = |rows: Vec<[f64; 2]>| {
+        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[1])).collect();
+        PiecewiseLinear::new(&pts)
+    };
+    let mut radiation = Vec::new();
+    for (emissivity, surroundings, sets) in &s.radiation {
+        radiation.extend(sets.iter().map(|set| RadiationBc {
+            set: set.clone(),
+            emissivity: *emissivity,
+            surroundings: *surroundings,
+        }));
+    }
+    Ok(NonlinearModel {
+        mesh: lin.mesh,
+        geometry: lin.geometry,
+        material: NonlinearMaterial {
+            conductivity: table(d.conductivity_rows())?,
+            heat_capacity: table(d.heat_capacity_rows())?,
+        },
+        convection: lin
+            .convection
+            .iter()
+            .map(|c| {
+                let h = c.film_coefficient;
+                FilmBc {
+                    set: c.set.clone(),
+                    film: Arc::new(move |_| h),
+                    ambient: c.ambient,
+                }
+            })
+            .collect(),
+        radiation,
+        fluxes: lin.fluxes,
+        sources: Vec::new(),
+        cell_points: lin.cell_points,
+        face_points: lin.face_points,
+    })
 }
 
 /// Assemble and integrate; nothing is written here.
@@ -236,8 +339,9 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
     let analysis = |e: solver::SolverError| super::model::solver_error(ctx, &s.model, e);
     let i = &s.inputs;
     let clock = Instant::now();
-    let system = assemble_heat(&heat_model(s)).map_err(analysis)?;
-    let assemble = clock.elapsed().as_secs_f64();
+    // the linear path assembles once (timed here); the nonlinear path assembles at
+    // every Newton iteration, inside its step time
+    let mut assemble = 0.0;
 
     let dt = i.end_time / i.steps as f64;
     let grid = TimeGrid {
@@ -261,20 +365,63 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         peak_step: 0,
     };
     let mut solver = linear_solver(s.linear);
-    let mut observer = |st: &StepState| -> Result<(), solver::SolverError> {
-        rec.observe(st);
-        Ok(())
+    let (energy, path, factorize, steps) = if i.nonlinear() {
+        let model = nonlinear_model(s).map_err(analysis)?;
+        let mut observer = |st: &NonlinearStepState| -> Result<(), solver::SolverError> {
+            rec.observe(&Step {
+                step: st.step,
+                time: st.time,
+                temperature: st.temperature,
+            });
+            Ok(())
+        };
+        let options = NewtonOptions {
+            max_cuts: 6,
+            ..Default::default()
+        };
+        let report = solve_nonlinear_transient(
+            &model,
+            &initial,
+            i.scheme,
+            grid,
+            None,
+            options,
+            solver.as_mut(),
+            &mut observer,
+        )
+        .map_err(analysis)?;
+        let path = ThermalPath::Nonlinear {
+            newton_iterations: report.iterations,
+            max_step_iterations: report.max_step_iterations,
+            factorizations: report.factorizations,
+            step_cuts: report.cuts,
+        };
+        let t = (report.factor_seconds, report.step_seconds);
+        (energy_nonlinear(s, &report), path, t.0, t.1)
+    } else {
+        let system = assemble_heat(&heat_model(s)).map_err(analysis)?;
+        assemble = clock.elapsed().as_secs_f64();
+        let mut observer = |st: &StepState| -> Result<(), solver::SolverError> {
+            rec.observe(&Step {
+                step: st.step,
+                time: st.time,
+                temperature: st.temperature,
+            });
+            Ok(())
+        };
+        let report = solve_transient(
+            &system,
+            &initial,
+            i.scheme,
+            grid,
+            None,
+            solver.as_mut(),
+            &mut observer,
+        )
+        .map_err(analysis)?;
+        let t = (report.factor_seconds, report.step_seconds);
+        (energy(s, &report), ThermalPath::Linear, t.0, t.1)
     };
-    let report = solve_transient(
-        &system,
-        &initial,
-        i.scheme,
-        grid,
-        None,
-        solver.as_mut(),
-        &mut observer,
-    )
-    .map_err(analysis)?;
     let solve = clock.elapsed().as_secs_f64() - assemble;
     Ok(ThermalResult {
         surface_avg_rise: rec.rise_integral / rec.stop.min(i.end_time),
@@ -289,13 +436,14 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         dt,
         peak_step: rec.peak_step,
         peak_field: rec.peak_field,
-        energy: energy(s, &report),
+        energy,
         timing: AnalysisTiming {
             assemble,
-            factorize: report.factor_seconds,
-            steps: report.step_seconds,
+            factorize,
+            steps,
             solve,
         },
         linear_solver: solver.name(),
+        path,
     })
 }

@@ -117,6 +117,8 @@ pub struct ThermalSetup {
     pub geometry: Geometry,
     /// Convection on these face sets.
     pub convection_sets: Vec<String>,
+    /// Radiation: (emissivity, surroundings K, face sets) per `[[radiation]]` table.
+    pub radiation: Vec<(f64, f64, Vec<String>)>,
     pub probes: Vec<Probe>,
     /// The friction-surface point at the effective radius (the seed's surface curve).
     pub surface_probe: Probe,
@@ -213,7 +215,19 @@ impl Model {
     /// Mesh the model and place its sets, probes and solver choice.
     pub fn build(self, ctx: &CaseContext, inputs: Resolved) -> Result<ThermalSetup, CaseError> {
         let m = self.mesh(ctx, &inputs)?;
-        let convection_sets = convection_sets(ctx, &inputs, &m.mesh, m.default_sets)?;
+        let convection_sets = face_sets(
+            ctx,
+            "convection.sets",
+            inputs.convection.sets.as_ref(),
+            &m.mesh,
+            m.default_sets,
+        )?;
+        let mut radiation = Vec::new();
+        for (i, r) in inputs.radiation.iter().enumerate() {
+            let key = format!("radiation[{i}].sets");
+            let sets = face_sets(ctx, &key, r.sets.as_ref(), &m.mesh, m.default_sets)?;
+            radiation.push((r.emissivity, r.surroundings, sets));
+        }
         let (probes, surface_probe) = place_probes(ctx, &self, &m.mesh, &inputs)?;
         let linear = LinearChoice::pick(&inputs.solver, m.mesh.num_nodes());
         Ok(ThermalSetup {
@@ -222,6 +236,7 @@ impl Model {
             mesh: m.mesh,
             geometry: m.geometry,
             convection_sets,
+            radiation,
             probes,
             surface_probe,
             cell_points: m.cell_points,
@@ -463,20 +478,22 @@ fn lens(big: f64, d: f64, a: f64) -> f64 {
     big * big * alpha + a * a * beta - 0.5 * k.max(0.0).sqrt()
 }
 
-/// The convection face sets: the case's list (checked against the mesh) or `default`.
-fn convection_sets(
+/// Face sets of a boundary condition: the case's list at `key` (checked against the
+/// mesh) or `default`.
+fn face_sets(
     ctx: &CaseContext,
-    r: &Resolved,
+    key: &str,
+    given: Option<&Vec<String>>,
     mesh: &Mesh,
     default: &[&str],
 ) -> Result<Vec<String>, CaseError> {
-    match &r.convection.sets {
+    match given {
         Some(s) => {
             for (i, name) in s.iter().enumerate() {
                 if !mesh.face_sets.contains_key(name) {
                     let known: Vec<&str> = mesh.face_sets.keys().map(String::as_str).collect();
                     return Err(ctx.input_error(
-                        format!("convection.sets[{i}]"),
+                        format!("{key}[{i}]"),
                         format!("unknown set `{name}`; known: {}", known.join(", ")),
                     ));
                 }

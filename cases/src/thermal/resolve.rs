@@ -5,8 +5,8 @@
 use super::load::{FluxLoad, LoadSummary, SpaceShape, TimeShape, Vehicle};
 use super::schema::{
     Common, ConvectionSpec, Deceleration, Disc, EndTime, FluxLoadSpec, LinearName, LoadSpec,
-    MaterialSpec, Pad, Partition, PressureLoad, ProbeSpec, SchemeName, SeedCheck, SolverSpec,
-    StressSection, TimeSpec, VehicleLoad, K1,
+    MaterialSpec, Pad, Partition, PressureLoad, ProbeSpec, RadiationSpec, SchemeName, SeedCheck,
+    SolverSpec, StressSection, TimeSpec, VehicleLoad, K1,
 };
 use crate::parse::{check_pos_max, check_positive, check_range};
 use crate::{CaseContext, CaseError};
@@ -38,10 +38,63 @@ pub struct Resolved {
     pub output_every: usize,
     pub initial_temperature: f64,
     pub convection: ConvectionSpec,
+    pub radiation: Vec<Radiation>,
     pub probes: Vec<ProbeSpec>,
     pub seed_check: SeedCheck,
     pub stress: StressSection,
     pub solver: SolverSpec,
+}
+
+/// A resolved `[[radiation]]` table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Radiation {
+    pub emissivity: f64,
+    /// T_sur, K
+    pub surroundings: f64,
+    /// None: the model's default convection sets.
+    pub sets: Option<Vec<String>>,
+}
+
+impl Resolved {
+    /// True when the thermal solve needs the nonlinear (Newton) path: a disc material
+    /// with temperature tables, or radiation.
+    pub fn nonlinear(&self) -> bool {
+        self.disc.is_temperature_dependent() || !self.radiation.is_empty()
+    }
+}
+
+/// ε ∈ (0, 1] and T_sur ∈ [1, 5000] K of each `[[radiation]]` table, keyed
+/// `radiation[i].…`.
+fn resolve_radiation(
+    ctx: &CaseContext,
+    specs: &[RadiationSpec],
+    ambient: f64,
+) -> Result<Vec<Radiation>, CaseError> {
+    let mut out = Vec::new();
+    for (i, r) in specs.iter().enumerate() {
+        let e = r.emissivity;
+        if !(e > 0.0 && e <= 1.0) {
+            return Err(ctx.input_error(
+                format!("radiation[{i}].emissivity"),
+                format!("{e} is outside the allowed range (0, 1]"),
+            ));
+        }
+        let surroundings = r.surroundings.unwrap_or(ambient);
+        check_range(
+            ctx,
+            &format!("radiation[{i}].surroundings"),
+            surroundings,
+            1.0,
+            5000.0,
+            "K",
+        )?;
+        out.push(Radiation {
+            emissivity: e,
+            surroundings,
+            sets: r.sets.clone(),
+        });
+    }
+    Ok(out)
 }
 
 /// Resolve the tables common to strip and sector cases.
@@ -61,6 +114,16 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
     let load = resolve_load(ctx, &c.load, &band, &disc, &pad)?;
     let (end_time, scheme) = resolve_time(ctx, &c.time, load.summary.stop_time)?;
     check_convection(ctx, &c.convection)?;
+    let radiation = resolve_radiation(ctx, &c.radiation, c.convection.ambient)?;
+    if (disc.is_temperature_dependent() || !radiation.is_empty())
+        && matches!(scheme, Scheme::Theta { theta } if theta != 1.0)
+    {
+        return Err(ctx.input_error(
+            "time.theta",
+            "the nonlinear path (temperature tables or radiation) integrates with backward \
+             Euler (theta = 1) or scheme = \"bdf2\"",
+        ));
+    }
     check_range(ctx, "seed_check.k1", c.seed_check.k1, 1.0, 3.0, "")?;
     check_pos_max(
         ctx,
@@ -90,6 +153,7 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
         output_every: c.time.output_every,
         initial_temperature: c.initial_temperature,
         convection: c.convection.clone(),
+        radiation,
         probes: c.probe.clone(),
         seed_check: c.seed_check.clone(),
         stress: c.stress.clone(),
@@ -181,6 +245,7 @@ pub fn resolve_material(
                 max_service_temperature: t
                     .max_service_temperature
                     .or(b.and_then(|b| b.max_service_temperature)),
+                tables: merged_tables(t, b),
             }
         }
     };
@@ -191,6 +256,40 @@ pub fn resolve_material(
         )
     })?;
     Ok(m)
+}
+
+/// The tables of an inline material: each property's table from the inline `tables`,
+/// else none if the inline table gives that property's constant, else the base's.
+fn merged_tables(
+    t: &super::schema::MaterialTable,
+    base: Option<&Material>,
+) -> materials::TemperatureTables {
+    let own = t.tables.clone().unwrap_or_default();
+    let inherit = |mine: Option<materials::Table>,
+                   constant: Option<f64>,
+                   theirs: Option<&materials::Table>| {
+        mine.or_else(|| {
+            if constant.is_some() {
+                None
+            } else {
+                theirs.cloned()
+            }
+        })
+    };
+    let bt = base.map(|b| &b.tables);
+    materials::TemperatureTables {
+        density: inherit(own.density, t.density, bt.and_then(|b| b.density.as_ref())),
+        specific_heat: inherit(
+            own.specific_heat,
+            t.specific_heat,
+            bt.and_then(|b| b.specific_heat.as_ref()),
+        ),
+        conductivity: inherit(
+            own.conductivity,
+            t.conductivity,
+            bt.and_then(|b| b.conductivity.as_ref()),
+        ),
+    }
 }
 
 /// Resolve and check the pad band against the disc.

@@ -116,6 +116,10 @@ pub struct MaterialTable {
     pub thermal_expansion: Option<f64>,
     /// K; an engineering limit (not the melting point), see [`materials::library`]
     pub max_service_temperature: Option<f64>,
+    /// Temperature tables `[[T, value], …]` of density, specific_heat, conductivity
+    /// (replacing the base material's table of the same property; a constant given
+    /// here removes the base's table for that property).
+    pub tables: Option<materials::TemperatureTables>,
 }
 
 fn default_cast_iron() -> MaterialSpec {
@@ -341,6 +345,18 @@ impl Default for ConvectionSpec {
             sets: None,
         }
     }
+}
+
+/// One `[[radiation]]` table: εσ(T⁴ − T_sur⁴) from face sets.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RadiationSpec {
+    /// ε ∈ (0, 1]
+    pub emissivity: f64,
+    /// T_sur, K (default: `convection.ambient`)
+    pub surroundings: Option<f64>,
+    /// face sets that radiate (default: the convection default sets)
+    pub sets: Option<Vec<String>>,
 }
 
 /// `time.scheme`
@@ -887,6 +903,8 @@ pub struct StripDoc {
     pub pad: Pad,
     #[serde(default, deserialize_with = "table")]
     pub convection: ConvectionSpec,
+    #[serde(default, deserialize_with = "tables")]
+    pub radiation: Vec<RadiationSpec>,
     #[serde(default, deserialize_with = "table")]
     pub time: TimeSpec,
     #[serde(default, deserialize_with = "table")]
@@ -915,6 +933,8 @@ pub struct SectorDoc {
     pub pad: Pad,
     #[serde(default, deserialize_with = "table")]
     pub convection: ConvectionSpec,
+    #[serde(default, deserialize_with = "tables")]
+    pub radiation: Vec<RadiationSpec>,
     #[serde(default, deserialize_with = "table")]
     pub time: TimeSpec,
     #[serde(default, deserialize_with = "table")]
@@ -942,6 +962,7 @@ pub struct Common {
     pub pad: Pad,
     pub load: LoadSpec,
     pub convection: ConvectionSpec,
+    pub radiation: Vec<RadiationSpec>,
     pub time: TimeSpec,
     pub probe: Vec<ProbeSpec>,
     pub seed_check: SeedCheck,
@@ -1005,6 +1026,7 @@ macro_rules! common_of {
             pad: $d.pad,
             load: $load,
             convection: $d.convection,
+            radiation: $d.radiation,
             time: $d.time,
             probe: $d.probe,
             seed_check: $d.seed_check,

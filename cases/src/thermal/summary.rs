@@ -111,6 +111,8 @@ pub struct ThermalSummary {
     pub end_time: f64,
     pub scheme: String,
     pub linear_solver: &'static str,
+    /// The thermal solve that ran: linear (factorised once) or nonlinear (Newton).
+    pub thermal_solver: super::analysis::ThermalPath,
     pub materials: Materials,
     pub pad_band: PadBand,
     pub convection: Convection,
@@ -161,6 +163,7 @@ impl ThermalSummary {
             end_time: i.end_time,
             scheme: scheme_name(i.scheme),
             linear_solver: r.linear_solver,
+            thermal_solver: r.path.clone(),
             materials: Materials {
                 disc: i.disc.clone(),
                 pad: i.pad.clone(),

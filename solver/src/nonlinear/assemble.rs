@@ -233,7 +233,9 @@ fn cell_terms(
             } else {
                 0.0
             };
-            rate = (cap.a * h - cap.b1 * hn + cap.b2 * hp) / cap.dt;
+            // a H − b₁ Hⁿ + b₂ Hⁿ⁻¹ with b₁ = a + b₂, as differences: exactly 0 for an
+            // unchanged field, and round-off relative to the changes, not to H
+            rate = (cap.a * (h - hn) - cap.b2 * (hn - hp)) / cap.dt;
             rate_mag = ((cap.a * h).abs() + (cap.b1 * hn).abs() + (cap.b2 * hp).abs()) / cap.dt;
             out.totals[0] += w * rate;
         }

@@ -171,6 +171,11 @@ pub struct NonlinearLedger {
     pub stored_scheme: f64,
     /// The largest Σ_q w_q |H(T_q) − H(T⁰_q)| so far (scale of the stored energy).
     pub stored_magnitude: f64,
+    /// The same flows by the trapezoidal rule in time (½ of the rates at the two ends of
+    /// each step): the physical heat to O(Δt²) whatever the scheme.
+    pub accounts_trapezoid: Vec<(String, f64)>,
+    pub convection_trapezoid: f64,
+    pub radiation_trapezoid: f64,
 }
 
 impl NonlinearLedger {
@@ -180,6 +185,38 @@ impl NonlinearLedger {
             .filter(|(n, _)| n == name)
             .map(|(_, v)| v)
             .sum()
+    }
+    /// An account integrated by the trapezoidal rule.
+    pub fn account_trapezoid(&self, name: &str) -> f64 {
+        self.accounts_trapezoid
+            .iter()
+            .filter(|(n, _)| n == name)
+            .map(|(_, v)| v)
+            .sum()
+    }
+    /// |stored − (trapezoidal heat in − convection − radiation + prescribed)| over the
+    /// largest term: the time-discretisation error of the energy.
+    pub fn physical_residual(&self) -> f64 {
+        let net = self.accounts_trapezoid.iter().map(|(_, v)| v).sum::<f64>()
+            - self.convection_trapezoid
+            - self.radiation_trapezoid
+            + self.prescribed;
+        let scale = self
+            .accounts_trapezoid
+            .iter()
+            .map(|a| a.1.abs())
+            .chain([
+                self.convection_trapezoid.abs(),
+                self.radiation_trapezoid.abs(),
+                self.prescribed.abs(),
+                self.stored.abs(),
+            ])
+            .fold(self.stored_magnitude, f64::max);
+        if scale == 0.0 {
+            0.0
+        } else {
+            (self.stored - net).abs() / scale
+        }
     }
     /// Heat in − convection − radiation + prescribed.
     pub fn net_in(&self) -> f64 {

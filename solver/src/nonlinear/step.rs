@@ -64,6 +64,9 @@ struct Newton<'m, 's> {
     /// F(t) and its total per account.
     ext: Vec<f64>,
     ext_totals: Vec<f64>,
+    /// The account totals, convection and radiation rates at the end of the last
+    /// converged (sub-)step (or at t⁰), for the trapezoidal ledger.
+    prev_rates: (Vec<f64>, f64, f64),
     delta: Vec<f64>,
 }
 
@@ -170,6 +173,7 @@ impl<'m, 's> Newton<'m, 's> {
             ev: Evaluation::new(SymMatrix::zeros(pattern)),
             ext: vec![0.0; n],
             ext_totals: vec![0.0; na],
+            prev_rates: (vec![0.0; na], 0.0, 0.0),
             delta: vec![0.0; n],
         })
     }
@@ -407,13 +411,19 @@ struct Run<'r> {
 
 impl Run<'_> {
     /// Book one converged (sub-)step of length `dt`.
-    fn record(&mut self, nt: &Newton, c: &Converged, dt: f64) {
+    fn record(&mut self, nt: &mut Newton, c: &Converged, dt: f64) {
         let l = &mut self.ledger;
+        let (prev, conv0, rad0) = &mut nt.prev_rates;
         for (k, v) in nt.ext_totals.iter().enumerate() {
             l.accounts[k].1 += dt * v;
+            l.accounts_trapezoid[k].1 += 0.5 * dt * (v + prev[k]);
+            prev[k] = *v;
         }
         l.convection_out += dt * c.convection;
         l.radiation_out += dt * c.radiation;
+        l.convection_trapezoid += 0.5 * dt * (c.convection + *conv0);
+        l.radiation_trapezoid += 0.5 * dt * (c.radiation + *rad0);
+        (*conv0, *rad0) = (c.convection, c.radiation);
         l.prescribed += dt * c.reaction;
         l.stored_scheme += dt * c.capacity_rate;
         l.stored = c.enthalpy - self.e0;
@@ -501,9 +511,13 @@ pub fn solve_nonlinear_transient(
     };
     nt.asm
         .evaluate(initial, grid.time(0), &zero, false, &mut nt.ev)?;
+    nt.load_at(grid.time(0))?;
+    nt.prev_rates = (nt.ext_totals.clone(), nt.ev.convection, nt.ev.radiation);
+    let zeros: Vec<(String, f64)> = nt.accounts.iter().map(|a| (a.clone(), 0.0)).collect();
     let mut run = Run {
         ledger: NonlinearLedger {
-            accounts: nt.accounts.iter().map(|a| (a.clone(), 0.0)).collect(),
+            accounts: zeros.clone(),
+            accounts_trapezoid: zeros,
             ..Default::default()
         },
         e0: nt.ev.enthalpy,
