@@ -264,7 +264,7 @@ fn merged_tables(
     t: &super::schema::MaterialTable,
     base: Option<&Material>,
 ) -> materials::TemperatureTables {
-    let own = t.tables.clone().unwrap_or_default();
+    let own = t.tables.clone().map(|b| *b).unwrap_or_default();
     let inherit = |mine: Option<materials::Table>,
                    constant: Option<f64>,
                    theirs: Option<&materials::Table>| {

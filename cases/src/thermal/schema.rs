@@ -119,7 +119,7 @@ pub struct MaterialTable {
     /// Temperature tables `[[T, value], …]` of density, specific_heat, conductivity
     /// (replacing the base material's table of the same property; a constant given
     /// here removes the base's table for that property).
-    pub tables: Option<materials::TemperatureTables>,
+    pub tables: Option<Box<materials::TemperatureTables>>,
 }
 
 fn default_cast_iron() -> MaterialSpec {
