@@ -72,6 +72,9 @@ pub enum TimeShape {
     /// 1 − t/t_s for 0 ≤ t ≤ t_s, 0 after.
     LinearDecay { stop: f64 },
     /// Piecewise-linear (t, value) table, 0 outside it; values are absolute (q̂ = 1).
+    /// Two rows at one time are a step: at that instant the value is the earlier row's
+    /// (left-continuous), so an implicit step ending there (sampled at its end) still
+    /// sees the value before the jump and the next step the value after it.
     Table(Vec<(f64, f64)>),
 }
 
@@ -108,11 +111,15 @@ impl TimeShape {
             TimeShape::Table(pts) => pts
                 .windows(2)
                 .map(|w| {
-                    let (a, b) = (w[0].0.min(end), w[1].0.min(end));
-                    if b <= a {
+                    let (a, b) = (w[0], w[1]);
+                    if end <= a.0 {
                         0.0
+                    } else if end >= b.0 {
+                        0.5 * (a.1 + b.1) * (b.0 - a.0)
                     } else {
-                        0.5 * (table_eval(pts, a) + table_eval(pts, b)) * (b - a)
+                        // a.0 < end < b.0, so b.0 > a.0 (a step is never cut)
+                        let v = a.1 + (b.1 - a.1) * (end - a.0) / (b.0 - a.0);
+                        0.5 * (a.1 + v) * (end - a.0)
                     }
                 })
                 .sum(),
@@ -323,6 +330,14 @@ mod tests {
         assert_eq!(t.integral_to(2.0), 15.0 + 15.0);
         assert_eq!(t.integral_to(9.0), t.integral());
         assert_eq!(d.integral_to(2.0), 2.0 - 0.5);
+        // a step at t = 1: 10 on [0, 1], 4 on [1, 2]
+        let s = TimeShape::Table(vec![(0.0, 10.0), (1.0, 10.0), (1.0, 4.0), (2.0, 4.0)]);
+        assert_eq!(s.eval(1.0), 10.0);
+        assert_eq!(s.eval(1.0 + 1e-12), 4.0);
+        assert_eq!(s.eval(0.999), 10.0);
+        assert_eq!(s.integral(), 14.0);
+        assert_eq!(s.integral_to(1.0), 10.0);
+        assert_eq!(s.integral_to(1.5), 12.0);
         assert_eq!(d.integral_to(10.0), d.integral());
     }
 }

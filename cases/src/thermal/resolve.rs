@@ -496,16 +496,23 @@ fn resolve_flux(
     })
 }
 
-/// A `[[t, q], …]` table: at least two rows, finite, t ≥ 0, strictly increasing.
+/// A `[[t, q], …]` table: at least two rows, finite, t ≥ 0, times non-decreasing with
+/// at most two rows at one time (a step).
 fn flux_table(ctx: &CaseContext, t: &[[f64; 2]]) -> Result<TimeShape, CaseError> {
     if t.len() < 2 {
         return Err(ctx.input_error("load.table", "needs at least two [time, flux] rows"));
     }
     for (i, w) in t.windows(2).enumerate() {
-        if w[1][0] <= w[0][0] || w[1][0].is_nan() {
+        if w[1][0] < w[0][0] || w[1][0].is_nan() {
             return Err(ctx.input_error(
                 format!("load.table[{}]", i + 1),
-                "times must increase strictly",
+                "times must not decrease (two equal times make a step)",
+            ));
+        }
+        if i > 0 && w[1][0] == w[0][0] && t[i - 1][0] == w[0][0] {
+            return Err(ctx.input_error(
+                format!("load.table[{}]", i + 1),
+                "at most two rows at one time (a step from the first value to the second)",
             ));
         }
     }

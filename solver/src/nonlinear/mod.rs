@@ -19,7 +19,7 @@
 //! (3/2, 2, 1/2) BDF2 (started by one backward-Euler step, as in [`crate::transient`]).
 //!
 //! Tables are clamped outside their range ([`PiecewiseLinear`]). Newton uses the
-//! consistent tangent ([`assemble`]); it is symmetric when k is constant (then the
+//! consistent tangent (module `assemble`); it is symmetric when k is constant (then the
 //! caller's [`LinearSolver`](crate::linsolve::LinearSolver), e.g. Cholesky, solves it)
 //! and unsymmetric otherwise ([`SparseLu`]). Linear problems should keep using
 //! [`crate::transient`], which factorises once.
