@@ -298,6 +298,77 @@ fn tangent_reuse_agrees_with_full_newton() {
     assert!(rep.factorizations < 300 && rep.factorizations < full.factorizations);
 }
 
+/// With constant k and ρc the volume terms come from C and K assembled once
+/// (`linear_volume`); the Gauss-point loop of the general path (forced here by tables
+/// with a 1e-12 relative slope, which also switches to the LU tangent) gives the same
+/// radiating, convecting, heated plate to 1e-7 K over 40 BDF2 steps.
+#[test]
+fn linear_volume_path_matches_the_gauss_point_path() {
+    let mesh = bar(0.004, 0.01, 3);
+    let run = |material: NonlinearMaterial| {
+        let mut m = model(&mesh, material);
+        m.radiation.push(RadiationBc {
+            set: "friction_face".into(),
+            emissivity: 0.7,
+            surroundings: 300.0,
+        });
+        m.convection.push(FilmBc {
+            set: "mid_plane".into(),
+            film: Arc::new(|t| 20.0 + 10.0 * t),
+            ambient: 320.0,
+        });
+        m.fluxes.push(FluxBc {
+            set: "friction_face".into(),
+            account: "heat_in".into(),
+            spatial: Arc::new(|_| 2e5),
+            time: Arc::new(|t| (1.0 - t).max(0.0)),
+        });
+        let grid = TimeGrid {
+            start: 0.0,
+            dt: 0.05,
+            steps: 40,
+        };
+        let mut out = Vec::new();
+        let init = vec![600.0; mesh.num_nodes()];
+        let rep = solve_nonlinear_transient(
+            &m,
+            &init,
+            Scheme::Bdf2,
+            grid,
+            None,
+            NewtonOptions::default(),
+            &mut Cholesky::new(),
+            &mut |s| {
+                out.extend_from_slice(s.temperature);
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert!(rep.max_residual < 1e-9, "{}", rep.max_residual);
+        (out, rep)
+    };
+    let (k, rc) = (40.0, 3.6e6);
+    let (fast, rf) = run(constant(k, rc));
+    let sloped = |v: f64| PiecewiseLinear::new(&[(0.0, v), (1000.0, v * (1.0 + 1e-12))]).unwrap();
+    let (slow, rs) = run(NonlinearMaterial {
+        conductivity: sloped(k),
+        heat_capacity: sloped(rc),
+    });
+    let diff = fast
+        .iter()
+        .zip(&slow)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "linear-volume vs Gauss-point path: {diff:.2e} K; radiated {} vs {}",
+        rf.energy.radiation_out, rs.energy.radiation_out
+    );
+    assert!(diff < 1e-7, "{diff}");
+    assert!(
+        (rf.energy.radiation_out - rs.energy.radiation_out).abs() < 1e-9 * rf.energy.radiation_out
+    );
+}
+
 #[test]
 fn constant_properties_match_the_linear_path() {
     let mesh = bar(0.003, 0.02, 4);

@@ -16,7 +16,7 @@ use solver::heat::{assemble_heat, ConvectionBc, FluxBc, HeatModel, ThermalMateri
 use solver::linsolve::{Cholesky, LinearSolver};
 use solver::nonlinear::{
     solve_nonlinear_transient, FilmBc, NewtonOptions, NonlinearMaterial, NonlinearModel,
-    NonlinearReport, NonlinearStepState, PiecewiseLinear, RadiationBc,
+    NonlinearReport, NonlinearStepState, PiecewiseLinear, RadiationBc, TangentUpdate,
 };
 use solver::transient::{solve_transient, StepState, TimeGrid, TransientReport};
 use std::sync::Arc;
@@ -375,8 +375,16 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
             });
             Ok(())
         };
+        // modified Newton (the tangent is refactorised only when an iteration reduces
+        // the residual by less than 10×), with a residual tolerance tight enough that
+        // the ledger, which accumulates each step's remaining residual, stays at
+        // round-off over long runs
         let options = NewtonOptions {
             max_cuts: 6,
+            residual_tolerance: 1e-12,
+            tangent: TangentUpdate::Reuse {
+                max_contraction: 0.1,
+            },
             ..Default::default()
         };
         let report = solve_nonlinear_transient(

@@ -294,6 +294,8 @@ pub(super) struct Assembler<'m> {
     pub face_table: ShapeTable,
     pub convection_faces: Vec<ElementDofs>,
     pub radiation_faces: Vec<ElementDofs>,
+    /// Constant k and ρc: the volume terms from C and K assembled once.
+    pub linear: Option<super::linear_volume::LinearVolume>,
 }
 
 impl Assembler<'_> {
@@ -316,16 +318,20 @@ impl Assembler<'_> {
         let model = self.model;
         let fields = [x, cap.t_cur, cap.t_prev, cap.t_initial];
         let ct = &self.cell_table;
-        let tot = assemble_family(&self.cells, tangent, ev, |s, e, out| {
-            s.gather(model, self.cells.element(e), &fields);
-            map_cell(ct, &s.nodes, model.geometry, &mut s.mapped)
-                .map_err(|det| SolverError::InvertedElement { element: e, det })?;
-            cell_terms(model, ct, cap, s, out);
-            Ok(())
-        })?;
-        ev.capacity_rate = tot[0];
-        ev.enthalpy = tot[1];
-        ev.enthalpy_magnitude = tot[2];
+        if let Some(lv) = &self.linear {
+            lv.evaluate(x, cap, tangent, ev);
+        } else {
+            let tot = assemble_family(&self.cells, tangent, ev, |s, e, out| {
+                s.gather(model, self.cells.element(e), &fields);
+                map_cell(ct, &s.nodes, model.geometry, &mut s.mapped)
+                    .map_err(|det| SolverError::InvertedElement { element: e, det })?;
+                cell_terms(model, ct, cap, s, out);
+                Ok(())
+            })?;
+            ev.capacity_rate = tot[0];
+            ev.enthalpy = tot[1];
+            ev.enthalpy_magnitude = tot[2];
+        }
         ev.convection = 0.0;
         for (bc, faces) in model.convection.iter().zip(&self.convection_faces) {
             let (h, ta) = ((bc.film)(time), bc.ambient);

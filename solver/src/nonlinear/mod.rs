@@ -21,10 +21,13 @@
 //! Tables are clamped outside their range ([`PiecewiseLinear`]). Newton uses the
 //! consistent tangent (module `assemble`); it is symmetric when k is constant (then the
 //! caller's [`LinearSolver`](crate::linsolve::LinearSolver), e.g. Cholesky, solves it)
-//! and unsymmetric otherwise ([`SparseLu`]). Linear problems should keep using
+//! and unsymmetric otherwise ([`SparseLu`]). With constant k and ρc (radiation or h(t)
+//! the only nonlinearity) the volume terms come from C and K assembled once and only the
+//! faces are integrated per iteration. Linear problems should keep using
 //! [`crate::transient`], which factorises once.
 
 mod assemble;
+mod linear_volume;
 mod lu;
 mod step;
 pub mod table;

@@ -9,6 +9,7 @@
 //! its interval is redone as two backward-Euler halves (recursively).
 
 use super::assemble::{Assembler, Capacity, Evaluation};
+use super::linear_volume::LinearVolume;
 use super::lu::SparseLu;
 use super::{
     NewtonOptions, NewtonStats, NonlinearLedger, NonlinearModel, NonlinearReport,
@@ -139,7 +140,19 @@ impl<'m, 's> Newton<'m, 's> {
                 .iter()
                 .map(|r| face_dofs(model, &r.set))
                 .collect::<Result<_, _>>()?,
+            linear: None,
         };
+        let m = &model.material;
+        let mut asm = asm;
+        if m.conductivity.is_constant() && m.heat_capacity.is_constant() {
+            asm.linear = Some(LinearVolume::new(
+                model.mesh,
+                model.geometry,
+                (&asm.cells, &asm.cell_table),
+                &pattern,
+                (m.conductivity.value(0.0), m.heat_capacity.value(0.0)),
+            )?);
+        }
         let mut accounts: Vec<String> = Vec::new();
         let mut account = |name: &str| match accounts.iter().position(|a| a == name) {
             Some(i) => i,
