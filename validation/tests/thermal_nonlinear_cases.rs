@@ -217,3 +217,106 @@ fn bad_nonlinear_input_names_the_key() {
         .0
         .starts_with("disc.material"));
 }
+
+/// Speed-dependent convection h(V) = h₀ + c·Vⁿ during a stop, still air after: a lumped
+/// plate (k = 1e6 W/(m K), Biot ≈ 1e-6 at the largest h, internal drop ≈ 5e-5 K) with no
+/// heat input (partition 0) cooling from 400 K to 300 K through its friction face only.
+/// n = 2 (h from 288 to 10 W/(m² K)) keeps h(t) continuously differentiable at the stop,
+/// so BDF2 keeps its order (with n < 1, h' is singular at the stop, which lowers the
+/// observed order of any fixed-step scheme). Closed form (the
+/// cooling exponential with a time-varying h): T − T∞ = (T₀ − T∞) exp(−∫₀ᵗ h dt/(ρcL)),
+/// ∫₀ᵗ Vⁿ dt = (V₁ⁿ⁺¹ − V(t)ⁿ⁺¹)/(a(n + 1)) for V = V₁ − a t. BDF2 with Δt = 0.1 and
+/// 0.05 s over 20 s (stop at 3.33 s, between grid times). Asserted: max error < 0.01 K
+/// at Δt = 0.05 s (0.01 % of the 100 K difference; measured 3.5e-3 K) and an observed
+/// order ≥ 1.8 (measured 1.94). Bad input: a speed law without the vehicle load's speed
+/// history, an exponent outside [0, 3]: errors naming the key.
+#[test]
+fn speed_dependent_convection_cooling() {
+    let (h0, c, n, v1, a, l) = (10.0, 1.0, 2.0, 60.0 / 3.6, 5.0, 0.003);
+    let exact = |t: f64| {
+        let ts = v1 / a;
+        let v = (v1 - a * t.min(ts)).max(0.0);
+        let int_h = h0 * t + c * (v1.powf(n + 1.0) - v.powf(n + 1.0)) / (a * (n + 1.0));
+        300.0 + 100.0 * (-int_h / (RHO_C * l)).exp()
+    };
+    let mut errs = Vec::new();
+    for steps in [200, 400] {
+        let text = format!(
+            r#"
+name = "speed-convection"
+model = "strip2d"
+geometry = "planar"
+initial_temperature = 400.0
+
+[disc]
+inner_radius = 0.040
+outer_radius = 0.125
+half_thickness = {l}
+material = {{ density = 7228.0, specific_heat = 419.0, conductivity = 1e6 }}
+
+[pad]
+inner_radius = 0.040
+outer_radius = 0.125
+
+[load]
+model = "vehicle"
+mass = 261.0
+speed_kmph = 60.0
+deceleration = {a}
+partition = 0.0
+
+[convection]
+film_coefficient = {h0}
+ambient = 300.0
+sets = ["friction_face"]
+speed_law = {{ coefficient = {c}, exponent = {n} }}
+
+[time]
+end = 20.0
+steps = {steps}
+output_every = {steps}
+
+[mesh]
+radial_elements = 2
+axial_elements = 2
+
+[[probe]]
+name = "mid"
+r = 0.08
+x = {l}
+"#
+        );
+        let (j, history) = summary(&text);
+        assert_eq!(j["thermal_solver"]["path"], "nonlinear");
+        assert_eq!(j["convection"]["speed_law"]["exponent"], n);
+        assert!(j["energy"]["balance_residual"].as_f64().unwrap() < 1e-9);
+        let err = history
+            .iter()
+            .map(|r| (r[1] - exact(r[0])).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "speed law, {steps} steps: max error {err:.3e} K, final {:?} vs {}",
+            history.last().unwrap(),
+            exact(20.0)
+        );
+        errs.push(err);
+    }
+    let order = (errs[0] / errs[1]).log2();
+    println!("speed law order {order:.2}");
+    assert!(errs[1] < 0.01, "{errs:?}");
+    assert!(order >= 1.8, "{order} from {errs:?}");
+    // bad input: a speed law without a vehicle speed history
+    let flux = plate_with(
+        CONDUCTIVE,
+        "",
+        "end = 2.0\nsteps = 4",
+        "peak_flux = 1e5\nduration = 1.0",
+    );
+    let flux = flux.replace(
+        "[convection]\nfilm_coefficient = 0.0",
+        "[convection]\nfilm_coefficient = 0.0\nspeed_law = { coefficient = 5.0, exponent = 0.8 }",
+    );
+    assert_eq!(key_of(&flux).0, "convection.speed_law");
+    let bad = flux.replace("exponent = 0.8", "exponent = 7.0");
+    assert_eq!(key_of(&bad).0, "convection.speed_law.exponent");
+}

@@ -314,16 +314,13 @@ fn nonlinear_model(s: &ThermalSetup) -> Result<NonlinearModel<'_>, solver::Solve
             conductivity: table(d.conductivity_rows())?,
             heat_capacity: table(d.heat_capacity_rows())?,
         },
-        convection: lin
-            .convection
+        convection: s
+            .convection_sets
             .iter()
-            .map(|c| {
-                let h = c.film_coefficient;
-                FilmBc {
-                    set: c.set.clone(),
-                    film: Arc::new(move |_| h),
-                    ambient: c.ambient,
-                }
+            .map(|set| FilmBc {
+                set: set.clone(),
+                film: s.inputs.film(),
+                ambient: s.inputs.convection.ambient,
             })
             .collect(),
         radiation,

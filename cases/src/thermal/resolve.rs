@@ -57,10 +57,70 @@ pub struct Radiation {
 
 impl Resolved {
     /// True when the thermal solve needs the nonlinear (Newton) path: a disc material
-    /// with temperature tables, or radiation.
+    /// with temperature tables, radiation, or a speed-dependent film coefficient.
     pub fn nonlinear(&self) -> bool {
-        self.disc.is_temperature_dependent() || !self.radiation.is_empty()
+        self.disc.is_temperature_dependent()
+            || !self.radiation.is_empty()
+            || self.convection.speed_law.is_some()
     }
+
+    /// The film coefficient h(t): constant, or h₀ + c·V(t)ⁿ with the vehicle's speed
+    /// V(t) = max(V₁ − a t, 0) during the stop and V = 0 after it (still air).
+    pub fn film(&self) -> solver::heat::TimeFn {
+        let h0 = self.convection.film_coefficient;
+        match (
+            &self.convection.speed_law,
+            self.load.summary.speed,
+            self.load.summary.deceleration,
+        ) {
+            (Some(law), Some(v1), Some(a)) => {
+                let (c, n) = (law.coefficient, law.exponent);
+                std::sync::Arc::new(move |t: f64| {
+                    let v = (v1 - a * t.max(0.0)).max(0.0);
+                    if v > 0.0 {
+                        h0 + c * v.powf(n)
+                    } else {
+                        h0
+                    }
+                })
+            }
+            _ => std::sync::Arc::new(move |_| h0),
+        }
+    }
+}
+
+/// A speed law needs the vehicle load (the speed history) and c ∈ [0, 1e4], n ∈ [0, 3].
+fn check_speed_law(
+    ctx: &CaseContext,
+    c: &ConvectionSpec,
+    load: &FluxLoad,
+) -> Result<(), CaseError> {
+    let Some(law) = &c.speed_law else {
+        return Ok(());
+    };
+    check_range(
+        ctx,
+        "convection.speed_law.coefficient",
+        law.coefficient,
+        0.0,
+        1e4,
+        "W/(m² K) per (m/s)^n",
+    )?;
+    check_range(
+        ctx,
+        "convection.speed_law.exponent",
+        law.exponent,
+        0.0,
+        3.0,
+        "",
+    )?;
+    if load.summary.speed.is_none() || load.summary.deceleration.is_none() {
+        return Err(ctx.input_error(
+            "convection.speed_law",
+            "needs the speed history of load.model = \"vehicle\"",
+        ));
+    }
+    Ok(())
 }
 
 /// ε ∈ (0, 1] and T_sur ∈ [1, 5000] K of each `[[radiation]]` table, keyed
@@ -114,13 +174,16 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
     let load = resolve_load(ctx, &c.load, &band, &disc, &pad)?;
     let (end_time, scheme) = resolve_time(ctx, &c.time, load.summary.stop_time)?;
     check_convection(ctx, &c.convection)?;
+    check_speed_law(ctx, &c.convection, &load)?;
     let radiation = resolve_radiation(ctx, &c.radiation, c.convection.ambient)?;
-    if (disc.is_temperature_dependent() || !radiation.is_empty())
+    if (disc.is_temperature_dependent()
+        || !radiation.is_empty()
+        || c.convection.speed_law.is_some())
         && matches!(scheme, Scheme::Theta { theta } if theta != 1.0)
     {
         return Err(ctx.input_error(
             "time.theta",
-            "the nonlinear path (temperature tables or radiation) integrates with backward \
+            "the nonlinear path (temperature tables, radiation or convection.speed_law) integrates with backward \
              Euler (theta = 1) or scheme = \"bdf2\"",
         ));
     }

@@ -330,6 +330,19 @@ pub struct ConvectionSpec {
     pub ambient: f64,
     /// face sets that convect (default: every face but the pad band, mid-plane and cuts)
     pub sets: Option<Vec<String>>,
+    /// h(V) = film_coefficient + coefficient · V^exponent with the vehicle speed V (m/s)
+    /// of the braking load; film_coefficient is then the still-air value
+    pub speed_law: Option<SpeedLaw>,
+}
+
+/// `convection.speed_law`: h(V) = h₀ + c·Vⁿ.
+#[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedLaw {
+    /// c, W/(m² K) per (m/s)ⁿ
+    pub coefficient: f64,
+    /// n
+    pub exponent: f64,
 }
 fn d_h() -> f64 {
     12.0
@@ -343,6 +356,7 @@ impl Default for ConvectionSpec {
             film_coefficient: d_h(),
             ambient: d_ambient(),
             sets: None,
+            speed_law: None,
         }
     }
 }

@@ -34,6 +34,9 @@ pub struct Convection {
     pub film_coefficient: f64,
     pub ambient: f64,
     pub sets: Vec<String>,
+    /// h(V) = film_coefficient + coefficient · V^exponent (V in m/s), when given
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed_law: Option<super::schema::SpeedLaw>,
 }
 
 /// `max_temperature`: over all nodes and steps.
@@ -178,6 +181,7 @@ impl ThermalSummary {
                 film_coefficient: i.convection.film_coefficient,
                 ambient: i.convection.ambient,
                 sets: s.convection_sets.clone(),
+                speed_law: i.convection.speed_law.clone(),
             },
             initial_temperature: i.initial_temperature,
             load: i.load.summary.clone(),
