@@ -309,7 +309,11 @@ impl<'m, 's> Newton<'m, 's> {
             let refactor = match opts.tangent {
                 TangentUpdate::EveryIteration => true,
                 TangentUpdate::Reuse { max_contraction } => {
-                    self.factored != Some(coef) || prev.is_some_and(|p| r > max_contraction * p)
+                    // the coefficient a/Δt of the held factorisation, equal up to round-off
+                    !self
+                        .factored
+                        .is_some_and(|f| (f - coef).abs() <= 1e-12 * coef.abs())
+                        || prev.is_some_and(|p| r > max_contraction * p)
                 }
             };
             if refactor {
@@ -420,6 +424,8 @@ struct Run<'r> {
     e0: f64,
     t_initial: &'r [f64],
     step: usize,
+    /// The grid's Δt.
+    dt: f64,
 }
 
 impl Run<'_> {
@@ -444,7 +450,9 @@ impl Run<'_> {
     }
 
     /// Integrate [t0, t1] from (Tⁿ = `t_cur`, Tⁿ⁻¹ = `t_prev`) with coefficients `coef`
-    /// into `x_out`, halving on failure while `depth < max_cuts`.
+    /// into `x_out`, halving on failure while `depth < max_cuts`. The step length is the
+    /// grid's Δt / 2^depth (exactly, as on the linear path), not t1 − t0, which differs
+    /// from it in the last bits from step to step.
     #[allow(clippy::too_many_arguments)]
     fn advance(
         &mut self,
@@ -456,7 +464,7 @@ impl Run<'_> {
         depth: usize,
         stats: &mut NewtonStats,
     ) -> Result<(), SolverError> {
-        let dt = t1 - t0;
+        let dt = self.dt / (1u64 << depth.min(60)) as f64;
         let cap = Capacity {
             a: coef.0,
             b1: coef.1,
@@ -536,6 +544,7 @@ pub fn solve_nonlinear_transient(
         e0: nt.ev.enthalpy,
         t_initial: initial,
         step: 0,
+        dt: grid.dt,
     };
     let mut stats = NewtonStats::default();
     let (mut t_prev, mut t_cur, mut x) = (initial.to_vec(), initial.to_vec(), initial.to_vec());
