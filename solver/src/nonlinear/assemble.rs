@@ -46,7 +46,12 @@ pub(super) struct Capacity<'h> {
 /// The result of one evaluation.
 pub(super) struct Evaluation {
     pub residual: Vec<f64>,
+    /// Row-wise Σ of the absolute values of the quantities that cancel in the residual
+    /// (its round-off scale).
     pub magnitude: Vec<f64>,
+    /// Row-wise Σ of the absolute values of the heat-flow terms (capacity rate,
+    /// conduction, boundary terms): the scale of the residual test.
+    pub flow: Vec<f64>,
     pub tangent: SymMatrix,
     /// Σ_q w_q (a H(T_q) − b₁ H(Tⁿ_q) + b₂ H(Tⁿ⁻¹_q))/Δt, W.
     pub capacity_rate: f64,
@@ -65,6 +70,7 @@ impl Evaluation {
         Evaluation {
             residual: vec![0.0; n],
             magnitude: vec![0.0; n],
+            flow: vec![0.0; n],
             tangent,
             capacity_rate: 0.0,
             enthalpy: 0.0,
@@ -99,6 +105,7 @@ impl Scratch {
 struct ElementOut<'b> {
     fe: &'b mut [f64],
     fref: &'b mut [f64],
+    fflow: &'b mut [f64],
     totals: &'b mut [f64],
     ae: Option<&'b mut [f64]>,
 }
@@ -116,7 +123,7 @@ where
 {
     let nd = elements.per_element;
     let mat = if tangent { nd * nd } else { 0 };
-    let chunk = 2 * nd + 3 + mat;
+    let chunk = 3 * nd + 3 + mat;
     let mut totals = [0.0; 3];
     let mut buf = vec![0.0; BATCH.min(elements.count()) * chunk];
     let mut start = 0;
@@ -129,10 +136,12 @@ where
                 c.iter_mut().for_each(|v| *v = 0.0);
                 let (fe, rest) = c.split_at_mut(nd);
                 let (fref, rest) = rest.split_at_mut(nd);
+                let (fflow, rest) = rest.split_at_mut(nd);
                 let (tot, ae) = rest.split_at_mut(3);
                 let mut out = ElementOut {
                     fe,
                     fref,
+                    fflow,
                     totals: tot,
                     ae: tangent.then_some(ae),
                 };
@@ -144,12 +153,13 @@ where
             for (a, &d) in dofs.iter().enumerate() {
                 ev.residual[d] += c[a];
                 ev.magnitude[d] += c[nd + a];
+                ev.flow[d] += c[2 * nd + a];
             }
-            for (t, v) in totals.iter_mut().zip(&c[2 * nd..2 * nd + 3]) {
+            for (t, v) in totals.iter_mut().zip(&c[3 * nd..3 * nd + 3]) {
                 *t += v;
             }
             if tangent {
-                let ae = &c[2 * nd + 3..];
+                let ae = &c[3 * nd + 3..];
                 for (a, &ca) in dofs.iter().enumerate() {
                     for (b, &rb) in dofs.iter().enumerate() {
                         let pos = ev
@@ -241,7 +251,9 @@ fn cell_terms(
         }
         let (k, dk) = kt.eval(t);
         for i in 0..nn {
-            out.fe[i] += w * (rate * n[i] + k * dot(&grads[i], &g));
+            let (ci, ki) = (w * rate * n[i], w * k * dot(&grads[i], &g));
+            out.fe[i] += ci + ki;
+            out.fflow[i] += ci.abs() + ki.abs();
             out.fref[i] += w * (rate_mag * n[i].abs() + k * adot(&grads[i], &gabs));
         }
         if let Some(ae) = out.ae.as_deref_mut() {
@@ -275,6 +287,7 @@ fn face_terms(
         for i in 0..nn {
             out.fe[i] += w * v * n[i];
             out.fref[i] += w * mag * n[i].abs();
+            out.fflow[i] += (w * v * n[i]).abs();
         }
         if let Some(ae) = out.ae.as_deref_mut() {
             for i in 0..nn {
@@ -312,6 +325,7 @@ impl Assembler<'_> {
     ) -> Result<(), SolverError> {
         ev.residual.iter_mut().for_each(|v| *v = 0.0);
         ev.magnitude.iter_mut().for_each(|v| *v = 0.0);
+        ev.flow.iter_mut().for_each(|v| *v = 0.0);
         if tangent {
             ev.tangent.values.iter_mut().for_each(|v| *v = 0.0);
         }

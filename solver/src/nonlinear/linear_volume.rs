@@ -13,7 +13,8 @@
 //! The tangent's volume part is a C/Δt + K. The totals are those of the cell loop:
 //! capacity rate c1ᵀu, enthalpy E = c1ᵀT (H = ρc T up to a constant that cancels in
 //! every difference), c1 = C·1; the magnitude (round-off scale of the rows) is
-//! |C|(|a T| + |b₁ Tⁿ| + |b₂ Tⁿ⁻¹|)/Δt + |K| |T| with |·| taken entry-wise.
+//! |C|(|a T| + |b₁ Tⁿ| + |b₂ Tⁿ⁻¹|)/Δt + |K| |T| with |·| taken entry-wise: T itself is
+//! only resolved to ε|T|, so ε|K||T| is the residual no iteration can go below.
 
 use super::assemble::{Capacity, Evaluation};
 use crate::heat::{capacity_kernel, conduction_kernel};
@@ -97,6 +98,10 @@ impl LinearVolume {
                     / cap.dt;
             }
             self.capacity.mul_vec(&u, &mut ev.residual);
+            ev.flow
+                .iter_mut()
+                .zip(&ev.residual)
+                .for_each(|(f, r)| *f = r.abs());
             ev.capacity_rate = dot(&self.c1, &u);
             for i in 0..n {
                 u[i] = ((cap.a * x[i]).abs()
@@ -108,6 +113,7 @@ impl LinearVolume {
         } else {
             ev.residual.iter_mut().for_each(|v| *v = 0.0);
             ev.magnitude.iter_mut().for_each(|v| *v = 0.0);
+            ev.flow.iter_mut().for_each(|v| *v = 0.0);
         }
         // K (T − T̄) with T̄ the mean: equal to K T since K·1 = 0, but the sum of its rows
         // (which the ledger relies on) then carries round-off of the size of the
@@ -116,6 +122,10 @@ impl LinearVolume {
         u.iter_mut().zip(x).for_each(|(a, b)| *a = b - mean);
         self.conduction.mul_vec(&u, &mut tmp);
         ev.residual.iter_mut().zip(&tmp).for_each(|(r, t)| *r += t);
+        ev.flow
+            .iter_mut()
+            .zip(&tmp)
+            .for_each(|(f, t)| *f += t.abs());
         u.iter_mut().zip(x).for_each(|(a, b)| *a = b.abs());
         self.abs_conduction.mul_vec(&u, &mut tmp);
         ev.magnitude.iter_mut().zip(&tmp).for_each(|(r, t)| *r += t);

@@ -215,22 +215,27 @@ impl<'m, 's> Newton<'m, 's> {
         Ok(())
     }
 
-    /// ‖R‖₂ / ‖magnitude + |F|‖₂ over the free dofs, R = residual − F held in
-    /// `ev.residual` after the call.
+    /// The relative residual over the free dofs, R = residual − F (held in
+    /// `ev.residual` after the call): ‖R‖₂ / max(‖flow + |F|‖₂, (64ε/tol_R)·‖magnitude +
+    /// |F|‖₂), so that r ≤ tol_R means ‖R‖ ≤ tol_R × the heat flows, or ‖R‖ at 64ε of the
+    /// quantities that cancel in it (its round-off floor), whichever is larger.
     fn relative_residual(&mut self) -> f64 {
-        let (mut r2, mut s2) = (0.0, 0.0);
+        let (mut r2, mut f2, mut m2) = (0.0, 0.0, 0.0);
         for i in 0..self.ext.len() {
             self.ev.residual[i] -= self.ext[i];
             if !self.bc.is_constrained(i) {
                 r2 += self.ev.residual[i] * self.ev.residual[i];
-                let s = self.ev.magnitude[i] + self.ext[i].abs();
-                s2 += s * s;
+                let e = self.ext[i].abs();
+                f2 += (self.ev.flow[i] + e).powi(2);
+                m2 += (self.ev.magnitude[i] + e).powi(2);
             }
         }
-        if s2 == 0.0 {
+        let floor = 64.0 * f64::EPSILON / self.options.residual_tolerance;
+        let scale = f2.sqrt().max(floor * m2.sqrt());
+        if scale == 0.0 {
             r2.sqrt()
         } else {
-            (r2 / s2).sqrt()
+            r2.sqrt() / scale
         }
     }
 
