@@ -120,6 +120,10 @@ pub struct MaterialTable {
     pub yield_strength: Option<f64>,
     /// Pa; flagged above it when there is no yield strength
     pub tensile_strength: Option<f64>,
+    /// Temperature tables `[[T, value], …]` of density, specific_heat, conductivity
+    /// (replacing the base material's table of the same property; a constant given
+    /// here removes the base's table for that property).
+    pub tables: Option<Box<materials::TemperatureTables>>,
 }
 
 fn default_cast_iron() -> MaterialSpec {
@@ -330,6 +334,19 @@ pub struct ConvectionSpec {
     pub ambient: f64,
     /// face sets that convect (default: every face but the pad band, mid-plane and cuts)
     pub sets: Option<Vec<String>>,
+    /// h(V) = film_coefficient + coefficient · V^exponent with the vehicle speed V (m/s)
+    /// of the braking load; film_coefficient is then the still-air value
+    pub speed_law: Option<SpeedLaw>,
+}
+
+/// `convection.speed_law`: h(V) = h₀ + c·Vⁿ.
+#[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedLaw {
+    /// c, W/(m² K) per (m/s)ⁿ
+    pub coefficient: f64,
+    /// n
+    pub exponent: f64,
 }
 fn d_h() -> f64 {
     12.0
@@ -343,8 +360,21 @@ impl Default for ConvectionSpec {
             film_coefficient: d_h(),
             ambient: d_ambient(),
             sets: None,
+            speed_law: None,
         }
     }
+}
+
+/// One `[[radiation]]` table: εσ(T⁴ − T_sur⁴) from face sets.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RadiationSpec {
+    /// ε ∈ (0, 1]
+    pub emissivity: f64,
+    /// T_sur, K (default: `convection.ambient`)
+    pub surroundings: Option<f64>,
+    /// face sets that radiate (default: the convection default sets)
+    pub sets: Option<Vec<String>>,
 }
 
 /// `time.scheme`
@@ -891,6 +921,8 @@ pub struct StripDoc {
     pub pad: Pad,
     #[serde(default, deserialize_with = "table")]
     pub convection: ConvectionSpec,
+    #[serde(default, deserialize_with = "tables")]
+    pub radiation: Vec<RadiationSpec>,
     #[serde(default, deserialize_with = "table")]
     pub time: TimeSpec,
     #[serde(default, deserialize_with = "table")]
@@ -919,6 +951,8 @@ pub struct SectorDoc {
     pub pad: Pad,
     #[serde(default, deserialize_with = "table")]
     pub convection: ConvectionSpec,
+    #[serde(default, deserialize_with = "tables")]
+    pub radiation: Vec<RadiationSpec>,
     #[serde(default, deserialize_with = "table")]
     pub time: TimeSpec,
     #[serde(default, deserialize_with = "table")]
@@ -946,6 +980,7 @@ pub struct Common {
     pub pad: Pad,
     pub load: LoadSpec,
     pub convection: ConvectionSpec,
+    pub radiation: Vec<RadiationSpec>,
     pub time: TimeSpec,
     pub probe: Vec<ProbeSpec>,
     pub seed_check: SeedCheck,
@@ -1009,6 +1044,7 @@ macro_rules! common_of {
             pad: $d.pad,
             load: $load,
             convection: $d.convection,
+            radiation: $d.radiation,
             time: $d.time,
             probe: $d.probe,
             seed_check: $d.seed_check,

@@ -34,6 +34,9 @@ pub struct Convection {
     pub film_coefficient: f64,
     pub ambient: f64,
     pub sets: Vec<String>,
+    /// h(V) = film_coefficient + coefficient · V^exponent (V in m/s), when given
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed_law: Option<super::schema::SpeedLaw>,
 }
 
 /// `max_temperature`: over all nodes and steps.
@@ -111,6 +114,8 @@ pub struct ThermalSummary {
     pub end_time: f64,
     pub scheme: String,
     pub linear_solver: &'static str,
+    /// The thermal solve that ran: linear (factorised once) or nonlinear (Newton).
+    pub thermal_solver: super::analysis::ThermalPath,
     pub materials: Materials,
     pub pad_band: PadBand,
     pub convection: Convection,
@@ -161,6 +166,7 @@ impl ThermalSummary {
             end_time: i.end_time,
             scheme: scheme_name(i.scheme),
             linear_solver: r.linear_solver,
+            thermal_solver: r.path.clone(),
             materials: Materials {
                 disc: i.disc.clone(),
                 pad: i.pad.clone(),
@@ -175,6 +181,7 @@ impl ThermalSummary {
                 film_coefficient: i.convection.film_coefficient,
                 ambient: i.convection.ambient,
                 sets: s.convection_sets.clone(),
+                speed_law: i.convection.speed_law.clone(),
             },
             initial_temperature: i.initial_temperature,
             load: i.load.summary.clone(),
