@@ -11,6 +11,8 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+mod yardstick;
+
 /// `println!` that ignores a closed stdout (e.g. `brakefe run … | head`) instead of panicking.
 macro_rules! say {
     ($($arg:tt)*) => {{
@@ -199,16 +201,23 @@ fn row_line(n: usize, row: &cases::batch::BatchRow) -> String {
 
 /// Run each case `repeat` times and print the median of every timing stage that the
 /// case's summary.json reports, with the machine's thread count.
+///
+/// Then the yardstick (src/yardstick.rs): per case the dofs, the peak RSS of this process
+/// after the case (cumulative: run one case per invocation for its own peak), the median
+/// time per step, the bytes a step reads, the bound bytes / read bandwidth and the ratio.
 fn bench(files: &[PathBuf], repeat: usize, out: &std::path::Path) -> Result<()> {
     say!(
         "brakefe bench: {} threads, median of {repeat} runs (seconds)",
         rayon::current_num_threads()
     );
+    let mut rows = Vec::new();
     for f in files {
         let dir = out.join(cases::case_name(f)?);
         let mut stages: Vec<(String, Vec<f64>)> = Vec::new();
         let mut wall = Vec::new();
         let mut info = String::new();
+        let mut per_step = Vec::new();
+        let mut summary = serde_json::Value::Null;
         for _ in 0..repeat {
             let clock = std::time::Instant::now();
             cases::run_case(f, &dir)?;
@@ -230,7 +239,26 @@ fn bench(files: &[PathBuf], repeat: usize, out: &std::path::Path) -> Result<()> 
                 "nodes {} elements {} dofs {} steps {}",
                 v["nodes"], v["elements"], v["dofs"], v["steps"]
             );
+            if let (Some(t), Some(n)) = (v["timing"]["steps"].as_f64(), v["steps"].as_f64()) {
+                per_step.push(t / n);
+            }
+            summary = v;
         }
+        per_step.sort_by(f64::total_cmp);
+        let choice = &summary["linear_choice"];
+        rows.push(yardstick::Row {
+            case: cases::case_name(f)?,
+            dofs: summary["dofs"].as_u64().unwrap_or(0),
+            method: choice["method"].as_str().unwrap_or("?").to_string(),
+            peak_rss: yardstick::peak_rss(),
+            step_seconds: per_step
+                .get(per_step.len() / 2)
+                .copied()
+                .unwrap_or(f64::NAN),
+            bytes_per_step: choice["cholesky_bytes_per_step"]
+                .as_u64()
+                .filter(|_| choice["method"] == "cholesky"),
+        });
         say!("{}  ({info})", f.display());
         stages.push(("wall (incl. output)".into(), wall));
         for (k, mut xs) in stages {
@@ -238,5 +266,6 @@ fn bench(files: &[PathBuf], repeat: usize, out: &std::path::Path) -> Result<()> 
             say!("  {k:<22} {:>10.4}", xs[xs.len() / 2]);
         }
     }
+    say!("{}", yardstick::table(&rows, yardstick::read_bandwidth(7)));
     Ok(())
 }

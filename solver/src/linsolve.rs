@@ -11,8 +11,10 @@
 use crate::sparse::{SparsePattern, SymMatrix};
 use crate::SolverError;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky};
-use faer::sparse::FaerError;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
+};
+use faer::sparse::{FaerError, SparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
 
@@ -54,7 +56,7 @@ impl Cholesky {
 
     /// The symbolic factor of `pattern`: the cached one if computed for this very pattern,
     /// else a new AMD analysis (which replaces the cache).
-    fn symbolic_for(
+    pub(crate) fn symbolic_for(
         &mut self,
         pattern: &Arc<SparsePattern>,
     ) -> Result<&SymbolicCholesky<usize>, SolverError> {
@@ -79,6 +81,34 @@ impl Cholesky {
             .as_ref()
             .map(|(_, s)| s)
             .ok_or_else(|| SolverError::Input("no symbolic factor".into()))
+    }
+}
+
+/// The size of a Cholesky factor from faer's symbolic analysis, before any numeric work.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FactorSize {
+    pub dofs: usize,
+    /// Stored values of L (structural nonzeros, including the explicit zeros of relaxed
+    /// supernodes), 8 B each.
+    pub values: usize,
+    /// Row indices of L's structure (one per row of each supernode), 8 B each.
+    pub row_indices: usize,
+    /// Bytes of faer's scratch for the numeric factorisation.
+    pub workspace_bytes: usize,
+}
+
+impl FactorSize {
+    /// Bytes the numeric factorisation needs, as [`check_factor_memory`] counts them:
+    /// 8 · values + workspace.
+    pub fn bytes(&self) -> u64 {
+        (self.values as u64)
+            .saturating_mul(8)
+            .saturating_add(self.workspace_bytes as u64)
+    }
+    /// Bytes the two triangular sweeps of one solve read: L's values and row indices
+    /// twice (forward and back substitution), 2 · 8 · (values + row indices).
+    pub fn solve_bytes(&self) -> u64 {
+        16 * (self.values as u64 + self.row_indices as u64)
     }
 }
 
@@ -119,6 +149,26 @@ fn scratch(req: faer::dyn_stack::StackReq) -> Result<MemBuffer, SolverError> {
     MemBuffer::try_new(req).map_err(|_| {
         SolverError::OutOfMemory(format!("{} bytes of Cholesky workspace", req.size_bytes()))
     })
+}
+
+impl Cholesky {
+    /// The symbolic analysis of `pattern` (kept for the factorisations of matrices on
+    /// it) and the size of the factor it gives.
+    pub fn analyse(&mut self, pattern: &Arc<SparsePattern>) -> Result<FactorSize, SolverError> {
+        let sym = self.symbolic_for(pattern)?;
+        let row_indices = match sym.raw() {
+            SymbolicCholeskyRaw::Simplicial(s) => s.row_idx().len(),
+            SymbolicCholeskyRaw::Supernodal(s) => s.row_idx().len(),
+        };
+        Ok(FactorSize {
+            dofs: sym.nrows(),
+            values: sym.len_val(),
+            row_indices,
+            workspace_bytes: sym
+                .factorize_numeric_llt_scratch::<f64>(PAR, Default::default())
+                .size_bytes(),
+        })
+    }
 }
 
 impl LinearSolver for Cholesky {
@@ -181,6 +231,105 @@ impl LinearSolver for Cholesky {
 
     fn name(&self) -> &'static str {
         "cholesky"
+    }
+}
+
+/// A single-precision Cholesky factor LLᵀ ≈ A of an f64 matrix (4 B per value of L, half
+/// of [`Cholesky`]), for use as a preconditioner: z = (LLᵀ)⁻¹ r is computed in f32 from r
+/// scaled by 1/‖r‖∞ (so no residual under- or overflows f32) and scaled back. Same
+/// symbolic analysis (AMD, supernodal) as [`Cholesky`], sequential.
+#[derive(Default)]
+pub struct CholeskyF32 {
+    /// Holds the cached symbolic analysis only.
+    analysis: Cholesky,
+    values: Vec<f32>,
+    factored: bool,
+}
+
+impl CholeskyF32 {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The symbolic analysis of `pattern` (kept for the factorisation) and its factor size
+    /// (its `bytes()` count 8 B per value; this factor stores 4).
+    pub fn analyse(&mut self, pattern: &Arc<SparsePattern>) -> Result<FactorSize, SolverError> {
+        self.analysis.analyse(pattern)
+    }
+
+    /// Factorise `a` rounded to f32; refused above [`FACTOR_MEMORY_LIMIT`] (4 B per
+    /// value plus workspace) before the numeric work.
+    pub fn factorize(&mut self, a: &SymMatrix) -> Result<(), SolverError> {
+        self.factored = false;
+        let mut values = std::mem::take(&mut self.values);
+        let sym = self.analysis.symbolic_for(&a.pattern)?;
+        let len = sym.len_val();
+        let req = sym.factorize_numeric_llt_scratch::<f32>(PAR, Default::default());
+        let bytes = 4 * len as u64 + req.size_bytes() as u64;
+        if bytes > FACTOR_MEMORY_LIMIT {
+            return Err(SolverError::MemoryLimit {
+                dofs: sym.nrows(),
+                factor_values: len,
+                bytes,
+                limit: FACTOR_MEMORY_LIMIT,
+            });
+        }
+        let a32: Vec<f32> = a.values.iter().map(|&v| v as f32).collect();
+        values.clear();
+        values.try_reserve_exact(len).map_err(|_| {
+            SolverError::OutOfMemory(format!(
+                "{len} values ({:.2} GB) of the f32 Cholesky factor",
+                len as f64 * 4.0 / 1e9
+            ))
+        })?;
+        values.resize(len, 0.0);
+        let mut buf = scratch(req)?;
+        let result = sym
+            .factorize_numeric_llt(
+                &mut values,
+                SparseColMatRef::new(a.pattern.symbolic().as_ref(), &a32),
+                Side::Lower,
+                Default::default(),
+                PAR,
+                MemStack::new(&mut buf),
+                Default::default(),
+            )
+            .map(|_| ())
+            .map_err(|e| SolverError::NotPositiveDefinite(format!("f32 factor: {e:?}")));
+        self.values = values;
+        result?;
+        self.factored = true;
+        Ok(())
+    }
+
+    /// z = (LLᵀ)⁻¹ r, in f32 on r/‖r‖∞, scaled back (z = 0 for r = 0).
+    pub fn apply(&self, r: &[f64], z: &mut [f64]) -> Result<(), SolverError> {
+        let sym = match &self.analysis.symbolic {
+            Some((_, s)) if self.factored && s.nrows() == r.len() => s,
+            _ => {
+                return Err(SolverError::Input(
+                    "f32 factor applied before factorisation".into(),
+                ))
+            }
+        };
+        let scale = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if scale == 0.0 {
+            z.iter_mut().for_each(|v| *v = 0.0);
+            return Ok(());
+        }
+        let mut w: Vec<f32> = r.iter().map(|&v| (v / scale) as f32).collect();
+        let n = w.len();
+        let mut buf = scratch(sym.solve_in_place_scratch::<f32>(1, PAR))?;
+        LltRef::<'_, usize, f32>::new(sym, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(&mut w, n, 1),
+            PAR,
+            MemStack::new(&mut buf),
+        );
+        for (zi, wi) in z.iter_mut().zip(&w) {
+            *zi = f64::from(*wi) * scale;
+        }
+        Ok(())
     }
 }
 

@@ -36,7 +36,7 @@
 //! Warm start: the transient loop factorises once and then solves with a new b every step;
 //! the previous solution Tⁿ is the initial guess for Tⁿ⁺¹ (close, since Δt is small).
 
-use crate::linsolve::LinearSolver;
+use crate::linsolve::{CholeskyF32, LinearSolver};
 use crate::sparse::SymMatrix;
 use crate::SolverError;
 
@@ -48,10 +48,12 @@ pub enum Preconditioner {
     Jacobi,
     /// M = (D + L) D⁻¹ (D + Lᵀ) (symmetric Gauss–Seidel, SSOR with ω = 1).
     SymmetricGaussSeidel,
+    /// M = L̃L̃ᵀ, the Cholesky factor of A computed in single precision
+    /// ([`CholeskyF32`]): half the bytes of the f64 factor, a few iterations per solve.
+    CholeskyF32,
 }
 
-/// Jacobi- or SGS-preconditioned CG with warm start; see the module docs.
-#[derive(Clone, Debug)]
+/// Jacobi-, SGS- or f32-Cholesky-preconditioned CG with warm start; see the module docs.
 pub struct Pcg {
     /// Relative residual ‖b − A x‖₂ / ‖b‖₂ to reach (default 1e-10).
     pub tolerance: f64,
@@ -60,7 +62,13 @@ pub struct Pcg {
     pub preconditioner: Preconditioner,
     /// Reuse the previous solution as the initial guess (default true).
     pub warm_start: bool,
+    /// With `warm_start`: start from the linear extrapolation 2xₙ − xₙ₋₁ of the last two
+    /// solutions (for time steps: Tⁿ⁺¹ ≈ 2Tⁿ − Tⁿ⁻¹) instead of xₙ (default false).
+    pub extrapolate: bool,
     matrix: Option<SymMatrix>,
+    factor32: Option<CholeskyF32>,
+    /// The solution before `guess`, for `extrapolate`.
+    previous: Option<Vec<f64>>,
     /// Position of each diagonal entry in the value array, and its inverse.
     diag_pos: Vec<usize>,
     inv_diag: Vec<f64>,
@@ -79,7 +87,10 @@ impl Default for Pcg {
             max_iterations: 10_000,
             preconditioner: Preconditioner::default(),
             warm_start: true,
+            extrapolate: false,
             matrix: None,
+            factor32: None,
+            previous: None,
             diag_pos: Vec::new(),
             inv_diag: Vec::new(),
             guess: None,
@@ -159,11 +170,18 @@ impl Pcg {
     /// Set the initial guess of the next solve (e.g. the state a benchmark restarts from).
     pub fn set_guess(&mut self, x: &[f64]) {
         self.guess = Some(x.to_vec());
+        self.previous = None;
     }
 
     /// z = M⁻¹ r.
-    fn precondition(&self, a: &SymMatrix, r: &[f64], z: &mut [f64]) {
+    fn precondition(&self, a: &SymMatrix, r: &[f64], z: &mut [f64]) -> Result<(), SolverError> {
         match self.preconditioner {
+            Preconditioner::CholeskyF32 => {
+                let f = self.factor32.as_ref().ok_or_else(|| {
+                    SolverError::Input("f32 preconditioner used before factorize".into())
+                })?;
+                f.apply(r, z)?;
+            }
             Preconditioner::Jacobi => {
                 for i in 0..r.len() {
                     z[i] = r[i] * self.inv_diag[i];
@@ -192,6 +210,7 @@ impl Pcg {
                 }
             }
         }
+        Ok(())
     }
 }
 
@@ -221,9 +240,15 @@ impl LinearSolver for Pcg {
         }
         self.diag_pos = diag_pos;
         self.inv_diag = inv_diag;
+        if self.preconditioner == Preconditioner::CholeskyF32 {
+            self.factor32
+                .get_or_insert_with(CholeskyF32::new)
+                .factorize(a)?;
+        }
         self.matrix = Some(a.clone());
         if self.guess.as_ref().is_some_and(|g| g.len() != n) {
             self.guess = None;
+            self.previous = None;
         }
         self.total_iterations = 0;
         self.solves = 0;
@@ -244,6 +269,7 @@ impl LinearSolver for Pcg {
         match self.preconditioner {
             Preconditioner::Jacobi => "pcg-jacobi",
             Preconditioner::SymmetricGaussSeidel => "pcg-sgs",
+            Preconditioner::CholeskyF32 => "pcg-cholesky-f32",
         }
     }
 }
@@ -266,12 +292,15 @@ impl Pcg {
             b.iter_mut().for_each(|v| *v = 0.0);
             self.last_iterations = 0;
             self.last_residual = 0.0;
-            self.guess = Some(b.to_vec());
+            self.previous = self.guess.replace(b.to_vec());
             return Ok(());
         }
         let target = self.tolerance * bnorm;
-        let x = match (&self.guess, self.warm_start) {
-            (Some(g), true) if g.len() == n => g.clone(),
+        let x = match (&self.guess, &self.previous, self.warm_start) {
+            (Some(g), Some(p), true) if self.extrapolate && g.len() == n && p.len() == n => {
+                g.iter().zip(p).map(|(g, p)| 2.0 * g - p).collect()
+            }
+            (Some(g), _, true) if g.len() == n => g.clone(),
             _ => vec![0.0; n],
         };
         let mut v = CgVectors::new(x);
@@ -298,7 +327,7 @@ impl Pcg {
             )));
         }
         b.copy_from_slice(&v.x);
-        self.guess = Some(v.x);
+        self.previous = self.guess.replace(v.x);
         Ok(())
     }
 
@@ -316,7 +345,7 @@ impl Pcg {
     ) -> Result<(), SolverError> {
         let n = v.x.len();
         let CgVectors { x, r, z, p, ap } = v;
-        self.precondition(a, r, z);
+        self.precondition(a, r, z)?;
         p.copy_from_slice(z);
         let mut rz = dot(r, z);
         let mut recursive = rnorm;
@@ -338,7 +367,7 @@ impl Pcg {
             if recursive <= target {
                 break;
             }
-            self.precondition(a, r, z);
+            self.precondition(a, r, z)?;
             let rz_new = dot(r, z);
             let beta = rz_new / rz;
             rz = rz_new;
@@ -593,5 +622,75 @@ mod tests {
         let x1 = run();
         let x2 = std::thread::scope(|sc| sc.spawn(run).join().unwrap());
         assert_eq!(x1, x2);
+    }
+
+    /// The f32-Cholesky-preconditioned CG, warm-started from the extrapolated previous
+    /// step, reproduces the f64 Cholesky history of a BDF2 run to 1e-9 K relative, keeps
+    /// the energy ledger at round-off (≤ 1e-10), needs few iterations per step, and gives
+    /// the same bits on another thread.
+    #[test]
+    fn f32_factor_preconditioner_reproduces_the_direct_solution() {
+        use crate::transient::{solve_transient, Scheme, TimeGrid};
+        let (sys, n) = heat_system();
+        let grid = TimeGrid {
+            start: 0.0,
+            dt: 3.0 / 40.0,
+            steps: 40,
+        };
+        let run = |solver: &mut dyn LinearSolver| {
+            let mut last = Vec::new();
+            let rep = solve_transient(
+                &sys,
+                &vec![300.0; n],
+                Scheme::Bdf2,
+                grid,
+                None,
+                solver,
+                &mut |st| {
+                    last = st.temperature.to_vec();
+                    Ok(())
+                },
+            )
+            .unwrap();
+            (rep, last)
+        };
+        let mixed = || {
+            let mut p = Pcg::with_preconditioner(Preconditioner::CholeskyF32);
+            p.tolerance = 1e-12;
+            p.extrapolate = true;
+            p
+        };
+        let (rc, tc) = run(&mut Cholesky::new());
+        let mut pcg = mixed();
+        let (rp, tp) = run(&mut pcg);
+        let scale = tc.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let diff = tc
+            .iter()
+            .zip(&tp)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "f32-Cholesky PCG, 40 BDF2 steps, n = {n}: max |T − T_chol| / max T = {:.2e}, \
+             ledger residual {:.2e} (cholesky {:.2e}), mean iterations {:.2}",
+            diff / scale,
+            rp.energy.residual(),
+            rc.energy.residual(),
+            pcg.mean_iterations()
+        );
+        assert!(diff / scale < 1e-9, "{diff}");
+        assert!(rp.energy.residual() <= 1e-10, "{}", rp.energy.residual());
+        assert!(pcg.mean_iterations() < 10.0, "{}", pcg.mean_iterations());
+        let again = std::thread::scope(|sc| {
+            sc.spawn(|| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(1)
+                    .build()
+                    .unwrap()
+                    .install(|| run(&mut mixed()).1)
+            })
+            .join()
+            .unwrap()
+        });
+        assert_eq!(tp, again);
     }
 }

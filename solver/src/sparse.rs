@@ -40,26 +40,27 @@ pub struct SparsePattern {
 }
 
 impl SparsePattern {
-    /// The pattern coupling every pair of dofs that share an element.
+    /// The pattern coupling every pair of dofs that share an element (and every
+    /// diagonal entry).
+    ///
+    /// Built from the dof → element incidence in two passes over the columns, a count
+    /// and a fill, into arrays of their exact final size: no per-dof lists (which left
+    /// ~0.5 kB of freed, fragmented heap per dof behind, ~0.5 GB at 1 M dofs).
     pub fn from_elements(n: usize, elements: &ElementDofs) -> Self {
-        let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
-        for e in 0..elements.count() {
-            let d = elements.element(e);
-            for &i in d {
-                adj[i].extend_from_slice(d);
-            }
-        }
-        for (i, a) in adj.iter_mut().enumerate() {
-            a.push(i);
-            a.sort_unstable();
-            a.dedup();
-        }
+        let inc = incidence(n, elements);
+        // `mark[i] == tag`: row i already collected for the column of that tag.
+        let mut mark = vec![0usize; n];
+        let mut rows: Vec<usize> = Vec::new();
         let mut col_ptr = Vec::with_capacity(n + 1);
         col_ptr.push(0);
-        let mut row_idx = Vec::with_capacity(adj.iter().map(Vec::len).sum());
-        for a in &adj {
-            row_idx.extend_from_slice(a);
-            col_ptr.push(row_idx.len());
+        for j in 0..n {
+            inc.column(elements, j, j + 1, &mut mark, &mut rows);
+            col_ptr.push(col_ptr[j] + rows.len());
+        }
+        let mut row_idx = Vec::with_capacity(col_ptr[n]);
+        for j in 0..n {
+            inc.column(elements, j, n + j + 1, &mut mark, &mut rows);
+            row_idx.extend_from_slice(&rows);
         }
         SparsePattern {
             symbolic: SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx),
@@ -86,6 +87,59 @@ impl SparsePattern {
         let cp = self.col_ptr();
         let rows = &self.row_idx()[cp[col]..cp[col + 1]];
         rows.binary_search(&row).ok().map(|k| cp[col] + k)
+    }
+}
+
+/// The elements incident to each dof, as compressed lists: the elements of dof i are
+/// `incident[start[i]..start[i + 1]]`, in ascending order.
+struct Incidence {
+    start: Vec<usize>,
+    incident: Vec<usize>,
+}
+
+fn incidence(n: usize, elements: &ElementDofs) -> Incidence {
+    let mut start = vec![0usize; n + 1];
+    for &d in &elements.dofs {
+        start[d + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut incident = vec![0usize; elements.dofs.len()];
+    for e in 0..elements.count() {
+        for &d in elements.element(e) {
+            incident[fill[d]] = e;
+            fill[d] += 1;
+        }
+    }
+    Incidence { start, incident }
+}
+
+impl Incidence {
+    /// The sorted, unique rows of column j (j itself and every dof sharing an element
+    /// with it) into `rows`; `mark` holds the tag of the column that last saw each row,
+    /// `tag` is unique to this call.
+    fn column(
+        &self,
+        elements: &ElementDofs,
+        j: usize,
+        tag: usize,
+        mark: &mut [usize],
+        rows: &mut Vec<usize>,
+    ) {
+        rows.clear();
+        mark[j] = tag;
+        rows.push(j);
+        for &e in &self.incident[self.start[j]..self.start[j + 1]] {
+            for &i in elements.element(e) {
+                if mark[i] != tag {
+                    mark[i] = tag;
+                    rows.push(i);
+                }
+            }
+        }
+        rows.sort_unstable();
     }
 }
 
@@ -280,5 +334,46 @@ mod tests {
         })
         .unwrap();
         assert_eq!(f, vec![1.0, 12.0, 10.0]);
+    }
+
+    /// The two-pass pattern equals the direct definition (every pair of dofs sharing an
+    /// element, the diagonal, rows sorted and unique) on random element lists, including
+    /// dofs in no element and dofs repeated within an element.
+    #[test]
+    fn pattern_matches_the_definition() {
+        use proptest::prelude::*;
+        use proptest::test_runner::TestRunner;
+        let mut runner = TestRunner::default();
+        let strategy = (1usize..40, 1usize..6).prop_flat_map(|(n, per)| {
+            (
+                Just(n),
+                Just(per),
+                proptest::collection::vec(0..n, 0..(8 * per)),
+            )
+        });
+        runner
+            .run(&strategy, |(n, per, mut dofs)| {
+                dofs.truncate(dofs.len() / per * per);
+                let el = ElementDofs::new(per, dofs);
+                let p = SparsePattern::from_elements(n, &el);
+                let mut adj: Vec<Vec<usize>> = (0..n).map(|i| vec![i]).collect();
+                for e in 0..el.count() {
+                    for &i in el.element(e) {
+                        adj[i].extend_from_slice(el.element(e));
+                    }
+                }
+                let mut cp = vec![0];
+                let mut ri = Vec::new();
+                for a in &mut adj {
+                    a.sort_unstable();
+                    a.dedup();
+                    ri.extend_from_slice(a);
+                    cp.push(ri.len());
+                }
+                prop_assert_eq!(p.col_ptr(), &cp[..]);
+                prop_assert_eq!(p.row_idx(), &ri[..]);
+                Ok(())
+            })
+            .unwrap();
     }
 }

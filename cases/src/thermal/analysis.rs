@@ -13,7 +13,10 @@ use super::schema::StressTime;
 use crate::{CaseContext, CaseError};
 use serde::Serialize;
 use solver::heat::{assemble_heat, ConvectionBc, FluxBc, HeatModel, ThermalMaterial};
-use solver::linsolve::{Cholesky, LinearSolver};
+use solver::linsolve::{Cholesky, FactorSize, LinearSolver, FACTOR_MEMORY_LIMIT};
+use solver::pcg::Preconditioner;
+use solver::sparse::SparsePattern;
+use solver::transient::Scheme;
 use solver::transient::{solve_transient, StepState, TimeGrid, TransientReport};
 use std::sync::Arc;
 use std::time::Instant;
@@ -75,6 +78,8 @@ pub struct ThermalResult {
     pub timing: AnalysisTiming,
     /// The linear solver used.
     pub linear_solver: &'static str,
+    /// How it was chosen.
+    pub linear: LinearReport,
 }
 
 /// The step of the grid nearest to time t.
@@ -116,15 +121,159 @@ fn heat_model(s: &ThermalSetup) -> HeatModel<'_> {
     }
 }
 
-fn linear_solver(choice: LinearChoice) -> Box<dyn LinearSolver> {
-    match choice {
-        LinearChoice::Cholesky => Box::new(Cholesky::new()),
-        LinearChoice::Pcg { tolerance } => {
-            let mut pcg = solver::pcg::Pcg::new();
-            pcg.tolerance = tolerance;
-            Box::new(pcg)
-        }
+/// How the linear solver of a run was chosen (summary.json `linear_choice`); the rule is
+/// in docs/physics.md#linear-solver-choice.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LinearReport {
+    /// `solver.linear` as given: "auto", "cholesky" or "pcg".
+    pub requested: &'static str,
+    /// The solver used (as `linear_solver`).
+    pub method: &'static str,
+    pub reason: String,
+    pub dofs: usize,
+    /// Stored entries of the step matrix (both triangles).
+    pub matrix_nnz: usize,
+    /// Values of the Cholesky factor L from the symbolic analysis (none when it was not
+    /// analysed: `linear = "pcg"`, or "auto" above `auto_cholesky_limit`).
+    pub factor_values: Option<usize>,
+    /// Row indices of L's supernodal structure.
+    pub factor_row_indices: Option<usize>,
+    /// Bytes of the numeric factorisation: 8 per value plus faer's workspace.
+    pub factor_bytes: Option<u64>,
+    /// The largest factorisation allowed, bytes.
+    pub factor_memory_limit: u64,
+    /// Estimated bytes read from memory per time step with Cholesky: both triangular
+    /// sweeps over L (values and row indices), the capacity mat-vec of the right-hand side
+    /// (values and row indices; the θ-method adds the conduction mat-vec) and ~24 passes
+    /// over n-vectors.
+    pub cholesky_bytes_per_step: Option<u64>,
+}
+
+impl LinearReport {
+    /// Record the Cholesky factor of the symbolic analysis.
+    fn set_factor(&mut self, size: &FactorSize, scheme: Scheme) {
+        self.factor_values = Some(size.values);
+        self.factor_row_indices = Some(size.row_indices);
+        self.factor_bytes = Some(size.bytes());
+        self.cholesky_bytes_per_step = Some(cholesky_bytes_per_step(size, self.matrix_nnz, scheme));
     }
+}
+
+/// Bytes one time step with Cholesky reads, as [`LinearReport::cholesky_bytes_per_step`].
+pub fn cholesky_bytes_per_step(factor: &FactorSize, matrix_nnz: usize, scheme: Scheme) -> u64 {
+    let matvecs = match scheme {
+        Scheme::Bdf2 => 1,
+        Scheme::Theta { .. } => 2,
+    };
+    factor.solve_bytes() + matvecs * 16 * matrix_nnz as u64 + 24 * 8 * factor.dofs as u64
+}
+
+/// The solver for `choice` on the matrices of `pattern`, and why. "auto" takes Cholesky
+/// whenever its factor fits [`FACTOR_MEMORY_LIMIT`] (measured 22–106× faster per step
+/// than Jacobi-PCG from 37 k to 1.08 M dofs), PCG only when it does not fit or above an
+/// explicit `auto_cholesky_limit`. The symbolic analysis done here is kept by the
+/// Cholesky solver for its factorisations.
+fn choose_solver(
+    choice: LinearChoice,
+    pattern: &Arc<SparsePattern>,
+    scheme: Scheme,
+) -> Result<(Box<dyn LinearSolver>, LinearReport), solver::SolverError> {
+    let dofs = pattern.n();
+    let mut report = LinearReport {
+        requested: match choice {
+            LinearChoice::Cholesky => "cholesky",
+            LinearChoice::CholeskyF32 { .. } => "cholesky_f32",
+            LinearChoice::Pcg { .. } => "pcg",
+            LinearChoice::Auto { .. } => "auto",
+        },
+        method: "",
+        reason: String::new(),
+        dofs,
+        matrix_nnz: pattern.nnz(),
+        factor_values: None,
+        factor_row_indices: None,
+        factor_bytes: None,
+        factor_memory_limit: FACTOR_MEMORY_LIMIT,
+        cholesky_bytes_per_step: None,
+    };
+    let pcg = |tolerance: f64| -> Box<dyn LinearSolver> {
+        let mut pcg = solver::pcg::Pcg::new();
+        pcg.tolerance = tolerance;
+        Box::new(pcg)
+    };
+    let f32_cg = |tolerance: f64| -> Box<dyn LinearSolver> {
+        let mut pcg = solver::pcg::Pcg::with_preconditioner(Preconditioner::CholeskyF32);
+        pcg.tolerance = tolerance;
+        pcg.extrapolate = true;
+        Box::new(pcg)
+    };
+    let gb = |b: u64| b as f64 / 1e9;
+    let solver: Box<dyn LinearSolver> = match choice {
+        LinearChoice::Pcg { tolerance } => {
+            report.reason = "solver.linear = \"pcg\"".into();
+            pcg(tolerance)
+        }
+        LinearChoice::Auto {
+            tolerance,
+            dof_cap: Some(cap),
+        } if dofs > cap => {
+            report.reason = format!("{dofs} dofs > solver.auto_cholesky_limit = {cap}");
+            pcg(tolerance)
+        }
+        LinearChoice::CholeskyF32 { tolerance } => {
+            let size = Cholesky::new().analyse(pattern)?;
+            report.set_factor(&size, scheme);
+            report.reason = "solver.linear = \"cholesky_f32\"".into();
+            f32_cg(tolerance)
+        }
+        LinearChoice::Cholesky | LinearChoice::Auto { .. } => {
+            let mut chol = Cholesky::new();
+            let size = chol.analyse(pattern)?;
+            report.set_factor(&size, scheme);
+            let fits = size.bytes() <= FACTOR_MEMORY_LIMIT;
+            // the f32 factor: half the values' bytes, about half the workspace
+            let f32_bytes = 4 * size.values as u64 + size.workspace_bytes as u64 / 2;
+            match choice {
+                LinearChoice::Auto { tolerance, .. }
+                    if !fits && f32_bytes <= FACTOR_MEMORY_LIMIT =>
+                {
+                    report.reason = format!(
+                        "the Cholesky factor ({:.2} GB) exceeds the factor memory limit \
+                         ({:.0} GB); its single-precision copy ({:.2} GB) fits and \
+                         preconditions f64 CG",
+                        gb(size.bytes()),
+                        gb(FACTOR_MEMORY_LIMIT),
+                        gb(f32_bytes)
+                    );
+                    f32_cg(tolerance)
+                }
+                LinearChoice::Auto { tolerance, .. } if !fits => {
+                    report.reason = format!(
+                        "the Cholesky factor ({:.2} GB) and its single-precision copy exceed \
+                         the factor memory limit ({:.0} GB); PCG needs only the matrix",
+                        gb(size.bytes()),
+                        gb(FACTOR_MEMORY_LIMIT)
+                    );
+                    pcg(tolerance)
+                }
+                LinearChoice::Auto { .. } => {
+                    report.reason = format!(
+                        "the Cholesky factor ({:.2} GB) fits the factor memory limit \
+                         ({:.0} GB)",
+                        gb(size.bytes()),
+                        gb(FACTOR_MEMORY_LIMIT)
+                    );
+                    Box::new(chol)
+                }
+                _ => {
+                    report.reason = "solver.linear = \"cholesky\"".into();
+                    Box::new(chol)
+                }
+            }
+        }
+    };
+    report.method = solver.name();
+    Ok((solver, report))
 }
 
 /// What the observer records at every step.
@@ -260,7 +409,8 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         peak_field: Vec::new(),
         peak_step: 0,
     };
-    let mut solver = linear_solver(s.linear);
+    let (mut solver, linear) =
+        choose_solver(s.linear, &system.capacity.pattern, i.scheme).map_err(analysis)?;
     let mut observer = |st: &StepState| -> Result<(), solver::SolverError> {
         rec.observe(st);
         Ok(())
@@ -297,5 +447,6 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
             solve,
         },
         linear_solver: solver.name(),
+        linear,
     })
 }

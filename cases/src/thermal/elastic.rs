@@ -35,9 +35,22 @@ use solver::mapping::Geometry;
 use solver::SolverError;
 use std::path::PathBuf;
 
-/// A prepared stress analysis: the factorised stiffness and the resolved settings.
+/// The elastic solver of a plan: checked but not yet assembled (so its stiffness and
+/// factor are not held during the thermal run), or assembled and factorised.
+enum Elastic {
+    Pending {
+        mesh: Mesh,
+        idealisation: Idealisation,
+        material: ElasticMaterial,
+        constraints: Vec<Constraint>,
+    },
+    Ready(Box<ElasticSolver>),
+}
+
+/// A prepared stress analysis: the checked constraints and the resolved settings; the
+/// stiffness is assembled and factorised at the first solve (or [`StressPlan::factorise`]).
 pub struct StressPlan {
-    solver: ElasticSolver,
+    solver: Elastic,
     file: PathBuf,
     pub idealisation: Idealisation,
     pub reference_temperature: f64,
@@ -335,7 +348,26 @@ pub fn prepare(
     }
 
     let (mesh, list) = constraints(ctx, section, mesh, ideal)?;
-    let solver = ElasticSolver::new(&mesh, ideal, mat, &list, 3).map_err(|e| match e {
+    ElasticSolver::check(&mesh, ideal, mat, &list, 3).map_err(|e| elastic_error(ctx, e))?;
+    Ok(StressPlan {
+        solver: Elastic::Pending {
+            mesh,
+            idealisation: ideal,
+            material: mat,
+            constraints: list.clone(),
+        },
+        file: ctx.file.clone(),
+        idealisation: ideal,
+        reference_temperature: t_ref,
+        constraint_summary: list.iter().map(describe).collect(),
+        times,
+    })
+}
+
+/// An elastic-setup failure as a case error: a singular stiffness, an unknown set or a
+/// bad constraint names `stress.constraints`.
+fn elastic_error(ctx: &CaseContext, e: SolverError) -> CaseError {
+    match e {
         SolverError::NotPositiveDefinite(reason) => ctx.input_error("stress.constraints", reason),
         SolverError::UnknownSet(set) => ctx.input_error(
             "stress.constraints",
@@ -346,24 +378,45 @@ pub fn prepare(
             file: ctx.file.clone(),
             reason: format!("stress analysis: {other}"),
         },
-    })?;
-    Ok(StressPlan {
-        solver,
-        file: ctx.file.clone(),
-        idealisation: ideal,
-        reference_temperature: t_ref,
-        constraint_summary: list.iter().map(describe).collect(),
-        times,
-    })
+    }
 }
 
 impl StressPlan {
+    /// Assemble and factorise the stiffness unless already done (the first
+    /// [`StressPlan::solve`] does it too).
+    pub fn factorise(&mut self) -> Result<&mut ElasticSolver, CaseError> {
+        if let Elastic::Pending {
+            mesh,
+            idealisation,
+            material,
+            constraints,
+        } = &self.solver
+        {
+            let ctx = CaseContext {
+                file: self.file.clone(),
+                out_dir: PathBuf::new(),
+            };
+            let solver = ElasticSolver::new(mesh, *idealisation, *material, constraints, 3)
+                .map_err(|e| elastic_error(&ctx, e))?;
+            self.solver = Elastic::Ready(Box::new(solver));
+        }
+        match &mut self.solver {
+            Elastic::Ready(solver) => Ok(solver),
+            Elastic::Pending { .. } => Err(CaseError::Analysis {
+                file: self.file.clone(),
+                reason: "internal: stiffness not factorised".into(),
+            }),
+        }
+    }
+
     /// One static solve for the nodal temperatures (K) of one time.
     pub fn solve(&mut self, temperature: &[f64]) -> Result<StressField, CaseError> {
-        self.solver
-            .solve(temperature, self.reference_temperature)
+        let t_ref = self.reference_temperature;
+        let file = self.file.clone();
+        self.factorise()?
+            .solve(temperature, t_ref)
             .map_err(|e| CaseError::Analysis {
-                file: self.file.clone(),
+                file,
                 reason: format!("stress solve: {e}"),
             })
     }

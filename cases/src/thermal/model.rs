@@ -215,7 +215,7 @@ impl Model {
         let m = self.mesh(ctx, &inputs)?;
         let convection_sets = convection_sets(ctx, &inputs, &m.mesh, m.default_sets)?;
         let (probes, surface_probe) = place_probes(ctx, &self, &m.mesh, &inputs)?;
-        let linear = LinearChoice::pick(&inputs.solver, m.mesh.num_nodes());
+        let linear = LinearChoice::pick(&inputs.solver);
         Ok(ThermalSetup {
             inputs,
             model: self,

@@ -500,20 +500,38 @@ pub fn resolve_time(
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LinearChoice {
     Cholesky,
-    Pcg { tolerance: f64 },
+    /// CG preconditioned by the f32 Cholesky factor, to `tolerance`.
+    CholeskyF32 {
+        tolerance: f64,
+    },
+    Pcg {
+        tolerance: f64,
+    },
+    /// Decided after assembly, from the size of the Cholesky factor
+    /// (docs/physics.md#linear-solver-choice): Cholesky when it fits the factor memory
+    /// limit and `dof_cap` (if any) is not exceeded, else the f32-factor CG when that
+    /// factor fits, else Jacobi-PCG, with `tolerance`.
+    Auto {
+        tolerance: f64,
+        dof_cap: Option<usize>,
+    },
 }
 
 impl LinearChoice {
-    /// The solver of `spec` for `dofs` unknowns (the tolerance is checked in [`resolve`]).
-    pub fn pick(spec: &SolverSpec, dofs: usize) -> Self {
-        let pcg = LinearChoice::Pcg {
-            tolerance: spec.pcg_tolerance,
-        };
+    /// The solver of `spec` (the tolerance is checked in [`resolve`]).
+    pub fn pick(spec: &SolverSpec) -> Self {
         match spec.linear {
             LinearName::Cholesky => LinearChoice::Cholesky,
-            LinearName::Pcg => pcg,
-            LinearName::Auto if dofs <= spec.auto_cholesky_limit => LinearChoice::Cholesky,
-            LinearName::Auto => pcg,
+            LinearName::CholeskyF32 => LinearChoice::CholeskyF32 {
+                tolerance: spec.pcg_tolerance,
+            },
+            LinearName::Pcg => LinearChoice::Pcg {
+                tolerance: spec.pcg_tolerance,
+            },
+            LinearName::Auto => LinearChoice::Auto {
+                tolerance: spec.pcg_tolerance,
+                dof_cap: spec.auto_cholesky_limit,
+            },
         }
     }
 }

@@ -485,10 +485,13 @@ impl Default for SeedCheck {
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
 #[serde(rename_all = "snake_case")]
 pub enum LinearName {
-    /// Cholesky up to `auto_cholesky_limit` dofs, PCG above (default)
+    /// Cholesky whenever its factor (from the symbolic analysis) fits the factor memory
+    /// limit, else PCG (default); see docs/physics.md#linear-solver-choice
     #[default]
     Auto,
     Cholesky,
+    /// f64 conjugate gradients preconditioned by a single-precision Cholesky factor
+    CholeskyF32,
     Pcg,
 }
 
@@ -501,23 +504,20 @@ pub struct SolverSpec {
     /// relative residual of PCG, default 1e-12
     #[serde(default = "d_pcg_tol")]
     pub pcg_tolerance: f64,
-    /// "auto": Cholesky up to this many dofs (its factor needs ~4 kB per dof on thin
-    /// 3D discs: 2 GB at ~5e5 dofs), PCG above. Default 500 000.
-    #[serde(default = "d_auto_limit")]
-    pub auto_cholesky_limit: usize,
+    /// "auto": PCG above this many dofs even when the factor fits (an explicit cap;
+    /// default none).
+    #[serde(default)]
+    pub auto_cholesky_limit: Option<usize>,
 }
 fn d_pcg_tol() -> f64 {
     1e-12
-}
-fn d_auto_limit() -> usize {
-    500_000
 }
 impl Default for SolverSpec {
     fn default() -> Self {
         SolverSpec {
             linear: LinearName::Auto,
             pcg_tolerance: d_pcg_tol(),
-            auto_cholesky_limit: d_auto_limit(),
+            auto_cholesky_limit: None,
         }
     }
 }

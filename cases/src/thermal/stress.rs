@@ -226,6 +226,9 @@ pub fn stress_pass(
 ) -> Result<StressOutputs, CaseError> {
     let plan = &mut prepared.plan;
     let clock = Instant::now();
+    plan.factorise()?;
+    prepared.setup_seconds += clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
     let steps = solve_steps(ctx, s, result, plan)?;
     let mut out = StressOutputs {
         extra: Vec::new(),

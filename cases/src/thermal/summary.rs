@@ -2,7 +2,7 @@
 //! documents every field) and the batch metrics read from it. JSON appears only when the
 //! writer serializes this struct.
 
-use super::analysis::{Energy, ThermalResult};
+use super::analysis::{Energy, LinearReport, ThermalResult};
 use super::compare::Comparison;
 use super::load::LoadSummary;
 use super::model::{Location, MeshInfo, ThermalSetup};
@@ -111,6 +111,8 @@ pub struct ThermalSummary {
     pub end_time: f64,
     pub scheme: String,
     pub linear_solver: &'static str,
+    /// How the linear solver was chosen, with the Cholesky factor's size.
+    pub linear_choice: LinearReport,
     pub materials: Materials,
     pub pad_band: PadBand,
     pub convection: Convection,
@@ -161,6 +163,7 @@ impl ThermalSummary {
             end_time: i.end_time,
             scheme: scheme_name(i.scheme),
             linear_solver: r.linear_solver,
+            linear_choice: r.linear.clone(),
             materials: Materials {
                 disc: i.disc.clone(),
                 pad: i.pad.clone(),

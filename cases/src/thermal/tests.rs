@@ -456,3 +456,63 @@ fn bad_names_are_refused() {
         assert!(reason.contains("1-100"), "{reason}");
     }
 }
+
+/// `solver.linear = "auto"` takes Cholesky when its factor fits the limit and reports the
+/// factor from the symbolic analysis; an explicit `auto_cholesky_limit` below the dofs
+/// sends the run to PCG, which gives the Cholesky temperatures to the PCG tolerance.
+#[test]
+fn auto_choice_is_reported_with_the_factor_size() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |extra: &str, name: &str| -> serde_json::Value {
+        let file = tmp.path().join(format!("{name}.toml"));
+        let text = vehicle(
+            "strip2d",
+            "",
+            &format!(
+                "[mesh]\nradial_elements = 12\naxial_elements = 2\n[time]\nsteps = 6\n\
+                 output_every = 6\n{extra}"
+            ),
+        )
+        .replace("name = 't'", &format!("name = '{name}'"));
+        std::fs::write(&file, text).unwrap();
+        let out = tmp.path().join(name);
+        crate::run_case(&file, &out).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+    };
+    let auto = run("", "auto");
+    let c = &auto["linear_choice"];
+    assert_eq!(c["requested"], "auto", "{c}");
+    assert_eq!(c["method"], "cholesky", "{c}");
+    assert_eq!(auto["linear_solver"], "cholesky");
+    assert!(c["reason"].as_str().unwrap().contains("fits"), "{c}");
+    let dofs = auto["dofs"].as_u64().unwrap();
+    assert_eq!(c["dofs"].as_u64(), Some(dofs));
+    // L holds at least the lower triangle of A: (nnz + n) / 2 values
+    let (values, nnz) = (
+        c["factor_values"].as_u64().unwrap(),
+        c["matrix_nnz"].as_u64().unwrap(),
+    );
+    assert!(2 * values >= nnz + dofs, "{c}");
+    assert!(c["factor_bytes"].as_u64().unwrap() >= 8 * values, "{c}");
+    assert!(
+        c["cholesky_bytes_per_step"].as_u64().unwrap() >= 16 * values,
+        "{c}"
+    );
+
+    let capped = run("[solver]\nauto_cholesky_limit = 10\n", "capped");
+    let c = &capped["linear_choice"];
+    assert_eq!(c["method"], "pcg-jacobi", "{c}");
+    assert!(
+        c["reason"]
+            .as_str()
+            .unwrap()
+            .contains("auto_cholesky_limit"),
+        "{c}"
+    );
+    assert!(c["factor_values"].is_null(), "{c}");
+    let (a, p) = (
+        auto["max_temperature"]["value"].as_f64().unwrap(),
+        capped["max_temperature"]["value"].as_f64().unwrap(),
+    );
+    assert!(((a - p) / a).abs() < 1e-9, "{a} vs {p}");
+}

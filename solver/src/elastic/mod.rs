@@ -147,6 +147,21 @@ impl ElasticSolver {
         })
     }
 
+    /// The checks of [`ElasticSolver::new`] that need no assembly: the material and
+    /// quadrature, the constraints (sets, components) and that no rigid-body mode is
+    /// left free. Lets a caller refuse bad input before other work and factorise later.
+    pub fn check(
+        mesh: &Mesh,
+        idealisation: Idealisation,
+        material: ElasticMaterial,
+        constraints: &[Constraint],
+        cell_points: usize,
+    ) -> Result<(), SolverError> {
+        check_setup(&material, cell_points)?;
+        let constrained = constraints::resolve(mesh, idealisation, constraints)?;
+        constraints::check_rigid_body(mesh, idealisation, &constrained)
+    }
+
     pub fn timings(&self) -> SetupTimings {
         self.timings
     }
