@@ -8,7 +8,7 @@
 //! The bandwidth is that of one thread (the factorisation and the solves run
 //! sequentially), measured by summing a 256 MiB array of f64 — far larger than any cache —
 //! with eight independent accumulators (so the additions do not wait on each other and
-//! memory is the limit), median of `runs` passes. A few lines of timing code: no crate
+//! memory is the limit), the median and the best of `runs` passes. A few lines of timing code: no crate
 //! measures exactly this (single-thread streaming read) without pulling in a benchmark
 //! harness.
 
@@ -30,8 +30,10 @@ fn streaming_sum(x: &[f64]) -> f64 {
     acc.iter().sum::<f64>() + rest
 }
 
-/// Median single-thread read bandwidth over `runs` passes, bytes per second.
-pub fn read_bandwidth(runs: usize) -> f64 {
+/// Single-thread read bandwidth over `runs` passes, bytes per second: (median, best).
+/// On a machine shared with other work a pass can be descheduled part-way, which only
+/// lowers its rate, so the best pass is the closer estimate of what the memory delivers.
+pub fn read_bandwidth(runs: usize) -> (f64, f64) {
     let x: Vec<f64> = (0..STREAM_LEN).map(|i| (i % 7) as f64).collect();
     let mut rates: Vec<f64> = (0..runs.max(1))
         .map(|_| {
@@ -41,7 +43,7 @@ pub fn read_bandwidth(runs: usize) -> f64 {
         })
         .collect();
     rates.sort_by(f64::total_cmp);
-    rates[rates.len() / 2]
+    (rates[rates.len() / 2], rates[rates.len() - 1])
 }
 
 /// The peak resident set size of this process so far (`VmHWM`), bytes; `None` where
@@ -65,13 +67,14 @@ pub struct Row {
     pub bytes_per_step: Option<u64>,
 }
 
-/// The table: dofs, peak RSS, step time, bytes per step, the bandwidth bound and the
-/// ratio of the measured step to it.
-pub fn table(rows: &[Row], bandwidth: f64) -> String {
+/// The table: dofs, peak RSS, step time, bytes per step, the bandwidth bound (at the
+/// best measured bandwidth) and the ratio of the measured step to it.
+pub fn table(rows: &[Row], (median, bandwidth): (f64, f64)) -> String {
     let mut out = format!(
-        "read bandwidth (one thread, median): {:.2} GB/s\n\
+        "read bandwidth (one thread): median {:.2} GB/s, best {:.2} GB/s (the bound uses the best)\n\
          | case | dofs | method | peak RSS | time/step | bytes/step | bound | measured/bound |\n\
          |---|---|---|---|---|---|---|---|\n",
+        median / 1e9,
         bandwidth / 1e9
     );
     for r in rows {
@@ -121,7 +124,7 @@ mod tests {
             bytes_per_step: Some(100_000_000),
         }];
         // 100 MB at 10 GB/s: 10 ms bound, 20 ms measured → 2.00
-        let t = table(&rows, 1e10);
+        let t = table(&rows, (5e9, 1e10));
         assert!(t.contains("| 10.0 ms | 2.00 |"), "{t}");
         assert!(t.contains("2.00 GB"), "{t}");
     }
