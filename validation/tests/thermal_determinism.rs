@@ -119,3 +119,22 @@ fn one_and_four_threads_give_identical_outputs_over_several_assembly_batches() {
     std::fs::write(&case, fine).unwrap();
     check_file("fine 400 x 8", &case, false);
 }
+
+/// Every linear-solver path gives the same bits with 1 and 4 threads: the f64 Cholesky
+/// ("auto" on this size), the f32-factor CG and Jacobi-PCG, on the planar strip seed.
+#[test]
+fn one_and_four_threads_give_identical_outputs_for_every_solver() {
+    let seed = seed_dir().join("strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml");
+    let text = std::fs::read_to_string(seed).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    for linear in ["cholesky", "cholesky_f32", "pcg"] {
+        let case = tmp.path().join(format!("{linear}.toml"));
+        std::fs::write(
+            &case,
+            format!("{text}\n[solver]\nlinear = \"{linear}\"\n")
+                .replace("steps = 200", "steps = 40"),
+        )
+        .unwrap();
+        check_file(linear, &case, false);
+    }
+}
