@@ -229,7 +229,7 @@ impl Model {
             radiation.push((r.emissivity, r.surroundings, sets));
         }
         let (probes, surface_probe) = place_probes(ctx, &self, &m.mesh, &inputs)?;
-        let linear = LinearChoice::pick(&inputs.solver, m.mesh.num_nodes());
+        let linear = LinearChoice::pick(&inputs.solver);
         Ok(ThermalSetup {
             inputs,
             model: self,

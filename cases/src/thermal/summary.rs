@@ -2,7 +2,7 @@
 //! documents every field) and the batch metrics read from it. JSON appears only when the
 //! writer serializes this struct.
 
-use super::analysis::{Energy, ThermalResult};
+use super::analysis::{Energy, LinearReport, ThermalResult};
 use super::compare::Comparison;
 use super::load::LoadSummary;
 use super::model::{Location, MeshInfo, ThermalSetup};
@@ -116,6 +116,8 @@ pub struct ThermalSummary {
     pub linear_solver: &'static str,
     /// The thermal solve that ran: linear (factorised once) or nonlinear (Newton).
     pub thermal_solver: super::analysis::ThermalPath,
+    /// How the linear solver was chosen, with the Cholesky factor's size.
+    pub linear_choice: LinearReport,
     pub materials: Materials,
     pub pad_band: PadBand,
     pub convection: Convection,
@@ -167,6 +169,7 @@ impl ThermalSummary {
             scheme: scheme_name(i.scheme),
             linear_solver: r.linear_solver,
             thermal_solver: r.path.clone(),
+            linear_choice: r.linear.clone(),
             materials: Materials {
                 disc: i.disc.clone(),
                 pad: i.pad.clone(),
