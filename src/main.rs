@@ -1,7 +1,9 @@
 //! `brakefe`: the command line over the `cases` crate.
 //!
 //! - `brakefe run CASE.toml [--set KEY=VALUE…] [--case NAME] [--out DIR]`
-//! - `brakefe batch [CASES_STUDIES_OR_DIRS…] [--out DIR] [--jobs N]` (no inputs: the seeds)
+//! - `brakefe batch [CASES_STUDIES_OR_DIRS…] [--out DIR] [--jobs N] [--shard i/N] [--force]`
+//!   (no inputs: the seeds)
+//! - `brakefe merge OUT…` (shard tables → summary.csv)
 //! - `brakefe study STUDY.toml --list`
 //! - `brakefe check CASES_STUDIES_OR_DIRS…`
 //! - `brakefe mesh CASE.toml [--out DIR]`
@@ -71,6 +73,23 @@ enum Command {
         /// Parallel cases (default: all cores).
         #[arg(long)]
         jobs: Option<usize>,
+        /// Run only shard i of N (0-based, 1 <= N <= 10000) and write
+        /// DIR/summary.shard-i-of-N.csv; `brakefe merge` joins the shards.
+        #[arg(long, value_name = "i/N")]
+        shard: Option<String>,
+        /// Run every case, also those whose complete result from the same case text is
+        /// already in DIR (by default they are skipped).
+        #[arg(long)]
+        force: bool,
+    },
+    /// Join the summary.shard-i-of-N.csv tables of a sharded batch (directories or files)
+    /// into one summary.csv, as the unsharded batch writes it.
+    Merge {
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        /// Where summary.csv goes (default: the first input directory).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
     /// Time the stages of cases (median of --repeat runs, release build recommended).
     Bench {
@@ -166,13 +185,32 @@ fn real_main() -> Result<ExitCode> {
             bench(&files, repeat.max(1), &out)?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Batch { inputs, out, jobs } => batch(inputs, &out, jobs),
+        Command::Batch {
+            inputs,
+            out,
+            jobs,
+            shard,
+            force,
+        } => {
+            let shard = shard
+                .map(|s| cases::shard::Shard::parse(&s))
+                .transpose()
+                .map_err(anyhow::Error::msg)?;
+            let opts = cases::batch::BatchOptions { shard, force };
+            batch(inputs, &out, jobs, opts)
+        }
+        Command::Merge { inputs, out } => merge(&inputs, out),
     }
 }
 
 /// `brakefe batch`: every case of `inputs` (default: the seed cases) into `out`, one line
 /// per finished case on stderr (with a progress bar on a terminal), then `summary.csv`.
-fn batch(inputs: Vec<PathBuf>, out: &std::path::Path, jobs: Option<usize>) -> Result<ExitCode> {
+fn batch(
+    inputs: Vec<PathBuf>,
+    out: &std::path::Path,
+    jobs: Option<usize>,
+    opts: cases::batch::BatchOptions,
+) -> Result<ExitCode> {
     let inputs = if inputs.is_empty() {
         vec![cases::batch::seed_dir()]
     } else {
@@ -197,7 +235,7 @@ fn batch(inputs: Vec<PathBuf>, out: &std::path::Path, jobs: Option<usize>) -> Re
     let total = std::sync::atomic::AtomicUsize::new(0);
     let clock = std::time::Instant::now();
     let rows = pool.install(|| {
-        cases::batch::batch(&inputs, out, &|row| {
+        cases::batch::batch_with(&inputs, out, opts, &|row| {
             let n = total.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             let line = row_line(n, row);
             match &bar {
@@ -213,14 +251,21 @@ fn batch(inputs: Vec<PathBuf>, out: &std::path::Path, jobs: Option<usize>) -> Re
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
-    if rows.is_empty() {
+    if rows.is_empty() && opts.shard.is_none() {
         anyhow::bail!("no *.toml case files found in {inputs:?}");
     }
-    let summary = out.join("summary.csv");
+    let summary = out.join(match opts.shard {
+        Some(s) => s.summary_name(),
+        None => "summary.csv".into(),
+    });
     cases::batch::write_summary(&rows, &summary)?;
     let failed = rows.iter().filter(|r| r.result.is_err()).count();
+    let skipped = rows.iter().filter(|r| r.skipped).count();
     say!(
-        "{} cases, {} ok, {} failed in {:.2} s; summary: {}",
+        "{}{} cases, {} ok ({skipped} skipped: already done), {} failed in {:.2} s; summary: {}",
+        opts.shard
+            .map(|s| format!("shard {s}: "))
+            .unwrap_or_default(),
         rows.len(),
         rows.len() - failed,
         failed,
@@ -232,6 +277,26 @@ fn batch(inputs: Vec<PathBuf>, out: &std::path::Path, jobs: Option<usize>) -> Re
     } else {
         ExitCode::from(1)
     })
+}
+
+/// `brakefe merge`: the shard tables of `inputs` into `out/summary.csv` (default: the
+/// first input directory, or the directory of the first input file).
+fn merge(inputs: &[PathBuf], out: Option<PathBuf>) -> Result<ExitCode> {
+    let (header, rows) = cases::merge::merge(inputs)?;
+    let dir = match out {
+        Some(d) => d,
+        None => {
+            let first = &inputs[0];
+            match first.is_dir() {
+                true => first.clone(),
+                false => first.parent().map(PathBuf::from).unwrap_or_default(),
+            }
+        }
+    };
+    let path = dir.join("summary.csv");
+    output::write_csv_table(&path, &header, &rows)?;
+    say!("{} rows merged into {}", rows.len(), path.display());
+    Ok(ExitCode::SUCCESS)
 }
 
 /// `brakefe run`: one case file (or one case of a study), with `--set` overrides checked
@@ -347,6 +412,10 @@ fn check(inputs: &[PathBuf]) -> Result<ExitCode> {
 /// `[n] FAILED NAME: error`.
 fn row_line(n: usize, row: &cases::batch::BatchRow) -> String {
     match &row.result {
+        Ok(_) if row.skipped => format!(
+            "[{n}] skipped {} (complete result of the same case already there)",
+            row.name
+        ),
         Ok(o) => {
             let mut line = format!("[{n}] ok {} ({:.2} s)", row.name, row.seconds);
             let result = cases::readout::short_line(o);

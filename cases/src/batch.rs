@@ -1,6 +1,7 @@
 //! Batches: many case files run in parallel, one output directory per case, and a
 //! `summary.csv` with one row per case. A failing case is reported and the rest go on.
 
+use crate::shard::Shard;
 use crate::study::{self, StudyCase};
 use crate::trace::{StudyInfo, Trace};
 use crate::{case_name, CaseContext, CaseError, CaseOutcome};
@@ -257,6 +258,8 @@ pub struct BatchRow {
     pub name: String,
     pub result: Result<CaseOutcome, CaseError>,
     pub seconds: f64,
+    /// Not run: its complete result was already there (see [`crate::resume`]).
+    pub skipped: bool,
 }
 
 impl BatchRow {
@@ -267,6 +270,7 @@ impl BatchRow {
             name: stem(file),
             result: Err(error),
             seconds: 0.0,
+            skipped: false,
         }
     }
 }
@@ -304,29 +308,99 @@ pub fn prepare_out(out: &Path) -> Result<(), CaseError> {
     Ok(())
 }
 
-/// A whole batch: [`prepare_out`], expand `inputs` ([`collect_lenient`]: a missing input
-/// or an unreadable directory is a failed row, not the end of the batch), then
-/// [`run_batch`]. `progress` is called once per finished (or failed) row. Rows are
-/// sorted by file.
+/// How a batch runs: which shard of it (`None`: all of it), and whether a case whose
+/// complete result is already there runs again (`force`; see [`crate::resume`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BatchOptions {
+    pub shard: Option<Shard>,
+    pub force: bool,
+}
+
+/// A whole batch, every case run: [`batch_with`] with `force` and no shard.
 pub fn batch(
     inputs: &[PathBuf],
     out: &Path,
     progress: &(dyn Fn(&BatchRow) + Sync),
 ) -> Result<Vec<BatchRow>, CaseError> {
+    let opts = BatchOptions {
+        shard: None,
+        force: true,
+    };
+    batch_with(inputs, out, opts, progress)
+}
+
+/// A whole batch: [`prepare_out`], expand `inputs` ([`collect_cases`]: a missing input,
+/// an unreadable directory or a failed study is a failed row, not the end of the batch),
+/// keep the rows of `opts.shard` ([`crate::shard::assign`] over every row of the batch,
+/// by case name and [`crate::shard::case_cost`]), then run them ([`run_cases`]).
+/// `progress` is called once per finished, skipped or failed row. Rows are sorted by
+/// directory, case name, file.
+pub fn batch_with(
+    inputs: &[PathBuf],
+    out: &Path,
+    opts: BatchOptions,
+    progress: &(dyn Fn(&BatchRow) + Sync),
+) -> Result<Vec<BatchRow>, CaseError> {
     prepare_out(out)?;
     let (cases, errors) = collect_cases(inputs);
+    let names = batch_names(&cases);
+    let (keep_case, keep_error) = match opts.shard {
+        None => (vec![true; cases.len()], vec![true; errors.len()]),
+        Some(shard) => shard_mask(shard, &cases, &names, &errors),
+    };
     let failed: Vec<BatchRow> = errors
         .into_iter()
-        .map(|(p, e)| {
+        .zip(keep_error)
+        .filter(|(_, keep)| *keep)
+        .map(|((p, e), _)| {
             let row = BatchRow::failed(&p, e);
             progress(&row);
             row
         })
         .collect();
-    let mut rows = run_batch(&cases, out, progress);
+    let (cases, names): (Vec<CaseInput>, Vec<_>) = cases
+        .into_iter()
+        .zip(names)
+        .zip(keep_case)
+        .filter(|(_, keep)| *keep)
+        .map(|(cn, _)| cn)
+        .unzip();
+    let mut rows = run_cases(&cases, names, out, opts.force, progress);
     rows.extend(failed);
     rows.sort_by_key(BatchRow::key);
     Ok(rows)
+}
+
+/// Which cases and which failed inputs belong to `shard`: every row of the batch is an
+/// item named by its case name (file stem when it has none) and costed by
+/// [`crate::shard::case_cost`] (0 for an input that failed before expansion).
+fn shard_mask(
+    shard: Shard,
+    cases: &[CaseInput],
+    names: &[Result<String, CaseError>],
+    errors: &[(PathBuf, CaseError)],
+) -> (Vec<bool>, Vec<bool>) {
+    let mut items: Vec<(String, String, f64)> = cases
+        .par_iter()
+        .zip(names)
+        .map(|(c, n)| {
+            let name = n.as_ref().cloned().unwrap_or_else(|_| c.sort_name());
+            (
+                name,
+                c.file.display().to_string(),
+                crate::shard::case_cost(c),
+            )
+        })
+        .collect();
+    items.extend(
+        errors
+            .iter()
+            .map(|(p, _)| (stem(p), p.display().to_string(), 0.0)),
+    );
+    let of = crate::shard::assign(&items, shard.count);
+    let keep: Vec<bool> = of.iter().map(|&s| s == shard.index).collect();
+    let (a, b) = keep.split_at(cases.len());
+    (a.to_vec(), b.to_vec())
 }
 
 /// The output directory name of each file: its validated `name`, or the error that
@@ -361,29 +435,65 @@ pub fn run_batch(
     out: &Path,
     progress: &(dyn Fn(&BatchRow) + Sync),
 ) -> Vec<BatchRow> {
-    let names = batch_names(files);
-    let rows: Vec<BatchRow> = files
+    run_cases(files, batch_names(files), out, true, progress)
+}
+
+/// Run `files` (named `names`, see [`batch_names`]) in parallel; without `force` a case
+/// whose complete result from the same case text is in `out/<name>/` is not run but
+/// read back ([`crate::resume::finished`], a row with `skipped`). A case that runs and
+/// succeeds is recorded for the next resume ([`crate::resume::record`]).
+pub fn run_cases(
+    files: &[CaseInput],
+    names: Vec<Result<String, CaseError>>,
+    out: &Path,
+    force: bool,
+    progress: &(dyn Fn(&BatchRow) + Sync),
+) -> Vec<BatchRow> {
+    files
         .par_iter()
         .zip(names.into_par_iter())
         .map(|(f, name)| {
             let row = match name {
                 Err(e) => BatchRow::failed(&f.file, e),
-                Ok(name) => {
-                    let clock = std::time::Instant::now();
-                    let result = f.run(&out.join(&name));
-                    BatchRow {
-                        file: f.file.clone(),
-                        name,
-                        result,
-                        seconds: clock.elapsed().as_secs_f64(),
-                    }
-                }
+                Ok(name) => run_one(f, name, out, force),
             };
             progress(&row);
             row
         })
-        .collect();
-    rows
+        .collect()
+}
+
+/// One case of [`run_cases`].
+fn run_one(f: &CaseInput, name: String, out: &Path, force: bool) -> BatchRow {
+    let clock = std::time::Instant::now();
+    let dir = out.join(&name);
+    let hash = f
+        .doc()
+        .map(|d| crate::resume::case_sha256(&crate::trace::toml_text(&d)));
+    if let (false, Ok(h)) = (force, &hash) {
+        if let Some((o, seconds)) = crate::resume::finished(&dir, &name, h) {
+            return BatchRow {
+                file: f.file.clone(),
+                name,
+                result: Ok(o),
+                seconds,
+                skipped: true,
+            };
+        }
+    }
+    let result = f.run(&dir);
+    let seconds = clock.elapsed().as_secs_f64();
+    if let (Ok(o), Ok(h)) = (&result, &hash) {
+        // without the record the case only runs again on a resume: not an error
+        let _ = crate::resume::record(o, h, seconds);
+    }
+    BatchRow {
+        file: f.file.clone(),
+        name,
+        result,
+        seconds,
+        skipped: false,
+    }
 }
 
 /// Write `summary.csv` with a fixed header, so that the tables of batches run separately
@@ -392,7 +502,7 @@ pub fn run_batch(
 /// the thermal metrics, the dynamics metrics (units in brackets), then any other metric a
 /// case reported (a dynamics peak of an output the seeds do not have).
 pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::OutputError> {
-    use crate::readout::{self, Written, DYNAMICS_METRICS, INPUT_COLUMNS, THERMAL_METRICS};
+    use crate::readout::{self, Written, DYNAMICS_METRICS, THERMAL_METRICS};
     let fixed: Vec<(&str, &str)> = THERMAL_METRICS
         .iter()
         .chain(DYNAMICS_METRICS.iter())
@@ -417,14 +527,7 @@ pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::Outpu
         }
     }
     extra.sort();
-    let mut header: Vec<String> = [
-        "case", "file", "study", "model", "status", "seconds", "error", "warnings",
-    ]
-    .iter()
-    .chain(INPUT_COLUMNS.iter())
-    .map(|s| s.to_string())
-    .collect();
-    header.extend(fixed.iter().map(|(_, h)| h.to_string()));
+    let mut header = fixed_header();
     header.extend(extra.iter().cloned());
     let metric_keys: Vec<&str> = fixed
         .iter()
@@ -437,6 +540,26 @@ pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::Outpu
         .map(|(r, w)| summary_row(r, w.as_ref(), &metric_keys))
         .collect();
     output::write_csv_table(path, &header, &table)
+}
+
+/// The columns every `summary.csv` starts with (see [`write_summary`]); the extra metric
+/// columns of a batch follow them, sorted.
+pub fn fixed_header() -> Vec<String> {
+    use crate::readout::{DYNAMICS_METRICS, INPUT_COLUMNS, THERMAL_METRICS};
+    let mut header: Vec<String> = [
+        "case", "file", "study", "model", "status", "seconds", "error", "warnings",
+    ]
+    .iter()
+    .chain(INPUT_COLUMNS.iter())
+    .map(|s| s.to_string())
+    .collect();
+    header.extend(
+        THERMAL_METRICS
+            .iter()
+            .chain(DYNAMICS_METRICS.iter())
+            .map(|(_, h)| h.to_string()),
+    );
+    header
 }
 
 /// What a finished case wrote (read back) and its metrics.

@@ -7,8 +7,11 @@
 pub mod batch;
 pub mod dynamics;
 pub mod error;
+pub mod merge;
 pub mod parse;
 pub mod readout;
+pub mod resume;
+pub mod shard;
 pub mod study;
 pub mod thermal;
 pub mod trace;

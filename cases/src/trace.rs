@@ -57,12 +57,15 @@ pub fn toml_text(doc: &toml::Table) -> String {
     toml::to_string(doc).unwrap_or_default()
 }
 
-/// A summary with the trace blocks appended: `brakefe` and (for a study case) `study`.
+/// A summary with the trace blocks appended: `brakefe`, `case_sha256` and (for a study
+/// case) `study`.
 #[derive(Serialize)]
 pub struct Traced<'a, T: Serialize> {
     #[serde(flatten)]
     pub summary: &'a T,
     pub brakefe: BuildInfo,
+    /// SHA-256 of `case.toml` (see [`crate::resume`]).
+    pub case_sha256: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub study: Option<&'a StudyInfo>,
 }
@@ -77,6 +80,7 @@ pub fn write_traced<T: Serialize>(
     let traced = Traced {
         summary,
         brakefe: build_info(),
+        case_sha256: crate::resume::case_sha256(&trace.case_toml),
         study: trace.study.as_ref(),
     };
     output::write_json(&dir.join("summary.json"), &traced)?;
