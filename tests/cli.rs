@@ -383,3 +383,171 @@ fn run_with_set_and_study_case() {
         text(&o.stderr)
     );
 }
+
+/// A cheap batch of 11 cases (a prime count: no shard count divides it): a study of the
+/// seed strip case on a coarse mesh, 2 materials × 5 step counts (10–50 steps, so the
+/// costs differ), and the dynamics seed `torsion_single_rotor`. Returns the inputs.
+fn cheap_batch(dir: &Path) -> Vec<String> {
+    let mut base: toml::Table = fs::read_to_string(strip()).unwrap().parse().unwrap();
+    base.remove("stress");
+    base["mesh"]["radial_elements"] = toml::Value::Integer(12);
+    let mut doc = toml::Table::new();
+    doc.insert("study".into(), "cheap".into());
+    doc.insert("name".into(), "cheap-{material}-{steps}".into());
+    doc.insert("base".into(), toml::Value::Table(base));
+    let text = format!(
+        "{}\n[axes]\n\"disc.material\" = [\"cast_iron\", \"stainless_steel\"]\n\
+         \"time.steps\" = [10, 20, 30, 40, 50]\n",
+        toml::to_string(&doc).unwrap()
+    );
+    let study = dir.join("cheap.study.toml");
+    fs::write(&study, text).unwrap();
+    let dynamics = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases/seeds/dynamics/torsion_single_rotor.toml");
+    vec![study.display().to_string(), dynamics.display().to_string()]
+}
+
+/// A summary table with the timing column (`seconds`) blanked.
+fn without_timing(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let (header, mut rows) = output::read_csv_table(path).unwrap();
+    let k = header.iter().position(|h| h == "seconds").unwrap();
+    for r in &mut rows {
+        r[k].clear();
+    }
+    (header, rows)
+}
+
+/// `batch --out DIR INPUTS… EXTRA…`; returns the case names of the `[n] <status> NAME`
+/// lines per status word (`ok`, `skipped`, `FAILED`).
+fn batch_lines(out: &Path, inputs: &[String], extra: &[&str]) -> Vec<(String, String)> {
+    let mut args = vec!["batch", "--out", out.to_str().unwrap()];
+    args.extend(inputs.iter().map(String::as_str));
+    args.extend(extra);
+    let o = brakefe(&args);
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
+    err.lines()
+        .filter_map(|l| {
+            let mut w = l.split_whitespace().skip(1);
+            Some((w.next()?.to_string(), w.next()?.to_string()))
+        })
+        .collect()
+}
+
+/// `--shard i/N` for N = 1, 2, 3, 7 runs every case of the batch exactly once over the
+/// shards, whatever the order of the inputs, and `merge` joins the shard tables into
+/// the unsharded batch's `summary.csv` (equal apart from `seconds`), from one shared
+/// output directory or from one directory per shard; bad `--shard` values and a missing
+/// shard are refused by name.
+#[test]
+fn shards_run_each_case_once_and_merge_to_the_unsharded_summary() {
+    let dir = scratch("shard");
+    let inputs = cheap_batch(&dir);
+    let full = dir.join("full");
+    let all = batch_lines(&full, &inputs, &[]);
+    assert_eq!(all.len(), 11, "{all:?}");
+    assert!(all.iter().all(|(s, _)| s == "ok"), "{all:?}");
+    let mut names: Vec<String> = all.into_iter().map(|(_, n)| n).collect();
+    names.sort();
+    let expected = without_timing(&full.join("summary.csv"));
+    for n in [1usize, 2, 3, 7] {
+        let shared = dir.join(format!("shared-{n}"));
+        let mut ran = Vec::new();
+        let mut own_dirs = Vec::new();
+        for i in 0..n {
+            let shard = format!("{i}/{n}");
+            let mut lines = batch_lines(&shared, &inputs, &["--shard", &shard]);
+            lines.sort();
+            // the same shard of the inputs in the other order: the same cases
+            let mut reversed = inputs.clone();
+            reversed.reverse();
+            let own = dir.join(format!("own-{n}-{i}"));
+            let mut again = batch_lines(&own, &reversed, &["--shard", &shard]);
+            again.sort();
+            assert_eq!(lines, again, "shard {shard}");
+            own_dirs.push(own.display().to_string());
+            ran.extend(lines.into_iter().map(|(s, name)| {
+                assert_eq!(s, "ok", "{name}");
+                name
+            }));
+        }
+        ran.sort();
+        assert_eq!(ran, names, "N = {n}: every case exactly once");
+        let o = brakefe(&["merge", shared.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+        assert_eq!(
+            without_timing(&shared.join("summary.csv")),
+            expected,
+            "N = {n}"
+        );
+        let merged = dir.join(format!("merged-{n}"));
+        let mut args = vec!["merge", "--out", merged.to_str().unwrap()];
+        args.extend(own_dirs.iter().map(String::as_str));
+        fs::create_dir_all(&merged).unwrap();
+        let o = brakefe(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+        assert_eq!(without_timing(&merged.join("summary.csv")), expected);
+    }
+    for bad in ["3/3", "0/0", "1", "0/10001", "x/2"] {
+        let o = brakefe(&["batch", &inputs[1], "--shard", bad]);
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {err}");
+        assert!(
+            err.contains("--shard") && err.contains("1 <= N <= 10000"),
+            "{bad}: {err}"
+        );
+    }
+    fs::remove_file(dir.join("shared-7/summary.shard-4-of-7.csv")).unwrap();
+    let o = brakefe(&["merge", dir.join("shared-7").to_str().unwrap()]);
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("shards 4 of 7 are missing"), "{err}");
+}
+
+/// A batch run again skips the cases whose complete result from the same case text is
+/// there (listed as `skipped`, their rows read back), runs the one whose result
+/// directory is gone (a killed shard) and the ones whose case text changed; `--force`
+/// runs every case. The resumed summary equals the full one apart from `seconds`.
+#[test]
+fn resume_runs_only_missing_or_changed_cases() {
+    let dir = scratch("resume");
+    let inputs = cheap_batch(&dir);
+    let out = dir.join("out");
+    let shard = ["--shard", "1/2"];
+    let first = batch_lines(&out, &inputs, &shard);
+    let table = out.join("summary.shard-1-of-2.csv");
+    let expected = without_timing(&table);
+    let s: serde_json::Value = serde_json::from_str(
+        &fs::read_to_string(out.join(format!("{}/summary.json", first[0].1))).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(s["case_sha256"].as_str().map(str::len), Some(64), "{s}");
+    let lost = &first[1].1;
+    fs::remove_dir_all(out.join(lost)).unwrap();
+    let again = batch_lines(&out, &inputs, &shard);
+    let ran: Vec<&String> = again.iter().filter(|l| l.0 == "ok").map(|l| &l.1).collect();
+    assert_eq!(ran, vec![lost], "{again:?}");
+    assert_eq!(
+        again.iter().filter(|l| l.0 == "skipped").count(),
+        first.len() - 1,
+        "{again:?}"
+    );
+    assert_eq!(without_timing(&table), expected);
+    // a changed case text (film coefficient of every study case) runs again
+    let study = fs::read_to_string(&inputs[0]).unwrap();
+    let changed = study.replace("film_coefficient = 12.0", "film_coefficient = 13.0");
+    assert_ne!(changed, study);
+    fs::write(&inputs[0], changed).unwrap();
+    let edited = batch_lines(&out, &inputs, &shard);
+    for (status, name) in &edited {
+        let expect = if name.starts_with("cheap-") {
+            "ok"
+        } else {
+            "skipped"
+        };
+        assert_eq!(status, expect, "{name}: {edited:?}");
+    }
+    let forced = batch_lines(&out, &inputs, &["--shard", "1/2", "--force"]);
+    assert!(forced.iter().all(|l| l.0 == "ok"), "{forced:?}");
+    assert_eq!(forced.len(), first.len());
+}
