@@ -551,3 +551,49 @@ fn resume_runs_only_missing_or_changed_cases() {
     assert!(forced.iter().all(|l| l.0 == "ok"), "{forced:?}");
     assert_eq!(forced.len(), first.len());
 }
+
+/// With `BRAKEFE_SLURM_CHECK=1` (set by `.ci/run` after `tools/slurm/single-node.sh`):
+/// `tools/slurm/submit.sh` runs the cheap batch as a SLURM job array of 3 shards and a
+/// dependent merge job (`sbatch --wait`); the merged summary equals the unsharded
+/// batch's apart from `seconds`. Skipped (passing) without the variable.
+#[test]
+fn slurm_array_and_merge_equal_the_unsharded_batch() {
+    if std::env::var("BRAKEFE_SLURM_CHECK").as_deref() != Ok("1") {
+        eprintln!(
+            "skipped: set BRAKEFE_SLURM_CHECK=1 with a running SLURM (tools/slurm/single-node.sh)"
+        );
+        return;
+    }
+    let dir = scratch("slurm");
+    let inputs = cheap_batch(&dir);
+    let full = dir.join("full");
+    batch_lines(&full, &inputs, &[]);
+    let out = dir.join("array");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/slurm/submit.sh");
+    // a broken cluster must fail the test, not hang it
+    let o = Command::new("timeout")
+        .arg("120")
+        .arg("bash")
+        .arg(&script)
+        .arg("3")
+        .arg(&out)
+        .args(&inputs)
+        .env("BRAKEFE", env!("CARGO_BIN_EXE_brakefe"))
+        .env("BRAKEFE_SLURM_WAIT", "1")
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}{}",
+        text(&o.stdout),
+        text(&o.stderr)
+    );
+    for i in 0..3 {
+        assert!(out.join(format!("summary.shard-{i}-of-3.csv")).is_file());
+    }
+    assert_eq!(
+        without_timing(&out.join("summary.csv")),
+        without_timing(&full.join("summary.csv"))
+    );
+}
