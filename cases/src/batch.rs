@@ -406,7 +406,7 @@ fn shard_mask(
 /// The output directory name of each file: its validated `name`, or the error that
 /// makes it a failed row (an invalid name, or a name already taken by an earlier file
 /// of the batch: no case overwrites another).
-fn batch_names(files: &[CaseInput]) -> Vec<Result<String, CaseError>> {
+pub fn batch_names(files: &[CaseInput]) -> Vec<Result<String, CaseError>> {
     let mut names: Vec<Result<String, CaseError>> = files.par_iter().map(CaseInput::name).collect();
     for i in 0..names.len() {
         let Ok(n) = &names[i] else { continue };
