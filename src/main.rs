@@ -222,8 +222,7 @@ fn batch(
         .context("building the thread pool")?;
     // a bar on a terminal; plain lines (one per case) on a pipe or file
     let bar = if std::io::stderr().is_terminal() {
-        let (files, errors) = cases::batch::collect_cases(&inputs);
-        let bar = ProgressBar::new((files.len() + errors.len()) as u64);
+        let bar = ProgressBar::new(cases::batch::row_count(&inputs, opts.shard) as u64);
         bar.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
                 .expect("valid template"),

@@ -371,6 +371,20 @@ pub fn batch_with(
     Ok(rows)
 }
 
+/// How many rows a batch of `inputs` (of `shard` only, when given) has, before it runs
+/// (for a progress bar).
+pub fn row_count(inputs: &[PathBuf], shard: Option<Shard>) -> usize {
+    let (cases, errors) = collect_cases(inputs);
+    match shard {
+        None => cases.len() + errors.len(),
+        Some(s) => {
+            let names = batch_names(&cases);
+            let (c, e) = shard_mask(s, &cases, &names, &errors);
+            c.iter().chain(&e).filter(|k| **k).count()
+        }
+    }
+}
+
 /// Which cases and which failed inputs belong to `shard`: every row of the batch is an
 /// item named by its case name (file stem when it has none) and costed by
 /// [`crate::shard::case_cost`] (0 for an input that failed before expansion).
