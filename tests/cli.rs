@@ -597,3 +597,73 @@ fn slurm_array_and_merge_equal_the_unsharded_batch() {
         without_timing(&full.join("summary.csv"))
     );
 }
+
+/// A batch killed in the middle (SIGKILL after its first finished case) resumes: the run
+/// again skips every case that had committed its result, runs the rest (each case runs
+/// once over the two runs), removes the killed case's staging directory, and its summary
+/// equals an uninterrupted batch's apart from `seconds`.
+#[test]
+fn killed_batch_resumes_with_the_missing_cases() {
+    use std::io::{BufRead, BufReader};
+    let dir = scratch("kill");
+    // 6 strip cases of ~0.5 s each, run one at a time
+    let mut base: toml::Table = fs::read_to_string(strip()).unwrap().parse().unwrap();
+    base.remove("stress");
+    base["time"]["output_every"] = toml::Value::Integer(20_000);
+    let mut doc = toml::Table::new();
+    doc.insert("study".into(), "slow".into());
+    doc.insert("name".into(), "slow-{material}-{steps}".into());
+    doc.insert("base".into(), toml::Value::Table(base));
+    let text = format!(
+        "{}\n[axes]\n\"disc.material\" = [\"cast_iron\", \"stainless_steel\"]\n\
+         \"time.steps\" = [20000, 20001, 20002]\n",
+        toml::to_string(&doc).unwrap()
+    );
+    let study = dir.join("slow.study.toml");
+    fs::write(&study, text).unwrap();
+    let inputs = vec![study.display().to_string()];
+    let out = dir.join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_brakefe"))
+        .args(["batch", "--jobs", "1", "--out", out.to_str().unwrap()])
+        .arg(&study)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first_done = Vec::new();
+    let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
+    if let Some(Ok(l)) = lines.next() {
+        first_done.push(l.split_whitespace().nth(2).unwrap().to_string());
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert_eq!(first_done.len(), 1, "the first case did not finish");
+    let resumed = batch_lines(&out, &inputs, &["--jobs", "1"]);
+    let skipped: Vec<&String> = resumed
+        .iter()
+        .filter(|l| l.0 == "skipped")
+        .map(|l| &l.1)
+        .collect();
+    let ran: Vec<&String> = resumed
+        .iter()
+        .filter(|l| l.0 == "ok")
+        .map(|l| &l.1)
+        .collect();
+    assert_eq!(skipped.len() + ran.len(), 6, "{resumed:?}");
+    assert!(skipped.contains(&&first_done[0]), "{resumed:?}");
+    assert!(
+        !ran.is_empty(),
+        "the kill came after the whole batch: {resumed:?}"
+    );
+    let hidden: Vec<_> = fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
+    let full = dir.join("full");
+    batch_lines(&full, &inputs, &[]);
+    assert_eq!(
+        without_timing(&out.join("summary.csv")),
+        without_timing(&full.join("summary.csv"))
+    );
+}
