@@ -17,7 +17,8 @@ mkdir -p /etc/munge /var/log/munge /run/munge /var/lib/munge
 [ -s /etc/munge/munge.key ] || dd if=/dev/urandom of=/etc/munge/munge.key bs=1024 count=1 status=none
 chown -R munge:munge /etc/munge /var/log/munge /run/munge /var/lib/munge
 chmod 400 /etc/munge/munge.key
-pgrep -x munged >/dev/null || su -s /bin/sh munge -c /usr/sbin/munged
+# --force: start over the socket a killed munged left behind
+pgrep -x munged >/dev/null || su -s /bin/sh munge -c "/usr/sbin/munged --force"
 
 mkdir -p /etc/slurm /var/spool/slurmctld /var/spool/slurmd /var/log/slurm
 conf=/etc/slurm/slurm.conf
