@@ -15,6 +15,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod elastic;
+pub mod factor_size;
 pub mod heat;
 pub mod linsolve;
 pub mod mapping;
