@@ -36,6 +36,10 @@ enum Command {
         case: PathBuf,
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Refuse a thermal case whose estimated run time exceeds this many seconds
+        /// (default 86400; see README "Limits").
+        #[arg(long)]
+        max_seconds: Option<f64>,
     },
     /// Run many cases in parallel (default: the shipped seed cases) and write DIR/summary.csv.
     Batch {
@@ -76,7 +80,18 @@ fn main() -> ExitCode {
 fn real_main() -> Result<ExitCode> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { case, out } => {
+        Command::Run {
+            case,
+            out,
+            max_seconds,
+        } => {
+            if let Some(s) = max_seconds {
+                anyhow::ensure!(
+                    s.is_finite() && s > 0.0,
+                    "--max-seconds {s}: give a number of seconds > 0"
+                );
+                cases::thermal::estimate::set_max_estimated_seconds(s);
+            }
             let name = cases::case_name(&case)?;
             cases::batch::prepare_out(&out)?;
             let o = cases::run_case(&case, &out.join(name))?;

@@ -489,7 +489,12 @@ def make_case(rng, seeds, index):
         kinds.append("unmutated")
     else:
         for _ in range(rng.choice([1, 1, 1, 2, 3])):
-            kinds.append(rng.choice(STRUCT_MUTATIONS)(doc, rng))
+            m = rng.choice(STRUCT_MUTATIONS)
+            try:
+                kinds.append(m(doc, rng))
+            except (TypeError, AttributeError, KeyError, IndexError, ValueError):
+                # an earlier mutation changed the shape this one expects
+                kinds.append(m_wrong_value(doc, rng))
     data = to_toml(doc).encode()
     if rng.random() < 0.12:
         data, k = text_mutation(data.decode(), rng)
@@ -669,8 +674,9 @@ def mem_bytes(text):
     return int(m.group(1)) << {"": 0, "K": 10, "M": 20, "G": 30}[m.group(2)]
 
 
-def run_one(binary, case_path, out, wall, mem):
-    cmd = ["prlimit", f"--as={mem_bytes(mem)}", "--", binary, "run", case_path, "--out", out]
+def run_one(binary, case_path, out, wall, mem, max_seconds):
+    cmd = ["prlimit", f"--as={mem_bytes(mem)}", "--", binary, "run", case_path, "--out", out,
+           "--max-seconds", str(max_seconds)]
     env = dict(os.environ, RAYON_NUM_THREADS="1", RUST_BACKTRACE="0")
     t0 = time.monotonic()
     p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env,
@@ -685,7 +691,7 @@ def run_one(binary, case_path, out, wall, mem):
     return {"rc": p.returncode, "stderr": err.decode("utf-8", "replace")}, timed_out, time.monotonic() - t0
 
 
-def prepare_seeds(binary, seeds, work, wall, mem):
+def prepare_seeds(binary, seeds, work, wall, mem, max_seconds):
     """Reduce every seed; a sector seed gets the coarse mesh only if it still runs."""
     out = {}
     for fam, items in seeds.items():
@@ -698,7 +704,7 @@ def prepare_seeds(binary, seeds, work, wall, mem):
                 with open(probe, "w") as f:
                     f.write(to_toml(c))
                 d = tempfile.mkdtemp(dir=work)
-                proc, _, _ = run_one(binary, probe, d, wall, mem)
+                proc, _, _ = run_one(binary, probe, d, wall, mem, max_seconds)
                 shutil.rmtree(d, ignore_errors=True)
                 if proc["rc"] == 0:
                     r = c
@@ -716,8 +722,9 @@ def main():
     ap.add_argument("--keep", default=os.path.join(ROOT, "target", "fuzz-findings"))
     ap.add_argument("--wall", type=float, default=60.0, help="seconds per case")
     ap.add_argument("--mem", default="3G", help="address-space cap per case (prlimit --as)")
-    ap.add_argument("--max-estimate", type=float, default=10.0,
-                    help="passed as `brakefe run --max-estimated-seconds`")
+    ap.add_argument("--max-estimate", type=float, default=5.0,
+                    help="run-time limit passed as `brakefe run --max-seconds`: accepted cases "
+                         "are estimated below it, so one past --wall is an estimate defect")
     ap.add_argument("--verbose", action="store_true")
     a = ap.parse_args()
     seed = a.seed if a.seed is not None else int(os.environ.get("BRAKEFE_FUZZ_SEED") or random.SystemRandom().randrange(2**32))
@@ -730,7 +737,7 @@ def main():
     seeds = load_seeds(a.seeds)
     if not seeds:
         sys.exit(f"fuzz: no seed cases under {a.seeds}")
-    seeds = prepare_seeds(a.binary, seeds, work, a.wall, a.mem)
+    seeds = prepare_seeds(a.binary, seeds, work, a.wall, a.mem, a.max_estimate)
     print("fuzz: seed families " + ", ".join(f"{k} ({len(v)})" for k, v in sorted(seeds.items())), flush=True)
     rng = random.Random(seed)
     cases = [make_case(rng, seeds, i) for i in range(a.cases)]
@@ -743,7 +750,7 @@ def main():
         with open(case_path, "wb") as f:
             f.write(data)
         out = os.path.join(work, f"out{i:05d}")
-        proc, timed_out, secs = run_one(a.binary, case_path, out, a.wall, a.mem)
+        proc, timed_out, secs = run_one(a.binary, case_path, out, a.wall, a.mem, a.max_estimate)
         kind, why = classify(case_path, out, proc, timed_out)
         fam = os.path.basename(os.path.dirname(seed_path))
         with lock:

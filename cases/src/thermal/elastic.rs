@@ -335,18 +335,8 @@ pub fn prepare(
     }
 
     let (mesh, list) = constraints(ctx, section, mesh, ideal)?;
-    let solver = ElasticSolver::new(&mesh, ideal, mat, &list, 3).map_err(|e| match e {
-        SolverError::NotPositiveDefinite(reason) => ctx.input_error("stress.constraints", reason),
-        SolverError::UnknownSet(set) => ctx.input_error(
-            "stress.constraints",
-            format!("no node set `{set}` in the mesh"),
-        ),
-        SolverError::Input(reason) => ctx.input_error("stress.constraints", reason),
-        other => CaseError::Analysis {
-            file: ctx.file.clone(),
-            reason: format!("stress analysis: {other}"),
-        },
-    })?;
+    let solver = ElasticSolver::new(&mesh, ideal, mat, &list, 3)
+        .map_err(|e| elastic_error(ctx, geometry, e))?;
     Ok(StressPlan {
         solver,
         file: ctx.file.clone(),
@@ -355,6 +345,28 @@ pub fn prepare(
         constraint_summary: list.iter().map(describe).collect(),
         times,
     })
+}
+
+/// An error of setting up the elastic solve as a case error: a singular system or a bad
+/// set names `stress.constraints`; a factor over the memory limit names the mesh keys that
+/// drive it ([`super::model::memory_key`]), like the conduction factor's.
+fn elastic_error(ctx: &CaseContext, geometry: Geometry, e: SolverError) -> CaseError {
+    match e {
+        SolverError::NotPositiveDefinite(reason) => ctx.input_error("stress.constraints", reason),
+        SolverError::UnknownSet(set) => ctx.input_error(
+            "stress.constraints",
+            format!("no node set `{set}` in the mesh"),
+        ),
+        SolverError::Input(reason) => ctx.input_error("stress.constraints", reason),
+        e @ SolverError::MemoryLimit { .. } => {
+            let (key, hint) = super::model::memory_key(matches!(geometry, Geometry::Solid));
+            ctx.input_error(key, format!("stress analysis: {e}; {hint}"))
+        }
+        other => CaseError::Analysis {
+            file: ctx.file.clone(),
+            reason: format!("stress analysis: {other}"),
+        },
+    }
 }
 
 impl StressPlan {
@@ -541,6 +553,39 @@ mod tests {
         CaseContext {
             file: "c.toml".into(),
             out_dir: "o".into(),
+        }
+    }
+
+    /// The elastic factor over the memory limit names the mesh key that drives it (sector
+    /// `mesh.size` with `mesh.layers`, strip `mesh`), with the estimate and the limit.
+    #[test]
+    fn elastic_memory_limit_names_the_mesh_keys() {
+        let over = || SolverError::MemoryLimit {
+            dofs: 3_000_000,
+            factor_values: 2_000_000_000,
+            bytes: 16_000_000_000,
+            limit: solver::linsolve::FACTOR_MEMORY_LIMIT,
+        };
+        for (geometry, key, hint) in [
+            (Geometry::Solid, "mesh.size", "mesh.layers"),
+            (Geometry::Axisymmetric, "mesh", "radial or axial"),
+            (
+                Geometry::Planar { thickness: 1.0 },
+                "mesh",
+                "radial or axial",
+            ),
+        ] {
+            match elastic_error(&ctx(), geometry, over()) {
+                CaseError::Input { key: k, reason, .. } => {
+                    assert_eq!(k, key);
+                    assert!(
+                        reason.contains("16.00 GB") && reason.contains("8 GB"),
+                        "{reason}"
+                    );
+                    assert!(reason.contains(hint), "{reason}");
+                }
+                e => panic!("{e}"),
+            }
         }
     }
 

@@ -4,6 +4,7 @@
 //!   schema   the typed case file (parsed once from the document table)
 //!   resolve  materials, pad band, the load's flux q(r, t), end time and scheme
 //!   model    mesh, face sets, boundary conditions, probes (strip or sector)
+//!   estimate run time, memory and output size from the mesh, refused over the limits
 //!   analysis assemble C, K, f(t); integrate; record probes, extremes, fields, energy
 //!   stress   optional one-way coupled elastic solves at chosen times
 //!   compare  sector only: the planar and axisymmetric strips beside it
@@ -17,6 +18,7 @@
 pub mod analysis;
 pub mod compare;
 pub mod elastic;
+pub mod estimate;
 pub mod load;
 pub mod model;
 pub mod resolve;
@@ -73,6 +75,7 @@ pub fn run(
 ) -> Result<CaseOutcome, CaseError> {
     let case = ThermalCase::parse(ctx, kind, doc)?;
     let setup = setup_case(ctx, &case)?;
+    let estimate = estimate::estimate(ctx, &setup)?;
     let mut plan = stress::prepare(ctx, &setup)?;
     let mut result = run_thermal(ctx, &setup)?;
     let warnings = sanity::check(ctx, &setup, &result)?;
@@ -94,6 +97,10 @@ pub fn run(
         warnings,
     );
     summary.timing.total = started.elapsed().as_secs_f64();
+    summary
+        .warnings
+        .extend(sanity::check_estimate(&estimate, summary.timing.total));
+    summary.estimate = Some(estimate);
     write::write_thermal(ctx, &setup, &result, stress.as_ref(), &summary)?;
     Ok(CaseOutcome {
         name: summary.case.clone(),

@@ -252,16 +252,23 @@ fn mesh_error(ctx: &CaseContext, e: mesh::MeshError) -> CaseError {
 pub fn solver_error(ctx: &CaseContext, model: &Model, e: solver::SolverError) -> CaseError {
     match e {
         e @ solver::SolverError::MemoryLimit { .. } => {
-            let (key, hint) = match model {
-                Model::Sector(_) => ("mesh.size", "coarsen mesh.size or reduce mesh.layers"),
-                Model::Strip(_) => ("mesh", "use fewer radial or axial elements"),
-            };
+            let (key, hint) = memory_key(matches!(model, Model::Sector(_)));
             ctx.input_error(key, format!("{e}; {hint}"))
         }
         other => CaseError::Analysis {
             file: ctx.file.clone(),
             reason: other.to_string(),
         },
+    }
+}
+
+/// The key and the advice of a factor over the memory limit: the mesh keys that drive
+/// its size (sector: `mesh.size`, with `mesh.layers`; strip: the `[mesh]` divisions).
+pub fn memory_key(sector: bool) -> (&'static str, &'static str) {
+    if sector {
+        ("mesh.size", "coarsen mesh.size or reduce mesh.layers")
+    } else {
+        ("mesh", "use fewer radial or axial elements")
     }
 }
 

@@ -37,7 +37,8 @@ pub const NO_HEAT_FRACTION: f64 = 1e-9;
 /// One doubtful aspect of a finished run (summary.json `warnings[i]`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Warning {
-    /// `max_service_temperature`, `energy_balance`, `no_heat_in`, `time_step` or `axial_mesh`
+    /// `max_service_temperature`, `energy_balance`, `no_heat_in`, `time_step`, `axial_mesh`
+    /// or `estimate`
     pub kind: &'static str,
     pub message: String,
 }
@@ -153,3 +154,19 @@ fn below_zero(ctx: &CaseContext, r: &ThermalResult, l_e: f64) -> Result<(), Case
         Ok(())
     }
 }
+
+/// A run far slower than its estimate (by more than [`ESTIMATE_FACTOR`] and 2 s): the
+/// run-time limit was checked against a number that did not hold.
+pub fn check_estimate(estimate: &super::estimate::Estimate, seconds: f64) -> Option<Warning> {
+    (seconds > ESTIMATE_FACTOR * estimate.seconds + 2.0).then(|| Warning {
+        kind: "estimate",
+        message: format!(
+            "the run took {seconds:.1} s, over {ESTIMATE_FACTOR} times its estimate of {:.2} s \
+             (the run-time limit relies on the estimate)",
+            estimate.seconds
+        ),
+    })
+}
+
+/// How many times its estimate a run may take before [`check_estimate`] warns.
+pub const ESTIMATE_FACTOR: f64 = 20.0;

@@ -129,6 +129,8 @@ pub struct ThermalSummary {
     pub timing: Timing,
     /// Doubtful aspects of the result (empty when none), see [`super::sanity`].
     pub warnings: Vec<Warning>,
+    /// The estimate made before the solve ([`super::estimate`]); set by the runner.
+    pub estimate: Option<super::estimate::Estimate>,
 }
 
 fn scheme_name(s: Scheme) -> String {
@@ -199,6 +201,7 @@ impl ThermalSummary {
                 total: 0.0,
             },
             warnings,
+            estimate: None,
         }
     }
 

@@ -1,0 +1,425 @@
+//! Run-time, memory and output-size estimates of a meshed thermal case, made before
+//! anything is assembled or factorised, and refused above the limits (README "Limits").
+//!
+//! From the mesh: n dofs, the element count E, Gauss points g per cell and p nodes per
+//! cell; from faer's symbolic analysis of the conduction pattern: nnz(A), the factor
+//! values |L| and the factorisation work W = Σⱼ cⱼ² ([`solver::factor_size`]). Then
+//!
+//! ```text
+//!   t  ≈ c_a E g p²                              assembly of C and K
+//!      + k c_f W                                 k factorisations (BDF2: 2, θ: 1)
+//!      + N c_s (|L| + nnz(A))                    N steps of two triangular solves + products
+//!      + stress: c_a E g p² d + c_f d³ W + m c_s d² |L|   (d dofs per node, m stress times)
+//!   mem ≈ 1.3 (8 |L| + 32 nnz(A) + 8 n (F + 4)  (+ 8 d² |L| + 16 d² nnz(A) with stress)) + 20 MB
+//!   out ≈ F n (3 + a) · 16 B                     F field files, a arrays per node
+//! ```
+//!
+//! The elastic factor is estimated from the conduction one: the same pattern with d × d
+//! blocks has d² times the values and d³ times the work. With PCG (above the Cholesky
+//! limit) a step costs c_p nnz(A) √n instead. The constants were measured on the 2-core
+//! build machine (see [`COSTS`]); the estimate is meant to be right within a few times,
+//! enough to refuse a typo that would run for days.
+
+use super::model::ThermalSetup;
+use super::resolve::LinearChoice;
+use super::schema::{StressTime, MAX_OUTPUT_BYTES};
+use crate::{CaseContext, CaseError};
+use serde::Serialize;
+use solver::factor_size::{cholesky_factor_size, FactorSize};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Seconds per unit of work, measured on the 2-core build machine with the dev build
+/// (the dependencies, faer included, at opt-level 3, the workspace at 1) on the strip
+/// and sector seed cases (461 and 36 916 nodes, with and without stress) while other
+/// builds ran; the release build on the idle machine is 2–5× faster (README
+/// "Benchmarks"), so the estimate errs on the long side.
+#[derive(Clone, Copy, Debug)]
+pub struct Costs {
+    /// per cell × Gauss point × (nodes per cell)², assembly
+    pub assemble: f64,
+    /// per multiply–add of the factorisation (Σ c²)
+    pub factor: f64,
+    /// per stored value (|L| + nnz A) per step
+    pub step: f64,
+    /// per nnz(A) × √n per PCG step
+    pub pcg: f64,
+}
+
+/// The measured [`Costs`].
+pub const COSTS: Costs = Costs {
+    assemble: 1.5e-8,
+    factor: 3.0e-10,
+    step: 5.0e-9,
+    pcg: 2.0e-9,
+};
+
+/// Memory of the process before the analysis (binary, mesh, allocator), bytes.
+const BASE_MEMORY: f64 = 2e7;
+
+/// Default limit of the estimated wall time of one case: 24 h.
+pub const MAX_ESTIMATED_SECONDS: f64 = 86_400.0;
+
+/// Default limit of the estimated peak memory of one case: 16 GB (and at most 3/4 of
+/// the process's address-space limit, `ulimit -v`, when one is set).
+pub const MAX_ESTIMATED_MEMORY: f64 = 16e9;
+
+static SECONDS_LIMIT: AtomicU64 = AtomicU64::new(0);
+
+/// Lower or raise the run-time limit of this process (`brakefe run --max-seconds`).
+pub fn set_max_estimated_seconds(seconds: f64) {
+    SECONDS_LIMIT.store(seconds.to_bits(), Ordering::Relaxed);
+}
+
+/// The run-time limit in force: [`MAX_ESTIMATED_SECONDS`] unless set.
+pub fn max_estimated_seconds() -> f64 {
+    match SECONDS_LIMIT.load(Ordering::Relaxed) {
+        0 => MAX_ESTIMATED_SECONDS,
+        bits => f64::from_bits(bits),
+    }
+}
+
+/// The memory limit in force: [`MAX_ESTIMATED_MEMORY`], or 3/4 of the address-space
+/// limit of the process (Linux `/proc/self/limits`) when that is lower.
+pub fn max_estimated_memory() -> f64 {
+    let rlimit = std::fs::read_to_string("/proc/self/limits")
+        .ok()
+        .and_then(|text| {
+            text.lines()
+                .find(|l| l.starts_with("Max address space"))
+                .and_then(|l| l.split_whitespace().nth(3))
+                .and_then(|soft| soft.parse::<f64>().ok())
+        });
+    rlimit.map_or(MAX_ESTIMATED_MEMORY, |b| MAX_ESTIMATED_MEMORY.min(0.75 * b))
+}
+
+/// summary.json `estimate`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Estimate {
+    /// estimated wall time of the analysis, s
+    pub seconds: f64,
+    /// estimated peak memory, bytes
+    pub memory_bytes: f64,
+    /// estimated size of the field files, bytes
+    pub output_bytes: f64,
+    /// values of the conduction Cholesky factor
+    pub factor_values: usize,
+    /// its factorisation work Σⱼ cⱼ² (multiply–adds)
+    pub factor_work: f64,
+    /// stored entries of the conduction matrix
+    pub matrix_values: usize,
+}
+
+/// Limits of one case's estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    /// wall time, s
+    pub seconds: f64,
+    /// peak memory, bytes
+    pub memory_bytes: f64,
+}
+
+/// The limits in force ([`max_estimated_seconds`], [`max_estimated_memory`]).
+pub fn limits() -> Limits {
+    Limits {
+        seconds: max_estimated_seconds(),
+        memory_bytes: max_estimated_memory(),
+    }
+}
+
+/// [`estimate_within`] the [`limits`] in force.
+pub fn estimate(ctx: &CaseContext, s: &ThermalSetup) -> Result<Estimate, CaseError> {
+    estimate_within(ctx, s, limits())
+}
+
+/// The estimate of a meshed case, and an error naming the keys that drive it when it is
+/// over a limit (or when the field files would pass [`MAX_OUTPUT_BYTES`]).
+pub fn estimate_within(
+    ctx: &CaseContext,
+    s: &ThermalSetup,
+    limits: Limits,
+) -> Result<Estimate, CaseError> {
+    let n = s.mesh.num_nodes();
+    let cells = solver::heat::cell_dofs(&s.mesh);
+    let pattern = solver::sparse::SparsePattern::from_elements(n, &cells);
+    drop(cells);
+    let f =
+        cholesky_factor_size(&pattern).map_err(|e| super::model::solver_error(ctx, &s.model, e))?;
+    let e = work(s, &f, COSTS);
+    let (mesh_key, mesh_keys) = match s.model {
+        super::Model::Sector(_) => (
+            "mesh.size",
+            "mesh.size, mesh.hole_size_ratio or mesh.layers",
+        ),
+        super::Model::Strip(_) => ("mesh", "the [mesh] divisions"),
+    };
+    let steps = s.inputs.steps.max(1) as f64;
+    let limit = limits.seconds;
+    if e.seconds > limit {
+        // the step count drives it when the default 200 steps would fit
+        let at_default = e.seconds - e.step_seconds + e.step_seconds * 200.0 / steps;
+        let key = if at_default <= limit {
+            "time.steps"
+        } else {
+            mesh_key
+        };
+        return Err(ctx.input_error(
+            key,
+            format!(
+                "the run is estimated at {} ({} steps on {n} dofs, {} factor values), over \
+                 the limit of {}: lower time.steps or coarsen {mesh_keys}",
+                hours(e.seconds),
+                s.inputs.steps,
+                f.factor_values,
+                hours(limit)
+            ),
+        ));
+    }
+    let mem_limit = limits.memory_bytes;
+    if e.memory_bytes > mem_limit {
+        return Err(ctx.input_error(
+            mesh_key,
+            format!(
+                "the run is estimated to need {:.2} GB of memory ({n} dofs, {} factor \
+                 values{}), over the limit of {:.2} GB: coarsen {mesh_keys}",
+                e.memory_bytes / 1e9,
+                f.factor_values,
+                if s.inputs.stress.enabled {
+                    ", with the elastic factor"
+                } else {
+                    ""
+                },
+                mem_limit / 1e9
+            ),
+        ));
+    }
+    if e.output_bytes > MAX_OUTPUT_BYTES {
+        return Err(ctx.input_error(
+            "time.output_every",
+            format!(
+                "{} field files of {n} nodes make ~{:.1} GB; at most {:.0} GB per case: raise \
+                 time.output_every or coarsen {mesh_keys}",
+                e.fields,
+                e.output_bytes / 1e9,
+                MAX_OUTPUT_BYTES / 1e9
+            ),
+        ));
+    }
+    Ok(Estimate {
+        seconds: e.seconds,
+        memory_bytes: e.memory_bytes,
+        output_bytes: e.output_bytes,
+        factor_values: f.factor_values,
+        factor_work: f.flops,
+        matrix_values: f.matrix_values,
+    })
+}
+
+/// "3.2 s", "4.1 h".
+fn hours(s: f64) -> String {
+    if s < 3600.0 {
+        format!("{s:.3} s")
+    } else {
+        format!("{:.1} h", s / 3600.0)
+    }
+}
+
+/// The parts of an estimate.
+struct Work {
+    seconds: f64,
+    step_seconds: f64,
+    memory_bytes: f64,
+    output_bytes: f64,
+    fields: usize,
+}
+
+/// The cost model of the module documentation.
+fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
+    let i = &s.inputs;
+    let (n, nnz, lv) = (
+        f.dofs as f64,
+        f.matrix_values as f64,
+        f.factor_values as f64,
+    );
+    let dim = s.mesh.dim() as i32;
+    let p = s.mesh.kind.nodes() as f64;
+    let g = (s.cell_points as f64).powi(dim);
+    let assemble = c.assemble * s.mesh.num_cells() as f64 * g * p * p;
+    let steps = i.steps as f64;
+    let factorisations = match i.scheme {
+        solver::transient::Scheme::Bdf2 => 2.0,
+        _ => 1.0,
+    };
+    let (factor, step, lv_mem) = match s.linear {
+        LinearChoice::Cholesky => (c.factor * f.flops * factorisations, c.step * (lv + nnz), lv),
+        LinearChoice::Pcg { .. } => (0.0, c.pcg * nnz * n.sqrt(), 0.0),
+    };
+    let fields = i.steps.div_ceil(i.output_every.max(1)) + 1;
+    let stress_times = stress_times(s, fields);
+    let d = f64::from(dim);
+    let (stress_s, stress_mem) = if i.stress.enabled {
+        (
+            assemble * d
+                + c.factor * d.powi(3) * f.flops
+                + stress_times as f64 * c.step * d * d * lv,
+            8.0 * d * d * lv + 16.0 * d * d * nnz,
+        )
+    } else {
+        (0.0, 0.0)
+    };
+    let arrays = if i.stress.enabled { 15.0 } else { 2.0 };
+    Work {
+        seconds: assemble + factor + steps * step + stress_s,
+        step_seconds: steps * step,
+        memory_bytes: 1.3
+            * (8.0 * lv_mem
+                + f.workspace_bytes as f64
+                + 32.0 * nnz
+                + 8.0 * n * (fields as f64 + 4.0)
+                + stress_mem)
+            + BASE_MEMORY,
+        output_bytes: (fields + stress_times) as f64 * n * (3.0 + arrays) * 16.0,
+        fields,
+    }
+}
+
+/// The number of stress solves: "all" counts every output field.
+fn stress_times(s: &ThermalSetup, fields: usize) -> usize {
+    if !s.inputs.stress.enabled {
+        return 0;
+    }
+    match &s.inputs.stress.times {
+        None => fields,
+        Some(t) => t
+            .iter()
+            .map(|x| match x {
+                StressTime::All => fields,
+                _ => 1,
+            })
+            .sum(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ctx() -> CaseContext {
+        CaseContext {
+            file: "c.toml".into(),
+            out_dir: "o".into(),
+        }
+    }
+
+    fn seed(path: &str, edit: &[(&str, &str)]) -> ThermalSetup {
+        let mut text = std::fs::read_to_string(crate::batch::seed_dir().join(path)).unwrap();
+        for (from, to) in edit {
+            assert!(text.contains(from), "{from}");
+            text = text.replacen(from, to, 1);
+        }
+        super::super::setup(&ctx(), &text).unwrap()
+    }
+
+    const STRIP: &str = "strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml";
+    const WIDE: Limits = Limits {
+        seconds: 1e9,
+        memory_bytes: 1e15,
+    };
+
+    fn refused(s: &ThermalSetup, limits: Limits) -> (String, String) {
+        match estimate_within(&ctx(), s, limits).unwrap_err() {
+            CaseError::Input { key, reason, .. } => (key, reason),
+            e => panic!("{e}"),
+        }
+    }
+
+    /// Many steps on a small mesh name `time.steps`; a large mesh names the mesh; memory
+    /// over its limit names the mesh with the estimate; the estimate grows linearly with
+    /// the step count when the steps dominate.
+    #[test]
+    fn refusals_name_the_driving_key() {
+        let base = seed(STRIP, &[]);
+        let e200 = estimate_within(&ctx(), &base, WIDE).unwrap();
+        assert!(e200.seconds > 0.0 && e200.memory_bytes > 0.0 && e200.output_bytes > 0.0);
+        // a 461-node strip factors with little fill: |L| between n and 20 n
+        assert!((461..20 * 461).contains(&e200.factor_values), "{e200:?}");
+        let long = seed(
+            STRIP,
+            &[
+                ("steps = 200", "steps = 2000000"),
+                ("output_every = 10", "output_every = 1000"),
+            ],
+        );
+        let e = estimate_within(&ctx(), &long, WIDE).unwrap();
+        let ratio = e.seconds / e200.seconds;
+        assert!(ratio > 1000.0 && ratio < 10_000.0, "{ratio}");
+        let tight = Limits {
+            seconds: e.seconds / 2.0,
+            ..WIDE
+        };
+        let (key, reason) = refused(&long, tight);
+        assert_eq!(key, "time.steps", "{reason}");
+        assert!(
+            reason.contains("2000000 steps") && reason.contains("over the limit"),
+            "{reason}"
+        );
+        let fine = seed(
+            STRIP,
+            &[
+                ("radial_elements = 57", "radial_elements = 3000"),
+                ("axial_elements = 2", "axial_elements = 60"),
+            ],
+        );
+        let ef = estimate_within(&ctx(), &fine, WIDE).unwrap();
+        let (key, reason) = refused(
+            &fine,
+            Limits {
+                seconds: ef.seconds / 2.0,
+                ..WIDE
+            },
+        );
+        assert_eq!(key, "mesh", "{reason}");
+        let (key, reason) = refused(
+            &fine,
+            Limits {
+                memory_bytes: ef.memory_bytes / 2.0,
+                ..WIDE
+            },
+        );
+        assert_eq!(key, "mesh", "{reason}");
+        assert!(reason.contains("GB of memory"), "{reason}");
+    }
+
+    /// The sector's field files are estimated after meshing: 9 001 files of the default
+    /// 37k-node sector are over 10 GB and refused naming `time.output_every`.
+    #[test]
+    fn sector_output_bytes_are_refused() {
+        let s = seed(
+            "sector3d/sector3d-ci-191kg-r55-60kmph.toml",
+            &[
+                ("steps = 200", "steps = 9000"),
+                ("output_every = 20", "output_every = 1"),
+            ],
+        );
+        let (key, reason) = refused(&s, WIDE);
+        assert_eq!(key, "time.output_every", "{reason}");
+        assert!(
+            reason.contains("at most 10 GB") && reason.contains("mesh.size"),
+            "{reason}"
+        );
+    }
+
+    #[test]
+    fn estimate_warning_only_far_past_the_estimate() {
+        let e = Estimate {
+            seconds: 1.0,
+            memory_bytes: 1.0,
+            output_bytes: 1.0,
+            factor_values: 1,
+            factor_work: 1.0,
+            matrix_values: 1,
+        };
+        assert!(super::super::sanity::check_estimate(&e, 21.9).is_none());
+        let w = super::super::sanity::check_estimate(&e, 22.1).unwrap();
+        assert_eq!(w.kind, "estimate");
+    }
+}
