@@ -8,6 +8,8 @@ pub mod batch;
 pub mod dynamics;
 pub mod error;
 pub mod parse;
+#[cfg(test)]
+mod proptests;
 pub mod thermal;
 
 pub use error::CaseError;

@@ -288,6 +288,27 @@ pub fn check_pos_max(
     }
 }
 
+/// Check a count `lo <= n <= hi` (both inclusive), naming the key and the range
+/// otherwise; `what` follows the range in the message (e.g. " Gauss points per
+/// direction", or "").
+pub fn check_count(
+    ctx: &CaseContext,
+    key: &str,
+    n: usize,
+    lo: usize,
+    hi: usize,
+    what: &str,
+) -> Result<(), CaseError> {
+    if (lo..=hi).contains(&n) {
+        Ok(())
+    } else {
+        Err(ctx.input_error(
+            key,
+            format!("{n} is outside the allowed range [{lo}, {hi}]{what}"),
+        ))
+    }
+}
+
 /// Check `value > 0` and finite.
 pub fn check_positive(
     ctx: &CaseContext,

@@ -1,6 +1,6 @@
 //! Schema pieces and result bookkeeping shared by the `frame2d` and `bounce_pitch` runners.
 
-use crate::parse::check_range;
+use crate::parse::{check_pos_max, check_range};
 use crate::{CaseContext, CaseError};
 use dynamics::{Application, DynError, LoadHistory, LoadStep, Newmark};
 use serde::{Deserialize, Serialize};
@@ -165,8 +165,6 @@ impl History {
         (per, rel)
     }
 }
-
-pub use crate::parse::check_pos_max;
 
 /// Map a solver error to a case error under `key`.
 pub fn dyn_err(ctx: &CaseContext, key: &str, e: DynError) -> CaseError {

@@ -18,7 +18,7 @@
 //! Seed values: 191 kg → a = 3.2502 m/s², M_z = 386.2 N m, r = 54.9 mm; 261 kg (c = 0.7145)
 //! → a = 3.6961 m/s², M_z = 600.2 N m, r = 85.3 mm; conventional r = 110 mm → 774 N m.
 
-use super::common::check_pos_max;
+use crate::parse::check_pos_max;
 use crate::parse::{check_positive, check_range};
 use crate::{CaseContext, CaseError};
 use serde::Deserialize;

@@ -285,12 +285,7 @@ fn divisions(
             format!("give `{key}_elements` or `{key}_size`, not both"),
         )),
         (Some(n), None) => {
-            if n == 0 || n > 100_000 {
-                return Err(ctx.input_error(
-                    format!("mesh.{key}_elements"),
-                    format!("{n} is outside the allowed range [1, 100000]"),
-                ));
-            }
+            crate::parse::check_count(ctx, &format!("mesh.{key}_elements"), n, 1, 100_000, "")?;
             Ok(Divisions::Count(n))
         }
         (None, Some(h)) => {
@@ -302,14 +297,7 @@ fn divisions(
 }
 
 fn check_points(ctx: &CaseContext, key: &str, n: usize) -> Result<(), CaseError> {
-    if (2..=5).contains(&n) {
-        Ok(())
-    } else {
-        Err(ctx.input_error(
-            key,
-            format!("{n} is outside the allowed range [2, 5] Gauss points per direction"),
-        ))
-    }
+    crate::parse::check_count(ctx, key, n, 2, 5, " Gauss points per direction")
 }
 
 fn mesh_strip(ctx: &CaseContext, s: &StripModel, r: &Resolved) -> Result<Meshed, CaseError> {

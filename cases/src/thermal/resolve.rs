@@ -468,12 +468,7 @@ pub fn resolve_time(
     if !(end > 0.0 && end.is_finite()) {
         return Err(ctx.input_error("time.end", format!("end time {end} s must be > 0")));
     }
-    if t.steps == 0 || t.steps > 10_000_000 {
-        return Err(ctx.input_error(
-            "time.steps",
-            format!("{} is outside the allowed range [1, 10000000]", t.steps),
-        ));
-    }
+    crate::parse::check_count(ctx, "time.steps", t.steps, 1, 10_000_000, "")?;
     if t.output_every == 0 {
         return Err(ctx.input_error(
             "time.output_every",

@@ -5,7 +5,7 @@
 use super::super::common::*;
 use super::super::vehicle::BrakingResult;
 use super::schema::*;
-use crate::parse::check_range;
+use crate::parse::{check_pos_max, check_range};
 use crate::{CaseContext, CaseError};
 use dynamics::loads::GridPoint;
 use dynamics::{LoadHistory, LoadStep, Mat, RigidBody, Support, Vector};
@@ -79,12 +79,7 @@ fn supports_of(
         check_range(ctx, &format!("{key}.x"), s.x, -100.0, 100.0, "m")?;
         check_pos_max(ctx, &format!("{key}.stiffness"), s.stiffness, 1e9, "N/m")?;
         check_range(ctx, &format!("{key}.damping"), s.damping, 0.0, 1e8, "N s/m")?;
-        if !(1..=16).contains(&s.count) {
-            return Err(ctx.input_error(
-                format!("{key}.count"),
-                format!("{} is outside the allowed range [1, 16]", s.count),
-            ));
-        }
+        crate::parse::check_count(ctx, &format!("{key}.count"), s.count as usize, 1, 16, "")?;
         supports.push(Support {
             x: s.x,
             stiffness: s.stiffness,

@@ -315,12 +315,7 @@ fn modal_analysis(
     guyan: Option<&Guyan>,
     res: &mut FrameResults,
 ) -> Result<(), CaseError> {
-    if modal.modes == 0 || modal.modes > 1000 {
-        return Err(ctx.input_error(
-            "modal.modes",
-            format!("{} is outside the allowed range [1, 1000]", modal.modes),
-        ));
-    }
+    crate::parse::check_count(ctx, "modal.modes", modal.modes, 1, 1000, "")?;
     let start = Instant::now();
     let modes = undamped_modes(&model.k, &model.m, modal.modes, &|i| free_label(model, i))
         .map_err(|e| dyn_err(ctx, "elements", e))?;

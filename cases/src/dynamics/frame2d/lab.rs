@@ -1,9 +1,9 @@
 //! `[lab_reference]`: the first mode of a `frame2d` model compared with a lab-manual
 //! formula evaluated from the model itself.
 
-use super::super::common::*;
 use super::model::FrameModel;
 use super::schema::*;
+use crate::parse::check_pos_max;
 use crate::{CaseContext, CaseError};
 use dynamics::{Dof, ElementKind, Frame, SpringAction};
 use serde::Serialize;

@@ -168,12 +168,14 @@ fn beam_line(
     nodes: &mut Vec<Node>,
     elements: &mut Vec<Element>,
 ) -> Result<(), CaseError> {
-    if bl.divisions == 0 || bl.divisions > 10_000 {
-        return Err(ctx.input_error(
-            format!("{key}.divisions"),
-            format!("{} is outside the allowed range [1, 10000]", bl.divisions),
-        ));
-    }
+    crate::parse::check_count(
+        ctx,
+        &format!("{key}.divisions"),
+        bl.divisions,
+        1,
+        10_000,
+        "",
+    )?;
     let (a, inertia) = section(ctx, key, bl.area, bl.inertia, bl.diameter)?;
     check_beam_material(ctx, key, bl.youngs_modulus, bl.density)?;
     for k in 0..=bl.divisions {

@@ -5,7 +5,7 @@
 use super::super::common::*;
 use super::super::table::{deserialize_at, take_tagged};
 use super::super::vehicle::BrakingSpec;
-use crate::parse::{option_table, tables};
+use crate::parse::{check_pos_max, option_table, tables};
 use crate::{CaseContext, CaseError};
 use dynamics::Dof;
 use serde::{Deserialize, Serialize};
