@@ -726,10 +726,13 @@ def main():
                     help="run-time limit passed as `brakefe run --max-seconds`: accepted cases "
                          "are estimated below it, so one past --wall is an estimate defect")
     ap.add_argument("--verbose", action="store_true")
+    ap.add_argument("--show", type=int, default=None, metavar="K",
+                    help="print case K of this seed (after the seed preparation) and exit")
     a = ap.parse_args()
     seed = a.seed if a.seed is not None else int(os.environ.get("BRAKEFE_FUZZ_SEED") or random.SystemRandom().randrange(2**32))
+    log = sys.stderr if a.show is not None else sys.stdout
     print(f"fuzz: seed {seed} (repeat with BRAKEFE_FUZZ_SEED={seed}), {a.cases} cases, {a.jobs} jobs, "
-          f"binary {a.binary}, caps {a.mem} / {a.wall:.0f} s", flush=True)
+          f"binary {a.binary}, caps {a.mem} / {a.wall:.0f} s", file=log, flush=True)
     if not os.access(a.binary, os.X_OK):
         sys.exit(f"fuzz: no binary at {a.binary} (cargo build --bin brakefe)")
     t_start = time.monotonic()
@@ -738,9 +741,16 @@ def main():
     if not seeds:
         sys.exit(f"fuzz: no seed cases under {a.seeds}")
     seeds = prepare_seeds(a.binary, seeds, work, a.wall, a.mem, a.max_estimate)
-    print("fuzz: seed families " + ", ".join(f"{k} ({len(v)})" for k, v in sorted(seeds.items())), flush=True)
+    print("fuzz: seed families " + ", ".join(f"{k} ({len(v)})" for k, v in sorted(seeds.items())),
+          file=log, flush=True)
     rng = random.Random(seed)
-    cases = [make_case(rng, seeds, i) for i in range(a.cases)]
+    cases = [make_case(rng, seeds, i) for i in range(max(a.cases, (a.show or 0) + 1))]
+    if a.show is not None:
+        data, kinds, seed_path = cases[a.show]
+        print(f"# case {a.show}: {kinds} of {os.path.relpath(seed_path, ROOT)}", flush=True)
+        sys.stdout.buffer.write(data)
+        shutil.rmtree(work, ignore_errors=True)
+        return
     counts, findings, by_model, lock = {}, [], {}, threading.Lock()
     slowest = []
 
