@@ -5,7 +5,7 @@ Generates mutated case files from the shipped seed cases (every `*.toml` under
 `cases/seeds/<family>/`, read by directory), runs each with the real binary under an
 address-space cap (`prlimit --as`) and a wall-time cap, and classifies the outcome:
 
-  error      exit 2, one `error:` message naming the case file or a `key`, nothing left
+  error      exit 2, one `error:` message naming the case file and a `key`, nothing left
              in the output directory                                    (fine)
   ok         exit 0, every output file complete and finite              (fine)
   panic      exit 101 or "panicked" on stderr                           (defect)
@@ -14,7 +14,9 @@ address-space cap (`prlimit --as`) and a wall-time cap, and classifies the outco
   nonfinite  exit 0 with NaN/inf in an output file                      (defect)
   incomplete exit 0 with a missing, truncated or unreadable output file (defect)
   leftover   a staging directory or a result left behind on an error    (defect)
-  unclear    exit 2 with a message naming neither the file nor a key    (defect)
+  unclear    exit 2 with a message naming no key (an analysis or write failure:
+             some input was not validated); syntax and read errors name the
+             file and position                                          (defect)
   other      any other exit code                                        (defect)
 
 Any defect fails the run (exit 1); each offending case file is kept under `--keep`
@@ -660,7 +662,14 @@ def classify(case_path, out, proc, timed_out):
         msg = err.strip()
         if not msg.startswith("error:") or "\n" in msg:
             return "unclear", msg[-300:]
-        if case_path not in msg and not re.search(r"`[^`]+`", msg):
+        if case_path not in msg:
+            return "unclear", msg[-300:]
+        # a key in backticks, a TOML syntax error at FILE:LINE:COLUMN, or an unreadable
+        # file; an analysis or write failure means some input was not validated
+        rest = msg[len("error: "):]
+        if not (re.search(r"`[^`]+`", rest)
+                or re.match(re.escape(case_path) + r":\d+:\d+: not valid TOML", rest)
+                or rest.startswith(case_path + ": cannot read")):
             return "unclear", msg[-300:]
         return "error", msg
     return "other", f"exit {rc}: {err.strip()[-300:]}"

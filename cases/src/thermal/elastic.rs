@@ -325,6 +325,12 @@ pub fn prepare(
         .times
         .clone()
         .unwrap_or_else(|| vec![StressTime::All]);
+    if times.is_empty() {
+        return Err(ctx.input_error(
+            "stress.times",
+            "is empty: list at least one time (seconds, \"peak\", \"stop\" or \"all\")",
+        ));
+    }
     for (i, t) in times.iter().enumerate() {
         if let StressTime::Seconds(s) = t {
             if !s.is_finite() || *s < 0.0 {

@@ -213,6 +213,7 @@ impl Model {
     /// Mesh the model and place its sets, probes and solver choice.
     pub fn build(self, ctx: &CaseContext, inputs: Resolved) -> Result<ThermalSetup, CaseError> {
         let m = self.mesh(ctx, &inputs)?;
+        check_aspect(ctx, &m.info, &inputs)?;
         let convection_sets = convection_sets(ctx, &inputs, &m.mesh, m.default_sets)?;
         let (probes, surface_probe) = place_probes(ctx, &self, &m.mesh, &inputs)?;
         let linear = LinearChoice::pick(&inputs.solver, m.mesh.num_nodes());
@@ -232,6 +233,56 @@ impl Model {
             flux_integral_exact: m.flux_integral_exact,
         })
     }
+}
+
+/// Largest element aspect ratio accepted. Far below it the mapping still resolves an
+/// element (it refuses det J ≤ 1e-14 · size^dim, an aspect of ~1e13); above it an element
+/// is a sliver of a disc far too thin for its mesh or a mesh far too fine for its disc.
+pub const MAX_ASPECT_RATIO: f64 = 1e10;
+
+/// Refuse a mesh whose worst element is more elongated than [`MAX_ASPECT_RATIO`], naming
+/// `disc.half_thickness` when the axial element size h/n is the short side, else the
+/// in-plane mesh key (strip `mesh.radial_elements`, sector `mesh.size`).
+fn check_aspect(ctx: &CaseContext, info: &MeshInfo, r: &Resolved) -> Result<(), CaseError> {
+    let h = r.disc_dims.half_thickness;
+    let span = r.disc_dims.outer_radius - r.disc_dims.inner_radius;
+    let (quality, axial, in_plane, key) = match info {
+        MeshInfo::Strip {
+            radial_elements,
+            axial_elements,
+            quality,
+        } => (
+            quality,
+            h / (*axial_elements).max(1) as f64,
+            span / (*radial_elements).max(1) as f64,
+            "mesh.radial_elements",
+        ),
+        MeshInfo::Sector { spec, report } => (
+            &report.quality,
+            h / spec.layers.max(1) as f64,
+            spec.size * spec.hole_size_ratio,
+            "mesh.size",
+        ),
+    };
+    let aspect = quality.max_aspect_ratio;
+    if aspect <= MAX_ASPECT_RATIO {
+        return Ok(());
+    }
+    let (key, what) = if axial < in_plane {
+        (
+            "disc.half_thickness",
+            "thicken the disc or use fewer axial elements",
+        )
+    } else {
+        (key, "coarsen the in-plane mesh")
+    };
+    Err(ctx.input_error(
+        key,
+        format!(
+            "elements of aspect ratio {aspect:.3e} (axial size ~{axial:.3e} m, in-plane ~{in_plane:.3e} m) \
+             exceed {MAX_ASPECT_RATIO:e}: {what}"
+        ),
+    ))
 }
 
 /// A mesher error as a case error (input errors keep their key).

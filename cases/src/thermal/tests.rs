@@ -456,3 +456,40 @@ fn bad_names_are_refused() {
         assert!(reason.contains("1-100"), "{reason}");
     }
 }
+
+/// Fuzzing findings: each was accepted and failed late without a key.
+/// - `disc.half_thickness = 3e-303` (strip and sector): "analysis failed: element 0 is
+///   inverted or degenerate" from the assembly; now refused after meshing by the element
+///   aspect ratio, naming `disc.half_thickness`.
+/// - `[stress] times = []`: solved the whole transient, then failed writing an empty
+///   `stress.pvd`; now refused before the solve, naming `stress.times`.
+#[test]
+fn fuzz_findings_are_refused_with_their_key() {
+    let setup_err = |text: &str| match super::setup(&ctx(), text) {
+        Err(CaseError::Input { key, reason, .. }) => (key, reason),
+        Err(e) => panic!("expected an input error, got {e}"),
+        Ok(_) => panic!("expected an input error, got Ok"),
+    };
+    for (model, extra) in [("strip2d", ""), ("sector3d", "[sector]\nholes = []\n")] {
+        let text =
+            vehicle(model, "", extra).replacen("[disc]\n", "[disc]\nhalf_thickness = 3e-303\n", 1);
+        let (k, reason) = setup_err(&text);
+        assert_eq!(k, "disc.half_thickness", "{model}: {reason}");
+        assert!(reason.contains("aspect ratio"), "{reason}");
+    }
+    // a thin but resolvable disc still meshes (the sanity checks judge its result)
+    let thin =
+        vehicle("strip2d", "", "").replacen("[disc]\n", "[disc]\nhalf_thickness = 1e-9\n", 1);
+    super::setup(&ctx(), &thin).unwrap();
+
+    let text = vehicle("strip2d", "", "[stress]\nenabled = true\ntimes = []\n");
+    let setup = super::setup(&ctx(), &text).unwrap();
+    match super::stress::prepare(&ctx(), &setup) {
+        Err(CaseError::Input { key, reason, .. }) => {
+            assert_eq!(key, "stress.times", "{reason}");
+            assert!(reason.contains("at least one"), "{reason}");
+        }
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("empty stress.times accepted"),
+    }
+}
