@@ -159,6 +159,9 @@ def reduce_seed(t):
     if model == "sector3d":
         m = t.setdefault("mesh", {})
         m["layers"] = 1
+        # the mesher's own budget then refuses a mutated size within its estimate, before
+        # a point is placed (a seed of 1 layer has ~3 000 bricks)
+        m["max_elements"] = min(int(m.get("max_elements", 200000)), 20000)
         cmp = t.setdefault("compare", {})
         cmp.setdefault("radial_elements", 20)
     return t
