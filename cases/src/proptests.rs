@@ -212,10 +212,10 @@ proptest! {
 /// The unmodified seeds pass the checks (so the properties above test the edits).
 #[test]
 fn seeds_pass_the_checks() {
-    for i in 0..SEEDS.len() {
+    for (i, name) in SEEDS.iter().enumerate() {
         let toml::Value::Table(t) = seed_doc(i) else {
             unreachable!()
         };
-        check(t).unwrap_or_else(|e| panic!("{}: {e}", SEEDS[i]));
+        check(t).unwrap_or_else(|e| panic!("{name}: {e}"));
     }
 }
