@@ -26,9 +26,12 @@ present, to check VTU arrays faster).
     python3 validation/fuzz/fuzz.py [--cases 2000] [--seed N] [--jobs 2]
                                     [--binary target/debug/brakefe] [--keep DIR]
 
-The random seed is printed first; `BRAKEFE_FUZZ_SEED` or `--seed` repeat a run. Seeds
-are reduced before mutation (fewer steps, one sector layer, a coarser sector mesh) so
-that the accepted mutations stay cheap.
+The random seed is printed first; `BRAKEFE_FUZZ_SEED` or `--seed` repeat a run, and
+`--show K` prints case K of that run. Seeds are reduced before mutation (fewer steps,
+one sector layer, a coarser sector mesh, a sector element budget of 20 000) so that the
+accepted mutations stay cheap; each case runs with `--max-seconds 5` (the run-time
+estimate's limit), so an accepted case that passes the 60 s wall cap is a defect of the
+estimate, not a legitimately long run.
 """
 
 import argparse
