@@ -29,6 +29,42 @@ mod tests {
     use crate::CaseContext;
     use std::path::PathBuf;
 
+    /// Fuzzing finding: a Guyan master without mass (ROTZ of the CG point mass with
+    /// `rotary_inertia = 0` on massless beams) failed after the transients with "analysis
+    /// failed: the mass matrix is not positive definite at DOF 1"; now refused before any
+    /// solve, naming `transient.masters` and the DOF.
+    #[test]
+    fn massless_master_is_refused_with_its_key() {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("seeds/dynamics/motorcycle_conventional_261kg.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains("rotary_inertia = 335.0"));
+        for value in ["0.0", "3.35e-298"] {
+            let doc: toml::Table = text
+                .replacen(
+                    "rotary_inertia = 335.0",
+                    &format!("rotary_inertia = {value}"),
+                    1,
+                )
+                .parse()
+                .unwrap();
+            let tmp = tempfile::tempdir().unwrap();
+            let ctx = CaseContext {
+                file: path.clone(),
+                out_dir: tmp.path().join("x"),
+            };
+            match super::run_frame2d(&ctx, doc) {
+                Err(crate::CaseError::Input { key, reason, .. }) => {
+                    assert_eq!(key, "transient.masters", "{reason}");
+                    assert!(reason.contains("ROTZ of node 3"), "{reason}");
+                }
+                Err(e) => panic!("{value}: {e}"),
+                Ok(_) => panic!("{value}: accepted"),
+            }
+            assert!(!ctx.out_dir.exists());
+        }
+    }
+
     /// Every shipped dynamics seed case parses, runs and writes its outputs.
     #[test]
     fn seed_cases_run() {

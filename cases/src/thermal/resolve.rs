@@ -333,7 +333,19 @@ fn rear_wheel(ctx: &CaseContext, l: &VehicleLoad) -> Result<f64, CaseError> {
     check_range(ctx, "load.wheelbase", wb, 0.1, 20.0, "m")?;
     let mu = l.tyre_friction.unwrap_or(0.7);
     check_range(ctx, "load.tyre_friction", mu, 0.01, 2.0, "")?;
-    Ok(super::load::rear_wheel_deceleration(g, c, h, wb, mu))
+    let a = super::load::rear_wheel_deceleration(g, c, h, wb, mu);
+    // the range of a given `load.deceleration`; c is the factor that can reach 0
+    if !(1e-3..=100.0).contains(&a) {
+        return Err(ctx.input_error(
+            "load.rear_load_fraction",
+            format!(
+                "the rear-wheel deceleration a = g c μ/(1 + μ h/l) = {a:.3e} m/s² with c = {c:.3e} is \
+                 outside the range of load.deceleration [0.001, 100] m/s² (a stop that long \
+                 admits no meaningful heat input)"
+            ),
+        ));
+    }
+    Ok(a)
 }
 
 /// K1 = 1 + I_w/(m R²), I_w given or m_w R².

@@ -482,6 +482,14 @@ fn fuzz_findings_are_refused_with_their_key() {
         vehicle("strip2d", "", "").replacen("[disc]\n", "[disc]\nhalf_thickness = 1e-9\n", 1);
     super::setup(&ctx(), &thin).unwrap();
 
+    // - `load.rear_load_fraction = 7.145e-301`: a stop of ~1e300 s, solved, then refused
+    //   when writing (heat_in_exact = -inf in summary.json); now refused by the derived
+    //   deceleration's range.
+    let tiny_c = vehicle("strip2d", "", "").replacen("0.6283", "7.145e-301", 1);
+    let (k, reason) = input_error(parse(ThermalKind::Strip, &tiny_c));
+    assert_eq!(k, "load.rear_load_fraction", "{reason}");
+    assert!(reason.contains("[0.001, 100]"), "{reason}");
+
     let text = vehicle("strip2d", "", "[stress]\nenabled = true\ntimes = []\n");
     let setup = super::setup(&ctx(), &text).unwrap();
     match super::stress::prepare(&ctx(), &setup) {

@@ -60,10 +60,10 @@ pub fn analyse_frame(
     let guyan = if masters.is_empty() {
         None
     } else {
-        Some(
-            Guyan::new(&model.k, &masters, &|i| free_label(model, i))
-                .map_err(|e| dyn_err(ctx, "transient.masters", e))?,
-        )
+        let g = Guyan::new(&model.k, &masters, &|i| free_label(model, i))
+            .map_err(|e| dyn_err(ctx, "transient.masters", e))?;
+        check_master_mass(ctx, model, &g)?;
+        Some(g)
     };
     if let Some(t) = &case.transient {
         transients(ctx, t, model, guyan.as_ref(), &mut res)?;
@@ -197,6 +197,25 @@ fn transients(
         res.guyan_rel_diff = Some(relative_difference(&f.displacements, &r.displacements));
     }
     Ok(())
+}
+
+/// Every master must carry mass: `Tᵀ M T` positive definite (a master without it, e.g. a
+/// ROTZ master at a point mass of `rotary_inertia = 0` on massless beams, leaves the
+/// reduced modal problem singular). An error names `transient.masters` and the DOF.
+fn check_master_mass(ctx: &CaseContext, model: &FrameModel, g: &Guyan) -> Result<(), CaseError> {
+    DenseSpd::new(&g.reduce(&model.m))
+        .map(|_| ())
+        .map_err(|row| {
+            ctx.input_error(
+                "transient.masters",
+                format!(
+                    "master {} has no mass in the reduced model (Tᵀ M T is not positive definite \
+                 there): give that DOF mass (a point mass's `mass` or `rotary_inertia`, a beam \
+                 `density`) or drop it from the masters",
+                    free_label(model, g.masters()[row])
+                ),
+            )
+        })
 }
 
 /// The Guyan-reduced system `Tᵀ M T, Tᵀ C T, Tᵀ K T` on the masters.
