@@ -235,10 +235,12 @@ impl Model {
     }
 }
 
-/// Largest element aspect ratio accepted. Far below it the mapping still resolves an
-/// element (it refuses det J ≤ 1e-14 · size^dim, an aspect of ~1e13); above it an element
-/// is a sliver of a disc far too thin for its mesh or a mesh far too fine for its disc.
-pub const MAX_ASPECT_RATIO: f64 = 1e10;
+/// Largest element aspect ratio accepted: above it an element is a sliver of a disc far
+/// too thin for its mesh (or a mesh far too fine for its disc). The mapping resolves
+/// elements up to ~1e13 (it refuses det J ≤ 1e-14 · size^dim), but the conduction matrix
+/// (condition ~ aspect²) stops factorising first: the default strip factors at an aspect
+/// of 3e7 and not at 1e8.
+pub const MAX_ASPECT_RATIO: f64 = 1e7;
 
 /// Refuse a mesh whose worst element is more elongated than [`MAX_ASPECT_RATIO`], naming
 /// `disc.half_thickness` when the axial element size h/n is the short side, else the

@@ -470,11 +470,19 @@ fn fuzz_findings_are_refused_with_their_key() {
         Err(e) => panic!("expected an input error, got {e}"),
         Ok(_) => panic!("expected an input error, got Ok"),
     };
-    for (model, extra) in [("strip2d", ""), ("sector3d", "[sector]\nholes = []\n")] {
-        let text =
-            vehicle(model, "", extra).replacen("[disc]\n", "[disc]\nhalf_thickness = 3e-303\n", 1);
+    // (and 3e-12: aspect 1e9, "system matrix is singular" from the Cholesky factorisation)
+    for (model, extra, h) in [
+        ("strip2d", "", "3e-303"),
+        ("sector3d", "[sector]\nholes = []\n", "3e-303"),
+        ("strip2d", "", "3e-12"),
+    ] {
+        let text = vehicle(model, "", extra).replacen(
+            "[disc]\n",
+            &format!("[disc]\nhalf_thickness = {h}\n"),
+            1,
+        );
         let (k, reason) = setup_err(&text);
-        assert_eq!(k, "disc.half_thickness", "{model}: {reason}");
+        assert_eq!(k, "disc.half_thickness", "{model} {h}: {reason}");
         assert!(reason.contains("aspect ratio"), "{reason}");
     }
     // a thin but resolvable disc still meshes (the sanity checks judge its result)
