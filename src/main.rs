@@ -52,6 +52,10 @@ enum Command {
         case_name: Option<String>,
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Refuse a thermal case whose estimated run time exceeds this many seconds
+        /// (default 86400; see README "Limits").
+        #[arg(long)]
+        max_seconds: Option<f64>,
     },
     /// Print the cases a study file generates (name and axis values), without running.
     Study {
@@ -152,7 +156,17 @@ fn real_main() -> Result<ExitCode> {
             set,
             case_name,
             out,
-        } => run(&case, &set, case_name.as_deref(), &out),
+            max_seconds,
+        } => {
+            if let Some(s) = max_seconds {
+                anyhow::ensure!(
+                    s.is_finite() && s > 0.0,
+                    "--max-seconds {s}: give a number of seconds > 0"
+                );
+                cases::thermal::estimate::set_max_estimated_seconds(s);
+            }
+            run(&case, &set, case_name.as_deref(), &out)
+        }
         Command::Study {
             study,
             list: _,

@@ -9,6 +9,8 @@ pub mod dynamics;
 pub mod error;
 pub mod merge;
 pub mod parse;
+#[cfg(test)]
+mod proptests;
 pub mod readout;
 pub mod resume;
 pub mod shard;

@@ -84,10 +84,13 @@ impl Cholesky {
     }
 }
 
-/// The size of a Cholesky factor from faer's symbolic analysis, before any numeric work.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// The size and work of a Cholesky factor from faer's symbolic analysis, before any
+/// numeric work (used to choose the solver and to estimate memory and run time).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FactorSize {
     pub dofs: usize,
+    /// Stored entries of A (both triangles).
+    pub matrix_values: usize,
     /// Stored values of L (structural nonzeros, including the explicit zeros of relaxed
     /// supernodes), 8 B each.
     pub values: usize,
@@ -95,6 +98,9 @@ pub struct FactorSize {
     pub row_indices: usize,
     /// Bytes of faer's scratch for the numeric factorisation.
     pub workspace_bytes: usize,
+    /// Σⱼ cⱼ², cⱼ the number of entries of column j of L: the multiply–adds of the
+    /// numeric factorisation, up to a constant.
+    pub flops: f64,
 }
 
 impl FactorSize {
@@ -162,12 +168,41 @@ impl Cholesky {
         };
         Ok(FactorSize {
             dofs: sym.nrows(),
+            matrix_values: pattern.nnz(),
+            flops: factor_flops(sym.raw()),
             values: sym.len_val(),
             row_indices,
             workspace_bytes: sym
                 .factorize_numeric_llt_scratch::<f64>(PAR, Default::default())
                 .size_bytes(),
         })
+    }
+}
+
+/// Σⱼ cⱼ² over the columns of L. Supernode s of width w with r rows below its diagonal
+/// block has the column counts r + w, r + w − 1, …, r + 1.
+fn factor_flops(raw: &SymbolicCholeskyRaw<usize>) -> f64 {
+    match raw {
+        SymbolicCholeskyRaw::Simplicial(s) => s
+            .col_ptr()
+            .windows(2)
+            .map(|w| ((w[1] - w[0]) as f64).powi(2))
+            .sum(),
+        SymbolicCholeskyRaw::Supernodal(s) => {
+            let (begin, end, rows) = (
+                s.supernode_begin(),
+                s.supernode_end(),
+                s.col_ptr_for_row_idx(),
+            );
+            (0..s.n_supernodes())
+                .map(|k| {
+                    let w = (end[k] - begin[k]) as f64;
+                    let r = (rows[k + 1] - rows[k]) as f64;
+                    // Σ_{m=1..w} (r + m)²
+                    w * r * r + r * w * (w + 1.0) + w * (w + 1.0) * (2.0 * w + 1.0) / 6.0
+                })
+                .sum()
+        }
     }
 }
 
@@ -408,6 +443,32 @@ impl Dirichlet {
 
 #[cfg(test)]
 mod tests {
+    /// A tridiagonal (chain) matrix factors with no fill: L has n + (n − 1) values and
+    /// column counts 2, …, 2, 1, so Σ c² = 4 (n − 1) + 1.
+    #[test]
+    fn chain_has_no_fill() {
+        let n = 50;
+        let el = ElementDofs::new(2, (0..n - 1).flat_map(|i| [i, i + 1]).collect());
+        let p = Arc::new(SparsePattern::from_elements(n, &el));
+        let f = Cholesky::new().analyse(&p).unwrap();
+        assert_eq!(f.dofs, n);
+        assert_eq!(f.matrix_values, 3 * n - 2);
+        assert!(f.values >= 2 * n - 1, "{f:?}");
+        assert_eq!(f.flops, (4 * (n - 1) + 1) as f64);
+    }
+
+    /// A dense block of m dofs (one element coupling all): column counts m, m − 1, …, 1.
+    #[test]
+    fn dense_block_counts() {
+        let m = 40;
+        let el = ElementDofs::new(m, (0..m).collect());
+        let p = Arc::new(SparsePattern::from_elements(m, &el));
+        let f = Cholesky::new().analyse(&p).unwrap();
+        let exact: f64 = (1..=m).map(|c| (c * c) as f64).sum();
+        assert_eq!(f.flops, exact);
+        assert!(f.values >= m * (m + 1) / 2, "{f:?}");
+    }
+
     use super::*;
     use crate::sparse::{assemble_matrix, ElementDofs, SparsePattern};
     use std::sync::Arc;

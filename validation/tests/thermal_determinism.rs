@@ -121,8 +121,8 @@ fn one_and_four_threads_give_identical_outputs_over_several_assembly_batches() {
 /// ("auto" on this size), the f32-factor CG and Jacobi-PCG, on the planar strip seed.
 #[test]
 fn one_and_four_threads_give_identical_outputs_for_every_solver() {
-    let seed = seed_dir().join("strip2d/strip2d-ci-191kg-r55-60kmph-planar.toml");
-    let text = std::fs::read_to_string(seed).unwrap();
+    let text = cases::batch::seed_text("strip2d-ci-191kg-r55-60kmph-planar");
+    assert!(!text.contains("[solver]"), "{text}");
     let tmp = tempfile::tempdir().unwrap();
     for linear in ["cholesky", "cholesky_f32", "pcg"] {
         let case = tmp.path().join(format!("{linear}.toml"));

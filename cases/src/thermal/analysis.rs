@@ -520,8 +520,7 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
             s.mesh.num_nodes(),
             &solver::heat::cell_dofs(&s.mesh),
         ));
-        let (mut chosen, report) =
-            choose_solver(s.linear, &pattern, i.scheme).map_err(analysis)?;
+        let (mut chosen, report) = choose_solver(s.linear, &pattern, i.scheme).map_err(analysis)?;
         drop(pattern);
         solver_name = chosen.name();
         linear = report;

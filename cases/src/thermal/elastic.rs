@@ -41,6 +41,7 @@ enum Elastic {
     Pending {
         mesh: Mesh,
         idealisation: Idealisation,
+        geometry: Geometry,
         material: ElasticMaterial,
         constraints: Vec<Constraint>,
     },
@@ -338,6 +339,12 @@ pub fn prepare(
         .times
         .clone()
         .unwrap_or_else(|| vec![StressTime::All]);
+    if times.is_empty() {
+        return Err(ctx.input_error(
+            "stress.times",
+            "is empty: list at least one time (seconds, \"peak\", \"stop\" or \"all\")",
+        ));
+    }
     for (i, t) in times.iter().enumerate() {
         if let StressTime::Seconds(s) = t {
             if !s.is_finite() || *s < 0.0 {
@@ -348,11 +355,13 @@ pub fn prepare(
     }
 
     let (mesh, list) = constraints(ctx, section, mesh, ideal)?;
-    ElasticSolver::check(&mesh, ideal, mat, &list, 3).map_err(|e| elastic_error(ctx, e))?;
+    ElasticSolver::check(&mesh, ideal, mat, &list, 3)
+        .map_err(|e| elastic_error(ctx, geometry, e))?;
     Ok(StressPlan {
         solver: Elastic::Pending {
             mesh,
             idealisation: ideal,
+            geometry,
             material: mat,
             constraints: list.clone(),
         },
@@ -364,9 +373,10 @@ pub fn prepare(
     })
 }
 
-/// An elastic-setup failure as a case error: a singular stiffness, an unknown set or a
-/// bad constraint names `stress.constraints`.
-fn elastic_error(ctx: &CaseContext, e: SolverError) -> CaseError {
+/// An error of setting up the elastic solve as a case error: a singular system or a bad
+/// set names `stress.constraints`; a factor over the memory limit names the mesh keys that
+/// drive it ([`super::model::memory_key`]), like the conduction factor's.
+fn elastic_error(ctx: &CaseContext, geometry: Geometry, e: SolverError) -> CaseError {
     match e {
         SolverError::NotPositiveDefinite(reason) => ctx.input_error("stress.constraints", reason),
         SolverError::UnknownSet(set) => ctx.input_error(
@@ -374,6 +384,10 @@ fn elastic_error(ctx: &CaseContext, e: SolverError) -> CaseError {
             format!("no node set `{set}` in the mesh"),
         ),
         SolverError::Input(reason) => ctx.input_error("stress.constraints", reason),
+        e @ SolverError::MemoryLimit { .. } => {
+            let (key, hint) = super::model::memory_key(matches!(geometry, Geometry::Solid));
+            ctx.input_error(key, format!("stress analysis: {e}; {hint}"))
+        }
         other => CaseError::Analysis {
             file: ctx.file.clone(),
             reason: format!("stress analysis: {other}"),
@@ -388,6 +402,7 @@ impl StressPlan {
         if let Elastic::Pending {
             mesh,
             idealisation,
+            geometry,
             material,
             constraints,
         } = &self.solver
@@ -397,7 +412,7 @@ impl StressPlan {
                 out_dir: PathBuf::new(),
             };
             let solver = ElasticSolver::new(mesh, *idealisation, *material, constraints, 3)
-                .map_err(|e| elastic_error(&ctx, e))?;
+                .map_err(|e| elastic_error(&ctx, *geometry, e))?;
             self.solver = Elastic::Ready(Box::new(solver));
         }
         match &mut self.solver {
@@ -594,6 +609,39 @@ mod tests {
         CaseContext {
             file: "c.toml".into(),
             out_dir: "o".into(),
+        }
+    }
+
+    /// The elastic factor over the memory limit names the mesh key that drives it (sector
+    /// `mesh.size` with `mesh.layers`, strip `mesh`), with the estimate and the limit.
+    #[test]
+    fn elastic_memory_limit_names_the_mesh_keys() {
+        let over = || SolverError::MemoryLimit {
+            dofs: 3_000_000,
+            factor_values: 2_000_000_000,
+            bytes: 16_000_000_000,
+            limit: solver::linsolve::FACTOR_MEMORY_LIMIT,
+        };
+        for (geometry, key, hint) in [
+            (Geometry::Solid, "mesh.size", "mesh.layers"),
+            (Geometry::Axisymmetric, "mesh", "radial or axial"),
+            (
+                Geometry::Planar { thickness: 1.0 },
+                "mesh",
+                "radial or axial",
+            ),
+        ] {
+            match elastic_error(&ctx(), geometry, over()) {
+                CaseError::Input { key: k, reason, .. } => {
+                    assert_eq!(k, key);
+                    assert!(
+                        reason.contains("16.00 GB") && reason.contains("8 GB"),
+                        "{reason}"
+                    );
+                    assert!(reason.contains(hint), "{reason}");
+                }
+                e => panic!("{e}"),
+            }
         }
     }
 

@@ -215,6 +215,7 @@ impl Model {
     /// Mesh the model and place its sets, probes and solver choice.
     pub fn build(self, ctx: &CaseContext, inputs: Resolved) -> Result<ThermalSetup, CaseError> {
         let m = self.mesh(ctx, &inputs)?;
+        check_aspect(ctx, &m.info, &inputs)?;
         let convection_sets = face_sets(
             ctx,
             "convection.sets",
@@ -249,6 +250,58 @@ impl Model {
     }
 }
 
+/// Largest element aspect ratio accepted: above it an element is a sliver of a disc far
+/// too thin for its mesh (or a mesh far too fine for its disc). The mapping resolves
+/// elements up to ~1e13 (it refuses det J ≤ 1e-14 · size^dim), but the conduction matrix
+/// (condition ~ aspect²) stops factorising first: the default strip factors at an aspect
+/// of 3e7 and not at 1e8.
+pub const MAX_ASPECT_RATIO: f64 = 1e7;
+
+/// Refuse a mesh whose worst element is more elongated than [`MAX_ASPECT_RATIO`], naming
+/// `disc.half_thickness` when the axial element size h/n is the short side, else the
+/// in-plane mesh key (strip `mesh.radial_elements`, sector `mesh.size`).
+fn check_aspect(ctx: &CaseContext, info: &MeshInfo, r: &Resolved) -> Result<(), CaseError> {
+    let h = r.disc_dims.half_thickness;
+    let span = r.disc_dims.outer_radius - r.disc_dims.inner_radius;
+    let (quality, axial, in_plane, key) = match info {
+        MeshInfo::Strip {
+            radial_elements,
+            axial_elements,
+            quality,
+        } => (
+            quality,
+            h / (*axial_elements).max(1) as f64,
+            span / (*radial_elements).max(1) as f64,
+            "mesh.radial_elements",
+        ),
+        MeshInfo::Sector { spec, report } => (
+            &report.quality,
+            h / spec.layers.max(1) as f64,
+            spec.size * spec.hole_size_ratio,
+            "mesh.size",
+        ),
+    };
+    let aspect = quality.max_aspect_ratio;
+    if aspect <= MAX_ASPECT_RATIO {
+        return Ok(());
+    }
+    let (key, what) = if axial < in_plane {
+        (
+            "disc.half_thickness",
+            "thicken the disc or use fewer axial elements",
+        )
+    } else {
+        (key, "coarsen the in-plane mesh")
+    };
+    Err(ctx.input_error(
+        key,
+        format!(
+            "elements of aspect ratio {aspect:.3e} (axial size ~{axial:.3e} m, in-plane ~{in_plane:.3e} m) \
+             exceed {MAX_ASPECT_RATIO:e}: {what}"
+        ),
+    ))
+}
+
 /// A mesher error as a case error (input errors keep their key).
 fn mesh_error(ctx: &CaseContext, e: mesh::MeshError) -> CaseError {
     match e {
@@ -267,16 +320,23 @@ fn mesh_error(ctx: &CaseContext, e: mesh::MeshError) -> CaseError {
 pub fn solver_error(ctx: &CaseContext, model: &Model, e: solver::SolverError) -> CaseError {
     match e {
         e @ solver::SolverError::MemoryLimit { .. } => {
-            let (key, hint) = match model {
-                Model::Sector(_) => ("mesh.size", "coarsen mesh.size or reduce mesh.layers"),
-                Model::Strip(_) => ("mesh", "use fewer radial or axial elements"),
-            };
+            let (key, hint) = memory_key(matches!(model, Model::Sector(_)));
             ctx.input_error(key, format!("{e}; {hint}"))
         }
         other => CaseError::Analysis {
             file: ctx.file.clone(),
             reason: other.to_string(),
         },
+    }
+}
+
+/// The key and the advice of a factor over the memory limit: the mesh keys that drive
+/// its size (sector: `mesh.size`, with `mesh.layers`; strip: the `[mesh]` divisions).
+pub fn memory_key(sector: bool) -> (&'static str, &'static str) {
+    if sector {
+        ("mesh.size", "coarsen mesh.size or reduce mesh.layers")
+    } else {
+        ("mesh", "use fewer radial or axial elements")
     }
 }
 
@@ -293,12 +353,7 @@ fn divisions(
             format!("give `{key}_elements` or `{key}_size`, not both"),
         )),
         (Some(n), None) => {
-            if n == 0 || n > 100_000 {
-                return Err(ctx.input_error(
-                    format!("mesh.{key}_elements"),
-                    format!("{n} is outside the allowed range [1, 100000]"),
-                ));
-            }
+            crate::parse::check_count(ctx, &format!("mesh.{key}_elements"), n, 1, 100_000, "")?;
             Ok(Divisions::Count(n))
         }
         (None, Some(h)) => {
@@ -310,14 +365,7 @@ fn divisions(
 }
 
 fn check_points(ctx: &CaseContext, key: &str, n: usize) -> Result<(), CaseError> {
-    if (2..=5).contains(&n) {
-        Ok(())
-    } else {
-        Err(ctx.input_error(
-            key,
-            format!("{n} is outside the allowed range [2, 5] Gauss points per direction"),
-        ))
-    }
+    crate::parse::check_count(ctx, key, n, 2, 5, " Gauss points per direction")
 }
 
 fn mesh_strip(ctx: &CaseContext, s: &StripModel, r: &Resolved) -> Result<Meshed, CaseError> {

@@ -497,7 +497,19 @@ fn rear_wheel(ctx: &CaseContext, l: &VehicleLoad) -> Result<f64, CaseError> {
     check_range(ctx, "load.wheelbase", wb, 0.1, 20.0, "m")?;
     let mu = l.tyre_friction.unwrap_or(0.7);
     check_range(ctx, "load.tyre_friction", mu, 0.01, 2.0, "")?;
-    Ok(super::load::rear_wheel_deceleration(g, c, h, wb, mu))
+    let a = super::load::rear_wheel_deceleration(g, c, h, wb, mu);
+    // the range of a given `load.deceleration`; c is the factor that can reach 0
+    if !(1e-3..=100.0).contains(&a) {
+        return Err(ctx.input_error(
+            "load.rear_load_fraction",
+            format!(
+                "the rear-wheel deceleration a = g c μ/(1 + μ h/l) = {a:.3e} m/s² with c = {c:.3e} is \
+                 outside the range of load.deceleration [0.001, 100] m/s² (a stop that long \
+                 admits no meaningful heat input)"
+            ),
+        ));
+    }
+    Ok(a)
 }
 
 /// K1 = 1 + I_w/(m R²), I_w given or m_w R².
@@ -639,12 +651,7 @@ pub fn resolve_time(
     if !(end > 0.0 && end.is_finite()) {
         return Err(ctx.input_error("time.end", format!("end time {end} s must be > 0")));
     }
-    if t.steps == 0 || t.steps > 10_000_000 {
-        return Err(ctx.input_error(
-            "time.steps",
-            format!("{} is outside the allowed range [1, 10000000]", t.steps),
-        ));
-    }
+    crate::parse::check_count(ctx, "time.steps", t.steps, 1, 10_000_000, "")?;
     if t.output_every == 0 {
         return Err(ctx.input_error(
             "time.output_every",

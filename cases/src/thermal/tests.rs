@@ -524,3 +524,56 @@ fn auto_choice_is_reported_with_the_factor_size() {
     );
     assert!(((a - p) / a).abs() < 1e-9, "{a} vs {p}");
 }
+
+/// Fuzzing findings: each was accepted and failed late without a key.
+/// - `disc.half_thickness = 3e-303` (strip and sector): "analysis failed: element 0 is
+///   inverted or degenerate" from the assembly; now refused after meshing by the element
+///   aspect ratio, naming `disc.half_thickness`.
+/// - `[stress] times = []`: solved the whole transient, then failed writing an empty
+///   `stress.pvd`; now refused before the solve, naming `stress.times`.
+#[test]
+fn fuzz_findings_are_refused_with_their_key() {
+    let setup_err = |text: &str| match super::setup(&ctx(), text) {
+        Err(CaseError::Input { key, reason, .. }) => (key, reason),
+        Err(e) => panic!("expected an input error, got {e}"),
+        Ok(_) => panic!("expected an input error, got Ok"),
+    };
+    // (and 3e-12: aspect 1e9, "system matrix is singular" from the Cholesky factorisation)
+    for (model, extra, h) in [
+        ("strip2d", "", "3e-303"),
+        ("sector3d", "[sector]\nholes = []\n", "3e-303"),
+        ("strip2d", "", "3e-12"),
+    ] {
+        let text = vehicle(model, "", extra).replacen(
+            "[disc]\n",
+            &format!("[disc]\nhalf_thickness = {h}\n"),
+            1,
+        );
+        let (k, reason) = setup_err(&text);
+        assert_eq!(k, "disc.half_thickness", "{model} {h}: {reason}");
+        assert!(reason.contains("aspect ratio"), "{reason}");
+    }
+    // a thin but resolvable disc still meshes (the sanity checks judge its result)
+    let thin =
+        vehicle("strip2d", "", "").replacen("[disc]\n", "[disc]\nhalf_thickness = 1e-9\n", 1);
+    super::setup(&ctx(), &thin).unwrap();
+
+    // - `load.rear_load_fraction = 7.145e-301`: a stop of ~1e300 s, solved, then refused
+    //   when writing (heat_in_exact = -inf in summary.json); now refused by the derived
+    //   deceleration's range.
+    let tiny_c = vehicle("strip2d", "", "").replacen("0.6283", "7.145e-301", 1);
+    let (k, reason) = input_error(parse(ThermalKind::Strip, &tiny_c));
+    assert_eq!(k, "load.rear_load_fraction", "{reason}");
+    assert!(reason.contains("[0.001, 100]"), "{reason}");
+
+    let text = vehicle("strip2d", "", "[stress]\nenabled = true\ntimes = []\n");
+    let setup = super::setup(&ctx(), &text).unwrap();
+    match super::stress::prepare(&ctx(), &setup) {
+        Err(CaseError::Input { key, reason, .. }) => {
+            assert_eq!(key, "stress.times", "{reason}");
+            assert!(reason.contains("at least one"), "{reason}");
+        }
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("empty stress.times accepted"),
+    }
+}
