@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Fuzzing harness for the `brakefe` binary.
 
-Generates mutated case files from the shipped seed cases (every `*.toml` under
-`cases/seeds/<family>/`, read by directory), runs each with the real binary under an
+Generates mutated case files from the shipped seed cases (every case `*.toml` under
+`cases/seeds/<family>/`, read by directory, and every case a study file `*.study.toml`
+there generates, written out by `brakefe study FILE --write DIR`), runs each with the real binary under an
 address-space cap (`prlimit --as`) and a wall-time cap, and classifies the outcome:
 
   error      exit 2, one `error:` message naming the case file and a `key`, nothing left
@@ -128,18 +129,31 @@ def to_toml(doc):
 # ---------------------------------------------------------------- seeds
 
 
-def load_seeds(seed_dir):
-    """{family: [(path, table)]}: every parseable `*.toml` under each sub-directory."""
+def study_cases(binary, study, work):
+    """The case files a study generates, written by the binary into a fresh directory."""
+    d = tempfile.mkdtemp(prefix="study-", dir=work)
+    r = subprocess.run([binary, "study", study, "--write", d], capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"fuzz: `brakefe study {study} --write` failed: {r.stderr.strip()}")
+    return [os.path.join(d, f) for f in sorted(os.listdir(d)) if f.endswith(".toml")]
+
+
+def load_seeds(seed_dir, binary, work):
+    """{family: [(path, table)]}: every parseable case `*.toml` under each sub-directory,
+    and the cases of every study file there."""
     families = {}
     for fam in sorted(os.listdir(seed_dir)):
         d = os.path.join(seed_dir, fam)
         if not os.path.isdir(d):
             continue
         for root, _, files in os.walk(d):
+            paths = []
             for f in sorted(files):
-                if not f.endswith(".toml"):
-                    continue
-                p = os.path.join(root, f)
+                if f.endswith(".study.toml"):
+                    paths.extend(study_cases(binary, os.path.join(root, f), work))
+                elif f.endswith(".toml"):
+                    paths.append(os.path.join(root, f))
+            for p in paths:
                 try:
                     with open(p, "rb") as fh:
                         t = tomllib.load(fh)
@@ -752,7 +766,7 @@ def main():
         sys.exit(f"fuzz: no binary at {a.binary} (cargo build --bin brakefe)")
     t_start = time.monotonic()
     work = tempfile.mkdtemp(prefix="brakefe-fuzz-")
-    seeds = load_seeds(a.seeds)
+    seeds = load_seeds(a.seeds, a.binary, work)
     if not seeds:
         sys.exit(f"fuzz: no seed cases under {a.seeds}")
     seeds = prepare_seeds(a.binary, seeds, work, a.wall, a.mem, a.max_estimate)
