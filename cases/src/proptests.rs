@@ -160,10 +160,14 @@ const SEEDS: [&str; 4] = [
     "dynamics/motorcycle_vbf_191kg_curb_ode.toml",
 ];
 
+/// The text of seed `i` (a case of a seed study, or a dynamics case file), read once.
+fn seed_source(i: usize) -> &'static str {
+    static TEXTS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    &TEXTS.get_or_init(|| SEEDS.iter().map(|s| crate::batch::seed_text(s)).collect())[i]
+}
+
 fn seed_doc(i: usize) -> toml::Value {
-    let path = crate::batch::seed_dir().join(SEEDS[i]);
-    let text = std::fs::read_to_string(&path).expect("seed case");
-    toml::Value::Table(text.parse().expect("seed case is TOML"))
+    toml::Value::Table(seed_source(i).parse().expect("seed case is TOML"))
 }
 
 proptest! {
@@ -178,7 +182,7 @@ proptest! {
         seed in 0usize..4,
     ) {
         for t in [text, {
-            let s = std::fs::read_to_string(crate::batch::seed_dir().join(SEEDS[seed])).unwrap();
+            let s = seed_source(seed);
             let mut at = cut.min(s.len());
             while !s.is_char_boundary(at) { at -= 1; }
             format!("{}{junk}{}", &s[..at], &s[at..])
