@@ -87,7 +87,9 @@ pub fn short_line(o: &CaseOutcome) -> String {
 
 /// A number to 6 significant digits, without trailing zeros in the exponent form.
 pub fn significant(x: f64) -> String {
-    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+    if x == 0.0 {
+        "0".into()
+    } else if (1e-3..1e6).contains(&x.abs()) {
         let digits = (5 - x.abs().log10().floor() as i32).clamp(0, 9) as usize;
         format!("{x:.digits$}")
     } else {
@@ -240,4 +242,21 @@ pub fn metrics_with_location(o: &CaseOutcome, w: &Written) -> Vec<(String, f64)>
         m.push(("max_temperature_r".into(), r));
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::significant;
+
+    /// Six significant digits in the fixed range, exponent form outside it; zero (a
+    /// dynamics metric can be exactly 0) has no logarithm and prints as 0.
+    #[test]
+    fn significant_digits() {
+        assert_eq!(significant(0.0), "0");
+        assert_eq!(significant(-0.0), "0");
+        assert_eq!(significant(1234.5678), "1234.57");
+        assert_eq!(significant(0.00123456789), "0.00123457");
+        assert_eq!(significant(1.5e-7), "1.50000e-7");
+        assert_eq!(significant(2.5e6), "2.50000e6");
+    }
 }
