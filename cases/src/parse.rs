@@ -240,6 +240,16 @@ pub fn option_table<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
     table(d).map(Some)
 }
 
+/// A value as given for a message: Rust's shortest form, but in exponent form when that
+/// would print hundreds of digits (1e-308 as `1e-308`, not 0.000…0001).
+pub fn readable(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// " unit", or nothing for a dimensionless value.
 fn with_unit(unit: &str) -> String {
     if unit.is_empty() {
@@ -264,7 +274,10 @@ pub fn check_range(
         let u = with_unit(unit);
         Err(ctx.input_error(
             key,
-            format!("{value}{u} is outside the allowed range [{lo}, {hi}]{u}"),
+            format!(
+                "{}{u} is outside the allowed range [{lo}, {hi}]{u}",
+                readable(value)
+            ),
         ))
     }
 }
@@ -283,7 +296,10 @@ pub fn check_pos_max(
         let u = with_unit(unit);
         Err(ctx.input_error(
             key,
-            format!("{value}{u} is outside the allowed range (0, {max}]{u}"),
+            format!(
+                "{}{u} is outside the allowed range (0, {max}]{u}",
+                readable(value)
+            ),
         ))
     }
 }
@@ -328,6 +344,18 @@ pub fn check_positive(
 mod tests {
     use super::*;
     use serde::Deserialize;
+
+    /// Extreme values print in exponent form, ordinary ones as written.
+    #[test]
+    fn readable_values() {
+        assert_eq!(readable(1e-308), "1e-308");
+        assert_eq!(readable(-2.5e300), "-2.5e300");
+        assert_eq!(readable(0.0), "0");
+        assert_eq!(readable(191.0), "191");
+        assert_eq!(readable(0.0853), "0.0853");
+        assert_eq!(readable(1e13), "10000000000000");
+        assert_eq!(readable(f64::NAN), "NaN");
+    }
 
     #[derive(Debug, Deserialize)]
     #[serde(deny_unknown_fields)]

@@ -129,9 +129,11 @@ def to_toml(doc):
 # ---------------------------------------------------------------- seeds
 
 
-def study_cases(binary, study, work):
-    """The case files a study generates, written by the binary into a fresh directory."""
-    d = tempfile.mkdtemp(prefix="study-", dir=work)
+def study_cases(binary, study, work, fam):
+    """The case files a study generates, written by the binary into a fresh directory
+    named after the family (the summary groups cases by their directory's name)."""
+    d = os.path.join(work, "studies", os.path.basename(study), fam)
+    os.makedirs(d)
     r = subprocess.run([binary, "study", study, "--write", d], capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"fuzz: `brakefe study {study} --write` failed: {r.stderr.strip()}")
@@ -150,7 +152,7 @@ def load_seeds(seed_dir, binary, work):
             paths = []
             for f in sorted(files):
                 if f.endswith(".study.toml"):
-                    paths.extend(study_cases(binary, os.path.join(root, f), work))
+                    paths.extend(study_cases(binary, os.path.join(root, f), work, fam))
                 elif f.endswith(".toml"):
                     paths.append(os.path.join(root, f))
             for p in paths:

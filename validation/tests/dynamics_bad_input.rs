@@ -188,7 +188,24 @@ fn frame_errors() {
 fn bounce_pitch_errors() {
     expect(
         &bp_err(&BP.replace("mass = 100.0", "mass = 0.0")),
-        &["body.mass", "(0, 1000000]"],
+        &["body.mass", "[0.001, 1000000]"],
+    );
+    // fuzz findings: a body of 1e-308 kg reached the ODE solver's Cholesky ("mass matrix
+    // not positive definite", no key); a moment of 1.8e308 N m overflowed the states to
+    // -inf, refused only when history.csv was written
+    expect(
+        &bp_err(&BP.replace("mass = 100.0", "mass = 1e-308")),
+        &["body.mass", "1e-308 kg", "[0.001, 1000000]"],
+    );
+    expect(
+        &bp_err(&BP.replace(
+            "pitch_moment = 10.0",
+            "pitch_moment = 1.7976931348623157e308",
+        )),
+        &[
+            "load_steps[0].pitch_moment",
+            "[-1000000000000, 1000000000000]",
+        ],
     );
     expect(
         &bp_err(&BP.replace(

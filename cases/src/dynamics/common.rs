@@ -15,6 +15,9 @@ pub enum LoadValue {
     Derived(String),
 }
 
+/// The largest load value accepted (force N, moment N m, displacement m): 1e12.
+pub const MAX_LOAD: f64 = 1e12;
+
 /// Named derived inputs available to [`LoadValue::Derived`].
 #[derive(Clone, Debug, Default)]
 pub struct Derived {
@@ -22,14 +25,15 @@ pub struct Derived {
 }
 
 impl Derived {
+    /// A load value as given, or the derived input it names; a number outside
+    /// ±[`MAX_LOAD`] is an error naming `key`.
     pub fn resolve(&self, ctx: &CaseContext, key: &str, v: &LoadValue) -> Result<f64, CaseError> {
         match v {
+            // a bound far beyond any vehicle load (N, N m, m) keeps the response finite
+            // over any admitted time (1.8e308 N m overflowed the states to -inf)
             LoadValue::Number(x) => {
-                if x.is_finite() {
-                    Ok(*x)
-                } else {
-                    Err(ctx.input_error(key, format!("{x} is not a finite number")))
-                }
+                crate::parse::check_range(ctx, key, *x, -MAX_LOAD, MAX_LOAD, "")?;
+                Ok(*x)
             }
             LoadValue::Derived(name) => self
                 .values

@@ -31,8 +31,10 @@ pub struct BpModel {
 /// Validate a case and build its model.
 pub fn build_bp_model(ctx: &CaseContext, case: &BouncePitchCase) -> Result<BpModel, CaseError> {
     check_range(ctx, "gravity", case.gravity, 0.0, 100.0, "m/s²")?;
-    check_pos_max(ctx, "body.mass", case.body.mass, 1e6, "kg")?;
-    check_pos_max(ctx, "body.inertia", case.body.inertia, 1e7, "kg m²")?;
+    // lower bounds keep the mass matrix factorisable (a body of 1e-308 kg was refused
+    // only by the ODE solver's Cholesky, naming no key)
+    check_range(ctx, "body.mass", case.body.mass, 1e-3, 1e6, "kg")?;
+    check_range(ctx, "body.inertia", case.body.inertia, 1e-6, 1e7, "kg m²")?;
     let (supports, names) = supports_of(ctx, case)?;
     let body = RigidBody::new(case.body.mass, case.body.inertia, supports)
         .map_err(|e| dyn_err(ctx, "supports", e))?;
