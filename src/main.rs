@@ -7,6 +7,7 @@
 //! - `brakefe study STUDY.toml --list`
 //! - `brakefe check CASES_STUDIES_OR_DIRS…`
 //! - `brakefe mesh CASE.toml [--out DIR]`
+//! - `brakefe export CASE.toml --format calculix [--out DIR]`
 //! - `brakefe compare RESULTS_DIR --reported FILE.csv [--out FILE]`
 //! - `brakefe report RESULTS_DIR [--reported FILE.csv] [--out report.html]`
 
@@ -35,6 +36,13 @@ macro_rules! say {
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+/// The formats of `brakefe export`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ExportFormat {
+    /// A CalculiX (ccx) `.inp` deck.
+    Calculix,
 }
 
 #[derive(Subcommand)]
@@ -112,6 +120,15 @@ enum Command {
     /// Write only the mesh of a case (VTU, with node sets as point data).
     Mesh {
         case: PathBuf,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// Write the thermal model of a case as another solver's input deck:
+    /// `DIR/<case name>-calculix/<case name>.inp` (see README "Export to CalculiX").
+    Export {
+        case: PathBuf,
+        #[arg(long, value_enum)]
+        format: ExportFormat,
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
@@ -203,6 +220,24 @@ fn real_main() -> Result<ExitCode> {
             cases::batch::prepare_out(&out)?;
             let path = cases::mesh_case(&case, &dir)?;
             say!("mesh written to {}", path.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Export { case, format, out } => {
+            let (format, suffix) = match format {
+                ExportFormat::Calculix => (cases::export::Format::Calculix, "calculix"),
+            };
+            let dir = out.join(format!("{}-{suffix}", cases::case_name(&case)?));
+            cases::batch::prepare_out(&out)?;
+            let done = cases::export::export_case(&case, &dir, format)?;
+            say!(
+                "{suffix} deck written to {} ({} elements; heat input {:.6e} J)",
+                done.path.display(),
+                done.deck.element_type,
+                done.deck.heat_in
+            );
+            for n in &done.deck.notes {
+                say!("note: {n}");
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench {

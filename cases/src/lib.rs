@@ -7,6 +7,7 @@
 pub mod batch;
 pub mod dynamics;
 pub mod error;
+pub mod export;
 pub mod merge;
 pub mod parse;
 #[cfg(test)]

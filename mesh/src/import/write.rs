@@ -310,12 +310,47 @@ fn id_lines(out: &mut String, ids: impl Iterator<Item = usize>) {
 /// Abaqus/CalculiX `.inp` text of `mesh` with its sets (ids are indices + 1). `None`
 /// if a face of a face set is not a face of any cell.
 pub fn to_inp(mesh: &Mesh, cell_sets: &BTreeMap<String, Vec<usize>>) -> Option<String> {
-    let mut s = String::from("** brakefe mesh export\n*NODE\n");
+    to_inp_as(
+        mesh,
+        cell_sets,
+        &InpOptions {
+            element_type: inp_type(mesh.kind),
+            all_nodes: None,
+            all_cells: None,
+        },
+    )
+}
+
+/// How [`to_inp_as`] labels the mesh: the element type, and optional names of a node
+/// set of all nodes (`*NODE, NSET=`) and an element set of all cells (`*ELEMENT, ELSET=`).
+#[derive(Clone, Copy, Debug)]
+pub struct InpOptions<'a> {
+    pub element_type: &'a str,
+    pub all_nodes: Option<&'a str>,
+    pub all_cells: Option<&'a str>,
+}
+
+/// [`to_inp`] with the element type and the all-node / all-cell sets of `options` (an
+/// analysis deck picks the element type of its analysis: `DC3D20`, `CPS8`, `CAX8`…).
+pub fn to_inp_as(
+    mesh: &Mesh,
+    cell_sets: &BTreeMap<String, Vec<usize>>,
+    options: &InpOptions,
+) -> Option<String> {
+    let mut s = String::from("** brakefe mesh export\n*NODE");
+    if let Some(n) = options.all_nodes {
+        let _ = write!(s, ", NSET={n}");
+    }
+    s.push('\n');
     for (i, x) in mesh.coords.iter().enumerate() {
         let c: Vec<String> = x[..3].iter().map(|v| format!("{v:?}")).collect();
         let _ = writeln!(s, "{}, {}", i + 1, c.join(", "));
     }
-    let _ = writeln!(s, "*ELEMENT, TYPE={}", inp_type(mesh.kind));
+    let _ = write!(s, "*ELEMENT, TYPE={}", options.element_type);
+    if let Some(e) = options.all_cells {
+        let _ = write!(s, ", ELSET={e}");
+    }
+    s.push('\n');
     for (e, cell) in mesh.cell_iter().enumerate() {
         let mut nums: Vec<String> = vec![(e + 1).to_string()];
         nums.extend(cell.iter().map(|p| (p + 1).to_string()));
@@ -340,4 +375,13 @@ pub fn to_inp(mesh: &Mesh, cell_sets: &BTreeMap<String, Vec<usize>>) -> Option<S
         }
     }
     Some(s)
+}
+
+/// (cell, local face k) of every face of `set`, in the set's order: the face is label
+/// S(k+1) of that cell in `.inp` terms. `None` if a face is not a face of any cell.
+pub fn face_owners(mesh: &Mesh, set: &crate::FaceSet) -> Option<Vec<(usize, usize)>> {
+    let finder = FaceFinder::new(mesh);
+    set.iter(mesh.face_kind())
+        .map(|f| finder.owner(f))
+        .collect()
 }
