@@ -139,6 +139,61 @@ fn run_refuses_a_bad_name() {
     assert!(err.contains("`name`") && err.contains("1-100"), "{err}");
 }
 
+/// `export --format calculix` writes one deck for the seed strip (re-export replaces it);
+/// a dynamics case, a missing format and an unknown format are refused with exit 2.
+#[test]
+fn export_writes_a_calculix_deck_and_refuses_bad_input() {
+    let dir = scratch("export");
+    let out = dir.join("out");
+    let args = |f: &str| {
+        [
+            "export",
+            f,
+            "--format",
+            "calculix",
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .map(String::from)
+    };
+    for _ in 0..2 {
+        let a = args(strip());
+        let o = brakefe(&a.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        assert!(
+            text(&o.stdout).contains("CPS8 elements"),
+            "{}",
+            text(&o.stdout)
+        );
+    }
+    let deck = out
+        .join("strip2d-ci-191kg-r55-60kmph-planar-calculix/strip2d-ci-191kg-r55-60kmph-planar.inp");
+    let d = fs::read_to_string(&deck).unwrap();
+    for k in [
+        "*ELEMENT, TYPE=CPS8",
+        "*HEAT TRANSFER, DIRECT",
+        "*DFLUX, AMPLITUDE=BRAKING",
+        "*FILM",
+        "*NODE FILE",
+    ] {
+        assert!(d.contains(k), "no {k} in {}", deck.display());
+    }
+    let dynamics = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases/seeds/dynamics/torsion_single_rotor.toml");
+    let a = args(dynamics.to_str().unwrap());
+    let o = brakefe(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(text(&o.stderr).contains("`model`"), "{}", text(&o.stderr));
+    for (bad, says) in [
+        (&["export", strip()][..], "--format"),
+        (&["export", strip(), "--format", "abaqus"][..], "calculix"),
+    ] {
+        let o = brakefe(bad);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+        assert!(text(&o.stderr).contains(says), "{}", text(&o.stderr));
+    }
+}
+
 /// Two processes publishing the same result name over and over both always succeed
 /// (commits into one directory take turns) and leave one complete result.
 #[test]

@@ -116,6 +116,7 @@ fn sector(name: &str) -> String {
 }
 
 /// The deck's nodes and elements, read independently of brakefe's reader.
+#[derive(Clone)]
 struct DeckMesh {
     nodes: BTreeMap<u64, [f64; 3]>,
     elements: BTreeMap<u64, Vec<u64>>,
@@ -457,6 +458,22 @@ fn calculix_solves_the_exported_strip_and_sector_like_brakefe() {
             (on_face || rim || hole) && p[depth] <= h + eps
         };
         check_order(name, &m, &pad, &boundary);
+        // the check fails on a brakefe-order element written unconverted: swap two
+        // mid-side nodes (a bottom and a vertical one in a brick) of one element
+        let mut wrong = m.clone();
+        let el = wrong.elements.values_mut().next().unwrap();
+        if solid {
+            el.swap(8, 16);
+        } else {
+            el.swap(4, 5);
+        }
+        let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            check_order(name, &wrong, &pad, &boundary)
+        }));
+        assert!(
+            caught.is_err(),
+            "{name}: a wrong node order passed the check"
+        );
         exported.push((name, x));
     }
     if !have_ccx() {
