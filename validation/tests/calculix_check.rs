@@ -18,9 +18,11 @@
 //!   flux is the documented approximation; the heat input is exact, the temperatures
 //!   differ by ≤ 0.3 K at 20 elements (measured 0.19 K of a 47 K rise) and the difference
 //!   falls at least 3× when the radial size halves (second order; measured 3.9×).
-//! - the deck's heat input Σ q_f |Γ_f| ∫g dt equals brakefe's ledger (`heat_in`,
-//!   trapezoidal in time: exact for the piecewise-linear g with its breakpoints on the
-//!   grid) to 1e-9 relative, and its exact closed form where it has one.
+//! - a flux table with a late start and a step (axisymmetric strip): the amplitude as
+//!   written gives brakefe's left-continuous load at every increment end: 0.01 K.
+//! - the deck's heat input Σ q_f |Γ_f| ∫g dt equals brakefe's exact `heat_in_exact` to
+//!   2e-6 and its ledger `heat_in` (trapezoidal in time: exact for a piecewise-linear g
+//!   with its breakpoints on the grid, so not for the table) to 1e-9 relative.
 //!
 //! Always (without ccx): the node order and face labels of the deck, coordinate by
 //! coordinate against CalculiX's element definitions (corners, then mid-side nodes on
@@ -93,6 +95,14 @@ omega0 = 55.0
 stop_time = 5.0
 pad_angle_deg = 60.0
 partition = "auto"
+"#;
+
+/// A flux table starting late (t = 0.6 s, off the 0.25 s grid of 20 steps to 5 s), with a
+/// step at t = 2 s and a last row at t = 4 s with a nonzero value (0 after it).
+const TABLE: &str = r#"
+[load]
+model = "flux"
+table = [[0.6, 2e5], [2.0, 2e5], [2.0, 5e4], [4.0, 1e4]]
 "#;
 
 fn time(steps: usize, every: usize) -> String {
@@ -223,15 +233,25 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// `assert!` that returns the message as an error instead of panicking.
+macro_rules! ensure {
+    ($c:expr, $($f:tt)+) => {
+        let ok: bool = $c;
+        if !ok {
+            return Err(format!($($f)+));
+        }
+    };
+}
+
 /// The deck's elements follow CalculiX's node order and its face labels hit the right
 /// boundaries: `pad(x)` says whether a point lies on the pad band of the friction face,
-/// `boundary(x)` whether it lies on a convecting boundary.
+/// `boundary(x)` whether it lies on a convecting boundary; the first violation as an error.
 fn check_order(
     name: &str,
     m: &DeckMesh,
     pad: &dyn Fn(&[f64; 3]) -> bool,
     boundary: &dyn Fn(&[f64; 3]) -> bool,
-) {
+) -> Result<(), String> {
     let brick = m.element_type == "DC3D20";
     let edges: &[(usize, usize, usize)] = if brick { &BRICK_EDGES } else { &QUAD_EDGES };
     for (id, el) in &m.elements {
@@ -246,12 +266,12 @@ fn check_order(
                 0.5 * (pa[1] + pb[1]),
                 0.5 * (pa[2] + pb[2]),
             ];
-            assert!(
+            ensure!(
                 norm(sub(pm, c)) < 0.05 * len,
                 "{name}: element {id} node {mid} is not mid-side of {a}–{b}"
             );
             let (da, db) = (norm(sub(pm, pa)), norm(sub(pm, pb)));
-            assert!(
+            ensure!(
                 (da - db).abs() < 0.02 * len,
                 "{name}: element {id} node {mid}: {da} vs {db}"
             );
@@ -261,12 +281,12 @@ fn check_order(
         if brick {
             // CalculiX: 1-2-3-4 counter-clockwise seen from the top face 5-6-7-8
             let up = sub(x(5), x(1));
-            assert!(
+            ensure!(
                 n[0] * up[0] + n[1] * up[1] + n[2] * up[2] > 0.0,
                 "{name}: element {id} inverted"
             );
         } else {
-            assert!(n[2] > 0.0, "{name}: element {id} is clockwise");
+            ensure!(n[2] > 0.0, "{name}: element {id} is clockwise");
         }
     }
     let face_nodes = |e: u64, k: usize| -> Vec<[f64; 3]> {
@@ -278,13 +298,13 @@ fn check_order(
         };
         pos.iter().map(|&p| m.nodes[&el[p - 1]]).collect()
     };
-    assert!(
+    ensure!(
         !m.dflux.is_empty() && !m.film.is_empty(),
         "{name}: no DFLUX or FILM lines"
     );
     for &(e, k) in &m.dflux {
         for p in face_nodes(e, k) {
-            assert!(
+            ensure!(
                 pad(&p),
                 "{name}: DFLUX element {e} S{k}: corner {p:?} is not on the pad band"
             );
@@ -292,12 +312,13 @@ fn check_order(
     }
     for &(e, k) in &m.film {
         for p in face_nodes(e, k) {
-            assert!(
+            ensure!(
                 boundary(&p),
                 "{name}: FILM element {e} F{k}: corner {p:?} is not on a convecting boundary"
             );
         }
     }
+    Ok(())
 }
 
 struct Exported {
@@ -325,8 +346,9 @@ fn export_and_run(tmp: &Path, name: &str, text: &str) -> Exported {
     // the deck's heat input against the ledger
     let e = &result.energy;
     let rel = (done.deck.heat_in - e.heat_in).abs() / e.heat_in;
+    // the trapezoid ledger is exact only with g's breakpoints on the time grid
     assert!(
-        rel < 1e-9,
+        name.starts_with("table") || rel < 1e-9,
         "{name}: deck heat {} vs ledger {} ({rel:e})",
         done.deck.heat_in,
         e.heat_in
@@ -425,6 +447,10 @@ fn calculix_solves_the_exported_strip_and_sector_like_brakefe() {
         ("sector", sector("ccx-sector")),
         ("pressure20", strip("ccx-p20", "axisymmetric", PRESSURE, 20)),
         ("pressure40", strip("ccx-p40", "axisymmetric", PRESSURE, 40)),
+        (
+            "table",
+            strip("ccx-table", "axisymmetric", TABLE, 20).replace("end = \"stop\"", "end = 5.0"),
+        ),
     ];
     let mut exported = Vec::new();
     for (name, text) in &cases {
@@ -457,7 +483,7 @@ fn calculix_solves_the_exported_strip_and_sector_like_brakefe() {
                     < 1e-5;
             (on_face || rim || hole) && p[depth] <= h + eps
         };
-        check_order(name, &m, &pad, &boundary);
+        check_order(name, &m, &pad, &boundary).unwrap_or_else(|e| panic!("{e}"));
         // the check fails on a brakefe-order element written unconverted: swap two
         // mid-side nodes (a bottom and a vertical one in a brick) of one element
         let mut wrong = m.clone();
@@ -467,9 +493,7 @@ fn calculix_solves_the_exported_strip_and_sector_like_brakefe() {
         } else {
             el.swap(4, 5);
         }
-        let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            check_order(name, &wrong, &pad, &boundary)
-        }));
+        let caught = check_order(name, &wrong, &pad, &boundary);
         assert!(
             caught.is_err(),
             "{name}: a wrong node order passed the check"
@@ -493,7 +517,7 @@ fn calculix_solves_the_exported_strip_and_sector_like_brakefe() {
         );
         worst.insert(**name, w);
     }
-    for name in ["planar", "axi", "sector"] {
+    for name in ["planar", "axi", "sector", "table"] {
         let w = worst[name];
         assert!(
             w <= 0.01,
