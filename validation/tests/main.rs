@@ -25,6 +25,7 @@ mod thermal_axisymmetric;
 mod thermal_cases;
 mod thermal_convergence;
 mod thermal_determinism;
+mod thermal_duty_cycle;
 mod thermal_elements;
 mod thermal_energy;
 mod thermal_flux_steps;

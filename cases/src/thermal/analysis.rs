@@ -8,7 +8,7 @@
 //! ```
 
 use super::model::ThermalSetup;
-use super::resolve::LinearChoice;
+use super::resolve::{LinearChoice, Segment};
 use super::schema::StressTime;
 use crate::{CaseContext, CaseError};
 use serde::Serialize;
@@ -21,7 +21,7 @@ use solver::nonlinear::{
 use solver::pcg::Preconditioner;
 use solver::sparse::SparsePattern;
 use solver::transient::Scheme;
-use solver::transient::{solve_transient, StepState, TimeGrid, TransientReport};
+use solver::transient::{solve_transient, StepState, TransientReport};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -105,6 +105,8 @@ pub struct ThermalResult {
     pub path: ThermalPath,
     /// How it was chosen.
     pub linear: LinearReport,
+    /// The per-phase and per-repetition tables of a duty cycle.
+    pub duty: Option<DutyResult>,
 }
 
 /// The step of the grid nearest to time t.
@@ -114,7 +116,7 @@ pub fn nearest_step(t: f64, dt: f64, steps: usize) -> usize {
 
 /// The semi-discrete heat model of a setup: disc material, convection on its sets, the
 /// load's flux q̂(r) g(t) on the pad band.
-fn heat_model(s: &ThermalSetup) -> HeatModel<'_> {
+fn heat_model(s: &ThermalSetup, flux: solver::heat::TimeFn) -> HeatModel<'_> {
     let i = &s.inputs;
     let space = i.load.space.clone();
     let radius_of = s.model.radius_of();
@@ -139,7 +141,7 @@ fn heat_model(s: &ThermalSetup) -> HeatModel<'_> {
             set: "pad_band".into(),
             account: "heat_in".into(),
             spatial: Arc::new(move |x: &[f64; 3]| space.eval(radius_of(x))),
-            time: i.load.time.to_fn(),
+            time: flux,
         }],
         cell_points: s.cell_points,
         face_points: s.face_points,
@@ -388,17 +390,14 @@ fn stress_steps(s: &ThermalSetup, dt: f64) -> Vec<usize> {
     steps
 }
 
-/// The energy ledger of a finished run.
-fn energy(s: &ThermalSetup, report: &TransientReport) -> Energy {
+/// The energy ledger of a finished run (or segment, whose ∫ g dt is `flux_integral`).
+fn energy(s: &ThermalSetup, report: &TransientReport, flux_integral: f64) -> Energy {
     let e = &report.energy;
-    let i = &s.inputs;
     Energy {
         heat_in: e.account_trapezoid("heat_in"),
         // exact heat of the load model over [0, end] on the modelled face, in the units
         // of the geometry (planar: per metre of depth)
-        heat_in_exact: s
-            .flux_integral_exact
-            .map(|q| q * i.load.time.integral_to(i.end_time)),
+        heat_in_exact: s.flux_integral_exact.map(|q| q * flux_integral),
         convection_out: e.boundary_exchange_trapezoid - e.account_trapezoid("convection"),
         radiation_out: None,
         stored: e.stored,
@@ -415,15 +414,12 @@ fn energy(s: &ThermalSetup, report: &TransientReport) -> Energy {
 }
 
 /// The energy ledger of a finished nonlinear run.
-fn energy_nonlinear(s: &ThermalSetup, report: &NonlinearReport) -> Energy {
+fn energy_nonlinear(s: &ThermalSetup, report: &NonlinearReport, flux_integral: f64) -> Energy {
     let e = &report.energy;
-    let i = &s.inputs;
     let radiates = !s.radiation.is_empty();
     Energy {
         heat_in: e.account_trapezoid("heat_in"),
-        heat_in_exact: s
-            .flux_integral_exact
-            .map(|q| q * i.load.time.integral_to(i.end_time)),
+        heat_in_exact: s.flux_integral_exact.map(|q| q * flux_integral),
         convection_out: e.convection_trapezoid,
         radiation_out: radiates.then_some(e.radiation_trapezoid),
         stored: e.stored,
@@ -441,8 +437,11 @@ fn energy_nonlinear(s: &ThermalSetup, report: &NonlinearReport) -> Energy {
 
 /// The nonlinear model of a setup: the disc's k(T) and ρc(T) tables, convection and
 /// radiation on their sets, the load's flux on the pad band.
-fn nonlinear_model(s: &ThermalSetup) -> Result<NonlinearModel<'_>, solver::SolverError> {
-    let lin = heat_model(s);
+fn nonlinear_model<'a>(
+    s: &'a ThermalSetup,
+    seg: &Segment,
+) -> Result<NonlinearModel<'a>, solver::SolverError> {
+    let lin = heat_model(s, seg.flux.clone());
     let d = &s.inputs.disc;
     let table = |rows: Vec<[f64; 2]>| {
         let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[1])).collect();
@@ -468,7 +467,7 @@ fn nonlinear_model(s: &ThermalSetup) -> Result<NonlinearModel<'_>, solver::Solve
             .iter()
             .map(|set| FilmBc {
                 set: set.clone(),
-                film: s.inputs.film(),
+                film: seg.film.clone(),
                 ambient: s.inputs.convection.ambient,
             })
             .collect(),
@@ -480,7 +479,162 @@ fn nonlinear_model(s: &ThermalSetup) -> Result<NonlinearModel<'_>, solver::Solve
     })
 }
 
-/// Assemble and integrate; nothing is written here.
+/// Sum the ledgers of consecutive segments: flows and stored energies add (each
+/// segment's stored energy is relative to its own start), the residuals are recomputed
+/// from the sums over the largest term.
+pub fn sum_energy(parts: &[Energy]) -> Energy {
+    let sum = |f: &dyn Fn(&Energy) -> f64| parts.iter().map(f).sum::<f64>();
+    let opt = |f: &dyn Fn(&Energy) -> Option<f64>| -> Option<f64> {
+        parts.iter().map(f).sum::<Option<f64>>()
+    };
+    let scheme = SchemeLedger {
+        heat_in: sum(&|e| e.scheme_ledger.heat_in),
+        convection_out: sum(&|e| e.scheme_ledger.convection_out),
+        radiation_out: opt(&|e| e.scheme_ledger.radiation_out),
+        stored: sum(&|e| e.scheme_ledger.stored),
+    };
+    let (heat_in, convection_out, radiation_out, stored) = (
+        sum(&|e| e.heat_in),
+        sum(&|e| e.convection_out),
+        opt(&|e| e.radiation_out),
+        sum(&|e| e.stored),
+    );
+    let relative = |net: f64, stored: f64, terms: &[f64]| {
+        let scale = terms.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if scale == 0.0 {
+            0.0
+        } else {
+            (stored - net).abs() / scale
+        }
+    };
+    let rs = scheme.radiation_out.unwrap_or(0.0);
+    let balance_residual = relative(
+        scheme.heat_in - scheme.convection_out - rs,
+        scheme.stored,
+        &[scheme.heat_in, scheme.convection_out, rs, scheme.stored],
+    );
+    let r = radiation_out.unwrap_or(0.0);
+    let time_discretisation_residual = relative(
+        heat_in - convection_out - r,
+        stored,
+        &[heat_in, convection_out, r, stored],
+    );
+    Energy {
+        heat_in,
+        heat_in_exact: opt(&|e| e.heat_in_exact),
+        convection_out,
+        radiation_out,
+        stored,
+        balance_residual,
+        max_step_residual: parts
+            .iter()
+            .map(|e| e.max_step_residual)
+            .fold(0.0, f64::max),
+        time_discretisation_residual,
+        scheme_ledger: scheme,
+    }
+}
+
+/// One phase of a duty cycle as run (summary.json `duty_cycle.phases`, `phases.csv`).
+/// Heats are J on the modelled geometry (planar strip: per metre of depth).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PhaseRow {
+    pub repetition: usize,
+    pub phase: usize,
+    pub kind: super::cycle::PhaseKind,
+    pub start: f64,
+    pub end: f64,
+    pub speed_start_kmph: f64,
+    pub speed_end_kmph: f64,
+    pub steps: usize,
+    /// the highest nodal temperature over the phase (its start included), K, and when
+    pub peak_temperature: f64,
+    pub peak_time: f64,
+    /// at the end of the phase: the highest nodal, the volume-mean and the `surface`
+    /// probe temperature, K
+    pub end_max_temperature: f64,
+    pub end_mean_temperature: f64,
+    pub end_surface_temperature: f64,
+    pub energy: Energy,
+}
+
+/// One repetition of a duty cycle (summary.json `duty_cycle.repetitions`): its peak and
+/// the ledger summed over its phases.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RepetitionRow {
+    pub repetition: usize,
+    pub peak_temperature: f64,
+    pub peak_time: f64,
+    pub end_mean_temperature: f64,
+    pub end_max_temperature: f64,
+    pub energy: Energy,
+}
+
+/// The per-phase and per-repetition tables of a duty cycle.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DutyResult {
+    pub repeat: usize,
+    pub phases: Vec<PhaseRow>,
+    pub repetitions: Vec<RepetitionRow>,
+}
+
+/// Group the phase rows by repetition.
+fn repetitions(phases: &[PhaseRow]) -> Vec<RepetitionRow> {
+    let mut out: Vec<RepetitionRow> = Vec::new();
+    let mut start = 0;
+    while start < phases.len() {
+        let r = phases[start].repetition;
+        let end = start
+            + phases[start..]
+                .iter()
+                .take_while(|p| p.repetition == r)
+                .count();
+        let group = &phases[start..end];
+        let peak = group
+            .iter()
+            .max_by(|a, b| a.peak_temperature.total_cmp(&b.peak_temperature))
+            .expect("a repetition has a phase");
+        let last = &group[group.len() - 1];
+        let energies: Vec<Energy> = group.iter().map(|p| p.energy.clone()).collect();
+        out.push(RepetitionRow {
+            repetition: r,
+            peak_temperature: peak.peak_temperature,
+            peak_time: peak.peak_time,
+            end_mean_temperature: last.end_mean_temperature,
+            end_max_temperature: last.end_max_temperature,
+            energy: sum_energy(&energies),
+        });
+        start = end;
+    }
+    out
+}
+
+/// ∫ N_i dΩ of every node (the volume weights of the mean temperature).
+fn volume_weights(s: &ThermalSetup) -> Result<Vec<f64>, solver::SolverError> {
+    let unit = HeatModel {
+        material: ThermalMaterial {
+            conductivity: 1.0,
+            density: 1.0,
+            specific_heat: 1.0,
+        },
+        convection: Vec::new(),
+        fluxes: Vec::new(),
+        ..heat_model(s, Arc::new(|_| 0.0))
+    };
+    Ok(assemble_heat(&unit)?.capacity.row_sums())
+}
+
+/// What one segment's solve hands back.
+struct SegmentRun {
+    energy: Energy,
+    nonlinear: Option<NonlinearReport>,
+    factorize: f64,
+    steps: f64,
+}
+
+/// Assemble and integrate; nothing is written here. A duty cycle is integrated phase by
+/// phase (one uniform segment each, restarting the scheme), the recorder seeing one
+/// continuous run.
 pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult, CaseError> {
     let analysis = |e: solver::SolverError| super::model::solver_error(ctx, &s.model, e);
     let i = &s.inputs;
@@ -488,14 +642,15 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
     // the linear path assembles once (timed here); the nonlinear path assembles at
     // every Newton iteration, inside its step time
     let mut assemble = 0.0;
-
-    let dt = i.end_time / i.steps as f64;
-    let grid = TimeGrid {
-        start: 0.0,
-        dt,
-        steps: i.steps,
-    };
-    let initial = vec![i.initial_temperature; s.mesh.num_nodes()];
+    let segments = i.segments();
+    // the step of the recorder: the largest of the segments with heat input (the one
+    // the sanity checks judge), or of all
+    let heated = segments.iter().any(|g| g.flux_integral != 0.0);
+    let dt = segments
+        .iter()
+        .filter(|g| !heated || g.flux_integral != 0.0)
+        .map(|g| g.grid.dt)
+        .fold(0.0, f64::max);
     let mut rec = Recorder {
         s,
         keep: stress_steps(s, dt),
@@ -510,87 +665,173 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         peak_field: Vec::new(),
         peak_step: 0,
     };
-    let solver_name: &'static str;
-    let linear: LinearReport;
-    let (energy, path, factorize, steps) = if i.nonlinear() {
-        let model = nonlinear_model(s).map_err(analysis)?;
-        // the Newton loop builds its tangent on the mesh's pattern; the same pattern
-        // here gives the solver choice and the factor estimate of the linear path
+    let weights = match i.cycle {
+        Some(_) => Some(volume_weights(s).map_err(analysis)?),
+        None => None,
+    };
+    let mut field = vec![i.initial_temperature; s.mesh.num_nodes()];
+    let nonlinear = i.nonlinear();
+    // the Newton loop builds its tangent on the mesh's pattern; the same pattern gives
+    // the solver choice and the factor estimate of the linear path
+    let (mut system, pattern) = if nonlinear {
         let pattern = Arc::new(SparsePattern::from_elements(
             s.mesh.num_nodes(),
             &solver::heat::cell_dofs(&s.mesh),
         ));
-        let (mut chosen, report) = choose_solver(s.linear, &pattern, i.scheme).map_err(analysis)?;
-        drop(pattern);
-        solver_name = chosen.name();
-        linear = report;
-        let mut observer = |st: &NonlinearStepState| -> Result<(), solver::SolverError> {
-            rec.observe(&Step {
-                step: st.step,
-                time: st.time,
-                temperature: st.temperature,
-            });
-            Ok(())
-        };
-        // modified Newton (the tangent is refactorised only when an iteration reduces
-        // the residual by less than 10×), with a residual tolerance tight enough that
-        // the ledger, which accumulates each step's remaining residual, stays at
-        // round-off over long runs
-        let options = NewtonOptions {
-            max_cuts: 6,
-            residual_tolerance: 1e-12,
-            tangent: TangentUpdate::Reuse {
-                max_contraction: 0.1,
-            },
-            ..Default::default()
-        };
-        let report = solve_nonlinear_transient(
-            &model,
-            &initial,
-            i.scheme,
-            grid,
-            None,
-            options,
-            chosen.as_mut(),
-            &mut observer,
-        )
-        .map_err(analysis)?;
-        let path = ThermalPath::Nonlinear {
-            newton_iterations: report.iterations,
-            max_step_iterations: report.max_step_iterations,
-            factorizations: report.factorizations,
-            step_cuts: report.cuts,
-        };
-        let t = (report.factor_seconds, report.step_seconds);
-        (energy_nonlinear(s, &report), path, t.0, t.1)
+        (None, pattern)
     } else {
-        let system = assemble_heat(&heat_model(s)).map_err(analysis)?;
+        let sys = assemble_heat(&heat_model(s, i.load.time.to_fn())).map_err(analysis)?;
         assemble = clock.elapsed().as_secs_f64();
-        let (mut chosen, report) =
-            choose_solver(s.linear, &system.capacity.pattern, i.scheme).map_err(analysis)?;
-        solver_name = chosen.name();
-        linear = report;
-        let mut observer = |st: &StepState| -> Result<(), solver::SolverError> {
-            rec.observe(&Step {
-                step: st.step,
-                time: st.time,
-                temperature: st.temperature,
-            });
-            Ok(())
-        };
-        let report = solve_transient(
-            &system,
-            &initial,
-            i.scheme,
-            grid,
-            None,
-            chosen.as_mut(),
-            &mut observer,
-        )
-        .map_err(analysis)?;
-        let t = (report.factor_seconds, report.step_seconds);
-        (energy(s, &report), ThermalPath::Linear, t.0, t.1)
+        let pattern = sys.capacity.pattern.clone();
+        (Some(sys), pattern)
     };
+    let (mut chosen, linear) = choose_solver(s.linear, &pattern, i.scheme).map_err(analysis)?;
+    drop(pattern);
+    let solver_name = chosen.name();
+
+    let mut offset = 0;
+    let mut runs: Vec<SegmentRun> = Vec::with_capacity(segments.len());
+    let mut rows: Vec<PhaseRow> = Vec::new();
+    for (k, seg) in segments.iter().enumerate() {
+        let mut phase_peak = (f64::NEG_INFINITY, seg.grid.start);
+        let last = seg.grid.steps;
+        let mut end_field = Vec::new();
+        let mut see = |step: usize, time: f64, temperature: &[f64]| {
+            let top = temperature
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max);
+            if top > phase_peak.0 {
+                phase_peak = (top, time);
+            }
+            if step == last {
+                end_field = temperature.to_vec();
+            }
+            // a later segment's initial state is the previous segment's last
+            if step > 0 || k == 0 {
+                rec.observe(&Step {
+                    step: offset + step,
+                    time,
+                    temperature,
+                });
+            }
+        };
+        let run = if nonlinear {
+            let model = nonlinear_model(s, seg).map_err(analysis)?;
+            let mut observer = |st: &NonlinearStepState| -> Result<(), solver::SolverError> {
+                see(st.step, st.time, st.temperature);
+                Ok(())
+            };
+            // modified Newton (the tangent is refactorised only when an iteration reduces
+            // the residual by less than 10×), with a residual tolerance tight enough that
+            // the ledger, which accumulates each step's remaining residual, stays at
+            // round-off over long runs
+            let options = NewtonOptions {
+                max_cuts: 6,
+                residual_tolerance: 1e-12,
+                tangent: TangentUpdate::Reuse {
+                    max_contraction: 0.1,
+                },
+                ..Default::default()
+            };
+            let report = solve_nonlinear_transient(
+                &model,
+                &field,
+                i.scheme,
+                seg.grid,
+                None,
+                options,
+                chosen.as_mut(),
+                &mut observer,
+            )
+            .map_err(analysis)?;
+            SegmentRun {
+                energy: energy_nonlinear(s, &report, seg.flux_integral),
+                factorize: report.factor_seconds,
+                steps: report.step_seconds,
+                nonlinear: Some(report),
+            }
+        } else {
+            let sys = system
+                .as_mut()
+                .expect("the linear path assembled its system");
+            for l in sys.loads.iter_mut().filter(|l| l.account == "heat_in") {
+                l.time = seg.flux.clone();
+            }
+            let mut observer = |st: &StepState| -> Result<(), solver::SolverError> {
+                see(st.step, st.time, st.temperature);
+                Ok(())
+            };
+            let report = solve_transient(
+                sys,
+                &field,
+                i.scheme,
+                seg.grid,
+                None,
+                chosen.as_mut(),
+                &mut observer,
+            )
+            .map_err(analysis)?;
+            SegmentRun {
+                energy: energy(s, &report, seg.flux_integral),
+                factorize: report.factor_seconds,
+                steps: report.step_seconds,
+                nonlinear: None,
+            }
+        };
+        field = end_field;
+        offset += seg.grid.steps;
+        if let (Some(cycle), Some(w)) = (&i.cycle, &weights) {
+            let p = &cycle.phases[k];
+            let volume: f64 = w.iter().sum();
+            let mean = w.iter().zip(&field).map(|(w, t)| w * t).sum::<f64>() / volume;
+            rows.push(PhaseRow {
+                repetition: p.repetition,
+                phase: p.phase,
+                kind: p.kind,
+                start: p.start,
+                end: p.end,
+                speed_start_kmph: p.speed_start * 3.6,
+                speed_end_kmph: p.speed_end * 3.6,
+                steps: p.steps,
+                peak_temperature: phase_peak.0,
+                peak_time: phase_peak.1,
+                end_max_temperature: field.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                end_mean_temperature: mean,
+                end_surface_temperature: s.surface_probe.value(&field),
+                energy: run.energy.clone(),
+            });
+        }
+        runs.push(run);
+    }
+    let energies: Vec<Energy> = runs.iter().map(|r| r.energy.clone()).collect();
+    let energy = if runs.len() == 1 {
+        energies[0].clone()
+    } else {
+        sum_energy(&energies)
+    };
+    let reports: Vec<&NonlinearReport> = runs.iter().filter_map(|r| r.nonlinear.as_ref()).collect();
+    let path = if nonlinear {
+        ThermalPath::Nonlinear {
+            newton_iterations: reports.iter().map(|r| r.iterations).sum(),
+            max_step_iterations: reports
+                .iter()
+                .map(|r| r.max_step_iterations)
+                .max()
+                .unwrap_or(0),
+            factorizations: reports.iter().map(|r| r.factorizations).sum(),
+            step_cuts: reports.iter().map(|r| r.cuts).sum(),
+        }
+    } else {
+        ThermalPath::Linear
+    };
+    let factorize = runs.iter().map(|r| r.factorize).sum();
+    let steps = runs.iter().map(|r| r.steps).sum();
+    let duty = i.cycle.as_ref().map(|c| DutyResult {
+        repeat: c.repeat,
+        repetitions: repetitions(&rows),
+        phases: rows,
+    });
     let solve = clock.elapsed().as_secs_f64() - assemble;
     Ok(ThermalResult {
         surface_avg_rise: rec.rise_integral / rec.stop.min(i.end_time),
@@ -615,5 +856,6 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         linear_solver: solver_name,
         path,
         linear,
+        duty,
     })
 }

@@ -17,6 +17,7 @@
 
 pub mod analysis;
 pub mod compare;
+pub mod cycle;
 pub mod elastic;
 pub mod estimate;
 pub mod load;

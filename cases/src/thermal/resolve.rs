@@ -2,6 +2,7 @@
 //! the `[load]` model (derived physics in [`super::load`]), the end time and scheme, each
 //! value checked against its documented range with its dotted key.
 
+use super::cycle::{resolve_cycle, Cycle, CycleVehicle};
 use super::load::{FluxLoad, LoadSummary, SpaceShape, TimeShape, Vehicle};
 use super::schema::{
     Common, ConvectionSpec, Deceleration, Disc, EndTime, FluxLoadSpec, LinearName, LoadSpec,
@@ -43,6 +44,20 @@ pub struct Resolved {
     pub seed_check: SeedCheck,
     pub stress: StressSection,
     pub solver: SolverSpec,
+    /// The duty cycle of a vehicle load with `[load.cycle]`.
+    pub cycle: Option<Cycle>,
+}
+
+/// One uniform time segment of the run: the whole run, or one phase of a duty cycle.
+#[derive(Clone)]
+pub struct Segment {
+    pub grid: solver::transient::TimeGrid,
+    /// g(t) of the flux on the segment (continuous on its closed interval)
+    pub flux: solver::heat::TimeFn,
+    /// h(t) on the segment
+    pub film: solver::heat::TimeFn,
+    /// ∫ g dt over the segment, exact
+    pub flux_integral: f64,
 }
 
 /// A resolved `[[radiation]]` table.
@@ -86,6 +101,53 @@ impl Resolved {
             }
             _ => std::sync::Arc::new(move |_| h0),
         }
+    }
+
+    /// The time segments of the run: one uniform grid over [0, end], or one per phase of
+    /// the duty cycle, each with the phase's own flux and film functions.
+    pub fn segments(&self) -> Vec<Segment> {
+        let Some(cycle) = &self.cycle else {
+            return vec![Segment {
+                grid: solver::transient::TimeGrid {
+                    start: 0.0,
+                    dt: self.end_time / self.steps as f64,
+                    steps: self.steps,
+                },
+                flux: self.load.time.to_fn(),
+                film: self.film(),
+                flux_integral: self.load.time.integral_to(self.end_time),
+            }];
+        };
+        let h0 = self.convection.film_coefficient;
+        let law = self.convection.speed_law.clone();
+        cycle
+            .phases
+            .iter()
+            .map(|p| {
+                let (pf, ph) = (p.clone(), p.clone());
+                let law = law.clone();
+                Segment {
+                    grid: solver::transient::TimeGrid {
+                        start: p.start,
+                        dt: (p.end - p.start) / p.steps as f64,
+                        steps: p.steps,
+                    },
+                    flux: std::sync::Arc::new(move |t| pf.flux_at(t)),
+                    film: std::sync::Arc::new(move |t| match &law {
+                        Some(l) => {
+                            let v = ph.speed_at(t);
+                            if v > 0.0 {
+                                h0 + l.coefficient * v.powf(l.exponent)
+                            } else {
+                                h0
+                            }
+                        }
+                        None => h0,
+                    }),
+                    flux_integral: p.flux_integral(),
+                }
+            })
+            .collect()
     }
 }
 
@@ -171,8 +233,44 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
     let disc = resolve_material(ctx, &c.disc.material, "disc.material")?;
     let pad = resolve_material(ctx, &c.pad.material, "pad.material")?;
     let band = resolve_band(ctx, &c.pad, &c.disc)?;
-    let load = resolve_load(ctx, &c.load, &band, &disc, &pad)?;
+    let mut load = resolve_load(ctx, &c.load, &band, &disc, &pad)?;
+    let mut steps = c.time.steps;
+    let cycle = match &c.load {
+        LoadSpec::Vehicle(v) => match &v.cycle {
+            Some(spec) => {
+                crate::parse::check_count(ctx, "time.steps", steps, 1, 10_000_000, "")?;
+                let cycle = duty_cycle(ctx, v, spec, &load.summary, steps)?;
+                if matches!(c.time.end, EndTime::Seconds(_)) {
+                    return Err(ctx.input_error(
+                        "time.end",
+                        "a duty cycle ends with its last phase: remove `time.end` (or give \
+                         \"stop\") and add a `hold` or `cool` phase to run longer",
+                    ));
+                }
+                steps = cycle.phases.iter().map(|p| p.steps).sum();
+                crate::parse::check_count(
+                    ctx,
+                    "time.steps",
+                    steps,
+                    1,
+                    10_000_000,
+                    " (summed over the cycle's phases)",
+                )?;
+                load = cycle_load(&cycle, load.summary);
+                Some(cycle)
+            }
+            None => None,
+        },
+        _ => None,
+    };
     let (end_time, scheme) = resolve_time(ctx, &c.time, load.summary.stop_time)?;
+    let end_time = cycle.as_ref().map_or(end_time, |c| c.end());
+    if cycle.is_some() && c.stress.enabled {
+        return Err(ctx.input_error(
+            "stress.enabled",
+            "the stress pass is not available with a duty cycle (load.cycle) yet",
+        ));
+    }
     check_convection(ctx, &c.convection)?;
     check_speed_law(ctx, &c.convection, &load)?;
     let radiation = resolve_radiation(ctx, &c.radiation, c.convection.ambient)?;
@@ -211,7 +309,7 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
         band,
         load,
         end_time,
-        steps: c.time.steps,
+        steps,
         scheme,
         output_every: c.time.output_every,
         initial_temperature: c.initial_temperature,
@@ -221,7 +319,47 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
         seed_check: c.seed_check.clone(),
         stress: c.stress.clone(),
         solver: c.solver.clone(),
+        cycle,
     })
+}
+
+/// The duty cycle of a vehicle load, from the resolved vehicle numbers in `summary`.
+fn duty_cycle(
+    ctx: &CaseContext,
+    v: &VehicleLoad,
+    spec: &super::cycle::CycleSpec,
+    summary: &LoadSummary,
+    steps: usize,
+) -> Result<Cycle, CaseError> {
+    let gravity = v.gravity.unwrap_or(9.81);
+    check_range(ctx, "load.gravity", gravity, 0.1, 100.0, "m/s²")?;
+    let vehicle = CycleVehicle {
+        mass: v.mass,
+        k1: summary.k1.unwrap_or(1.0),
+        partition: summary.partition,
+        swept_area: summary.swept_area,
+        faces: summary.faces.unwrap_or(2.0),
+        gravity,
+        speed: summary.speed.unwrap_or(0.0),
+        deceleration: summary.deceleration.unwrap_or(1.0),
+    };
+    resolve_cycle(ctx, spec, &vehicle, steps)
+}
+
+/// The flux load of a duty cycle: q̂ = 1 on the band and the cycle's flux table, with
+/// the single-stop summary fields replaced by the cycle's.
+fn cycle_load(cycle: &Cycle, mut summary: LoadSummary) -> FluxLoad {
+    let time = cycle.flux_table();
+    summary.stop_time = cycle.last_heat_end();
+    summary.q0 = cycle.phases.first().map_or(0.0, |p| p.flux_start);
+    summary.power0 = cycle.phases.first().map(|p| p.power_start);
+    summary.total_heat_face = summary.swept_area * time.integral();
+    summary.stopping_distance = None;
+    FluxLoad {
+        space: SpaceShape::Uniform { q0: 1.0 },
+        time,
+        summary,
+    }
 }
 
 /// The one rule for the disc dimensions: 0 < inner_radius < outer_radius ≤ 2 m and
@@ -454,7 +592,9 @@ fn resolve_vehicle(
     swept_area: f64,
 ) -> Result<FluxLoad, CaseError> {
     check_range(ctx, "load.mass", l.mass, 1.0, 1.0e5, "kg")?;
-    check_range(ctx, "load.speed_kmph", l.speed_kmph, 0.1, 500.0, "km/h")?;
+    // a duty cycle may start at standstill
+    let lowest = if l.cycle.is_some() { 0.0 } else { 0.1 };
+    check_range(ctx, "load.speed_kmph", l.speed_kmph, lowest, 500.0, "km/h")?;
     let deceleration = match l.deceleration {
         Deceleration::Value(a) => {
             check_range(ctx, "load.deceleration", a, 1e-3, 100.0, "m/s²")?;

@@ -206,6 +206,10 @@ pub struct VehicleLoad {
     pub swept_area: Option<f64>,
     /// friction faces sharing the heat, default 2
     pub faces: Option<f64>,
+    /// a duty cycle of phases (speed_kmph is then the start speed, deceleration the
+    /// default of its brake phases)
+    #[serde(default, deserialize_with = "crate::parse::option_table")]
+    pub cycle: Option<super::cycle::CycleSpec>,
 }
 fn d_decel() -> Deceleration {
     Deceleration::RearWheel

@@ -86,6 +86,9 @@ pub struct OutputFiles {
     pub history: &'static str,
     pub stress_series: Option<&'static str>,
     pub stress_history: Option<&'static str>,
+    /// the per-phase table of a duty cycle
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub phases: Option<&'static str>,
 }
 
 impl OutputFiles {
@@ -96,6 +99,7 @@ impl OutputFiles {
             history: HISTORY,
             stress_series: with_stress.then_some(STRESS_SERIES),
             stress_history: with_stress.then_some(STRESS_HISTORY),
+            phases: None,
         }
     }
 }
@@ -132,6 +136,9 @@ pub struct ThermalSummary {
     pub comparison_2d_3d: Option<Comparison>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stress: Option<StressSummary>,
+    /// per-phase and per-repetition tables of a duty cycle (`[load.cycle]`)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub duty_cycle: Option<super::analysis::DutyResult>,
     pub outputs: OutputFiles,
     pub timing: Timing,
     /// Doubtful aspects of the result (empty when none), see [`super::sanity`].
@@ -200,8 +207,12 @@ impl ThermalSummary {
             probes: probes(s, r),
             mesh: s.mesh_info.clone(),
             comparison_2d_3d,
-            outputs: OutputFiles::new(stress.is_some()),
+            outputs: OutputFiles {
+                phases: r.duty.as_ref().map(|_| super::write::PHASES),
+                ..OutputFiles::new(stress.is_some())
+            },
             stress,
+            duty_cycle: r.duty.clone(),
             timing: Timing {
                 mesh: s.mesh_seconds,
                 assemble: r.timing.assemble,

@@ -95,6 +95,72 @@ pub const HISTORY: &str = "history.csv";
 /// The probe stresses at every stress solve (stress runs only).
 pub const STRESS_HISTORY: &str = "stress_history.csv";
 
+/// The per-phase table of a duty cycle.
+pub const PHASES: &str = "phases.csv";
+
+/// `phases.csv`: one row per phase of a duty cycle, the columns of
+/// [`super::analysis::PhaseRow`] with its energy flattened.
+fn write_phases(dir: &Path, duty: &super::analysis::DutyResult) -> Result<(), output::OutputError> {
+    let header: Vec<String> = [
+        "repetition",
+        "phase",
+        "kind",
+        "start",
+        "end",
+        "speed_start_kmph",
+        "speed_end_kmph",
+        "steps",
+        "peak_temperature",
+        "peak_time",
+        "end_max_temperature",
+        "end_mean_temperature",
+        "end_surface_temperature",
+        "heat_in",
+        "heat_in_exact",
+        "convection_out",
+        "radiation_out",
+        "stored",
+        "balance_residual",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let num = |v: f64| format!("{v:e}");
+    let opt = |v: Option<f64>| v.map(num).unwrap_or_default();
+    let rows: Vec<Vec<String>> = duty
+        .phases
+        .iter()
+        .map(|p| {
+            let e = &p.energy;
+            vec![
+                p.repetition.to_string(),
+                p.phase.to_string(),
+                serde_json::to_value(p.kind)
+                    .ok()
+                    .and_then(|v| v.as_str().map(str::to_string))
+                    .unwrap_or_default(),
+                num(p.start),
+                num(p.end),
+                num(p.speed_start_kmph),
+                num(p.speed_end_kmph),
+                p.steps.to_string(),
+                num(p.peak_temperature),
+                num(p.peak_time),
+                num(p.end_max_temperature),
+                num(p.end_mean_temperature),
+                num(p.end_surface_temperature),
+                num(e.heat_in),
+                opt(e.heat_in_exact),
+                num(e.convection_out),
+                opt(e.radiation_out),
+                num(e.stored),
+                num(e.balance_residual),
+            ]
+        })
+        .collect();
+    output::write_csv_table(&dir.join(PHASES), &header, &rows)
+}
+
 /// Write all outputs of a thermal run: the thermal series and `history.csv`, with the
 /// stress series and `stress_history.csv` when there is a stress pass, and the summary.
 pub fn write_thermal(
@@ -111,6 +177,9 @@ pub fn write_thermal(
     let mut header = vec!["time".to_string()];
     header.extend(setup.probes.iter().map(|p| p.name.clone()));
     output::write_csv(&dir.join(HISTORY), &header, &result.history).map_err(|e| out_err(ctx, e))?;
+    if let Some(duty) = &result.duty {
+        write_phases(&dir, duty).map_err(|e| out_err(ctx, e))?;
+    }
     if let Some(st) = stress {
         write_stress_series(ctx, &dir, setup, result, st)?;
         write_stress_history(ctx, &dir, result, st)?;

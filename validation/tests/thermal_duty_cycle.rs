@@ -1,0 +1,297 @@
+//! Duty cycles (`[load.cycle]`) through the whole case pipeline.
+//!
+//! - **Repeated stops vs the lumped-capacity recursion** (closed form): a planar strip
+//!   (ρ 7228, c 419 as cast iron, k = 1e4 W/(m K) so that the body is lumped: with cast
+//!   iron's k = 54 the internal gradient qL/3k ≈ 4 K during a stop adds ~0.014 K of
+//!   convective loss per stop, a modelling difference, not an error), half thickness L = 3 mm, the pad band over the
+//!   whole friction face, convection h = 12 W/(m² K) from the friction face only (Biot
+//!   ≪ 1), 261 kg, K1 = 1, σ = 0.5, two faces. Each repetition: brake
+//!   100 → 0 km/h at 5 m/s², accelerate back at 2.5 m/s², hold at 100 km/h until 60 s;
+//!   five repetitions. Per unit face area the lumped body obeys
+//!   ρcL dθ/dt = q(t) − hθ (θ = T − T∞) with q linear in each phase, whose exact solution
+//!   per phase (τ = ρcL/h, q = A + B s) is
+//!   θ(s) = τ(A + B s − τB)/(ρcL) + (θ₀ − τ(A − τB)/(ρcL)) e^(−s/τ).
+//!   Asserted: the FE volume-mean temperature at the end of every phase converges to the
+//!   recursion at second order (600 → 1200 steps a repetition: measured 0.129 → 0.033 K,
+//!   order 1.97, asserted > 1.8 and < 0.05 K at 1200; each stop raises it ~63 K and the
+//!   cycle ends 250 K up; the error is BDF2's backward-Euler restart at each phase
+//!   start), the exact heat of each stop equal to σ K1 m V²/(2 n_f A_p) × (face width)
+//!   per metre of depth (1e-12) and the trapezoidal heat equal to it (1e-9: the flux is
+//!   linear in each phase), every phase's ledger and the cycle's closed (balance residual
+//!   < 1e-8: the artificial k puts the solve's round-off at ~1e-9 of the flows), and the
+//!   peak of repetition n+1 above that of repetition n by > 10 K (the ratchet).
+//! - **Cooling after a stop with speed-dependent convection**: one stop 100 → 0 km/h with
+//!   h(V) = 12 + 5 V^0.8 (nonlinear path), then 600 s at standstill: during the cooling
+//!   phase the still-air h = 12 applies, so the mean temperature decays as
+//!   θ = θ_end e^(−t/τ) from its FE value at the end of the stop. Asserted within 0.01 K
+//!   (the decay is ~50 % of θ); the stop (h up to 12 + 5·27.8^0.8 ≈ 84) cools faster
+//!   than still air would (the stop's convection_out exceeds h₀-only bounds), ledgers
+//!   closed per phase (< 1e-9).
+//! - **Bad input**: phases that do not connect in speed, a repeated cycle not ending at
+//!   its start speed, a cycle with no braking, a brake phase speeding up, a key of
+//!   another phase kind, a cool phase while moving, `until` before the phase start,
+//!   `time.end` with a cycle, the stress pass with a cycle: input errors naming the key.
+
+use cases::thermal::{run_thermal, setup, ThermalResult, ThermalSetup};
+use cases::{CaseContext, CaseError};
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+fn ctx() -> CaseContext {
+    CaseContext {
+        file: PathBuf::from("cycle.toml"),
+        out_dir: PathBuf::from("unused"),
+    }
+}
+
+const RHO_C: f64 = 7228.0 * 419.0;
+const L: f64 = 0.003;
+const K: f64 = 1e4;
+const H0: f64 = 12.0;
+const MASS: f64 = 261.0;
+const SIGMA: f64 = 0.5;
+const R1: f64 = 0.040;
+const R2: f64 = 0.125;
+
+const FADE: &str = r#"
+[load.cycle]
+repeat = 5
+
+[[load.cycle.phases]]
+kind = "brake"
+to_kmph = 0.0
+
+[[load.cycle.phases]]
+kind = "accelerate"
+to_kmph = 100.0
+acceleration = 2.5
+
+[[load.cycle.phases]]
+kind = "hold"
+until = 60.0
+"#;
+
+fn case(convection: &str, cycle: &str, steps: usize) -> String {
+    format!(
+        r#"
+name = "duty"
+model = "strip2d"
+geometry = "planar"
+initial_temperature = 300.0
+
+[disc]
+inner_radius = {R1}
+outer_radius = {R2}
+half_thickness = {L}
+material = {{ density = 7228.0, specific_heat = 419.0, conductivity = {K} }}
+
+[pad]
+inner_radius = {R1}
+outer_radius = {R2}
+
+[load]
+model = "vehicle"
+mass = {MASS}
+speed_kmph = 100.0
+deceleration = 5.0
+k1 = 1.0
+partition = {SIGMA}
+{cycle}
+
+[convection]
+film_coefficient = {H0}
+ambient = 300.0
+sets = ["friction_face"]
+{convection}
+
+[time]
+steps = {steps}
+output_every = 100000
+
+[mesh]
+radial_elements = 2
+axial_elements = 4
+
+[[probe]]
+name = "mid"
+r = 0.08
+x = 0.0
+"#
+    )
+}
+
+fn run(text: &str) -> (ThermalSetup, ThermalResult) {
+    let s = setup(&ctx(), text).unwrap_or_else(|e| panic!("{e}"));
+    let r = run_thermal(&ctx(), &s).unwrap_or_else(|e| panic!("{e}"));
+    (s, r)
+}
+
+/// θ at the end of a phase of length d with flux q = A + B s and film h, from θ₀.
+fn lumped_phase(theta0: f64, a: f64, b: f64, d: f64, h: f64) -> f64 {
+    let tau = RHO_C * L / h;
+    let p = |s: f64| tau * (a + b * s - tau * b) / (RHO_C * L);
+    p(d) + (theta0 - p(0.0)) * (-d / tau).exp()
+}
+
+/// The max over the phase ends of |T̄_FE − T̄_lumped|, K, with the other assertions.
+fn fade_cycle_error(steps: usize) -> f64 {
+    let (_, r) = run(&case("", FADE, steps));
+    let duty = r.duty.as_ref().expect("a duty cycle");
+    assert_eq!(duty.phases.len(), 15);
+    assert_eq!(duty.repetitions.len(), 5);
+    let v1 = 100.0 / 3.6;
+    let area = PI * (R2 * R2 - R1 * R1);
+    let q0 = SIGMA * MASS * 5.0 * v1 / (2.0 * area);
+    let stop_heat = SIGMA * 0.5 * MASS * v1 * v1 / (2.0 * area) * (R2 - R1);
+    let mut theta = 0.0;
+    let mut max_err: f64 = 0.0;
+    for p in &duty.phases {
+        let d = p.end - p.start;
+        let (a, b) = match p.kind {
+            cases::thermal::cycle::PhaseKind::Brake => (q0, -q0 / d),
+            _ => (0.0, 0.0),
+        };
+        theta = lumped_phase(theta, a, b, d, H0);
+        let fe = p.end_mean_temperature - 300.0;
+        max_err = max_err.max((fe - theta).abs());
+        // k = 1e4 makes the conduction terms ~1e5 × the capacity terms per step, so the
+        // round-off of the solve is ~1e-9 of the phase's flows here (1e-14 with k = 54)
+        assert!(p.energy.balance_residual < 1e-8, "{:?}", p.energy);
+        if p.phase == 0 {
+            let exact = p.energy.heat_in_exact.unwrap();
+            assert!(
+                (exact - stop_heat).abs() < 1e-12 * stop_heat,
+                "{exact} vs {stop_heat}"
+            );
+            assert!((p.energy.heat_in - exact).abs() < 1e-9 * exact);
+        }
+    }
+    println!(
+        "lumped recursion, {steps} steps a repetition: max |T̄_FE − T̄_lumped| = {max_err:.3e} K, \
+         final θ {theta:.3} K"
+    );
+    assert!(r.energy.balance_residual < 1e-8, "{:?}", r.energy);
+    for w in duty.repetitions.windows(2) {
+        assert!(
+            w[1].peak_temperature > w[0].peak_temperature + 10.0,
+            "{w:?}"
+        );
+    }
+    // the cycle's heat is the sum of its phases'
+    let total: f64 = duty.phases.iter().map(|p| p.energy.heat_in).sum();
+    assert!((r.energy.heat_in - total).abs() < 1e-9 * total);
+    max_err
+}
+
+#[test]
+fn repeated_stops_follow_the_lumped_recursion() {
+    let coarse = fade_cycle_error(600);
+    let fine = fade_cycle_error(1200);
+    let order = (coarse / fine).log2();
+    println!("lumped recursion: observed order {order:.2}");
+    assert!(fine < 0.05, "{fine}");
+    assert!(order > 1.8, "{order}: {coarse} → {fine}");
+}
+
+#[test]
+fn cooling_at_standstill_uses_the_still_air_coefficient() {
+    let cycle = r#"
+[load.cycle]
+[[load.cycle.phases]]
+kind = "brake"
+to_kmph = 0.0
+steps = 40
+
+[[load.cycle.phases]]
+kind = "cool"
+duration = 3000.0
+steps = 300
+"#;
+    let (_, r) = run(&case(
+        "speed_law = { coefficient = 5.0, exponent = 0.8 }",
+        cycle,
+        100,
+    ));
+    let duty = r.duty.as_ref().unwrap();
+    let (stop, cool) = (&duty.phases[0], &duty.phases[1]);
+    let theta_end = stop.end_mean_temperature - 300.0;
+    let tau = RHO_C * L / H0;
+    let expect = theta_end * (-(cool.end - cool.start) / tau).exp();
+    let fe = cool.end_mean_temperature - 300.0;
+    println!("cooling: θ_end {theta_end:.4} K → FE {fe:.5} K, lumped {expect:.5} K");
+    assert!((fe - expect).abs() < 0.01, "{fe} vs {expect}");
+    assert!(expect < 0.5 * theta_end);
+    // during the stop h ≥ 12 + 5 V^0.8 > h₀: more heat out than still air would take
+    // from a body no warmer than the stop's peak over the stop
+    let still_air_bound =
+        H0 * (stop.peak_temperature - 300.0) * (stop.end - stop.start) * (R2 - R1);
+    assert!(
+        stop.energy.convection_out > still_air_bound,
+        "{:?}",
+        stop.energy
+    );
+    for p in &duty.phases {
+        assert!(p.energy.balance_residual < 1e-9, "{:?}", p.energy);
+    }
+}
+
+fn key_of(text: &str) -> (String, String) {
+    match setup(&ctx(), text) {
+        Err(CaseError::Input { key, reason, .. }) => (key, reason),
+        Err(other) => panic!("expected an input error, got {other}"),
+        Ok(_) => panic!("expected an input error, got Ok"),
+    }
+}
+
+#[test]
+fn bad_cycles_name_the_key() {
+    let good = case("", FADE, 60);
+    setup(&ctx(), &good).unwrap();
+    let cases: [(&str, &str, &str); 8] = [
+        (
+            "acceleration = 2.5",
+            "acceleration = 2.5\nfrom_kmph = 10.0",
+            "load.cycle.phases[1].from_kmph",
+        ),
+        ("to_kmph = 100.0", "to_kmph = 90.0", "load.cycle.phases"),
+        ("to_kmph = 0.0", "to_kmph = 120.0", "load.cycle.phases[0].to_kmph"),
+        (
+            "until = 60.0",
+            "until = 60.0\npower = 3.0",
+            "load.cycle.phases[2].power",
+        ),
+        ("until = 60.0", "until = 10.0", "load.cycle.phases[2].until"),
+        ("kind = \"hold\"", "kind = \"cool\"", "load.cycle.phases[2].kind"),
+        ("repeat = 5", "repeat = 0", "load.cycle.repeat"),
+        (
+            "[[load.cycle.phases]]\nkind = \"brake\"",
+            "[[load.cycle.phases]]\nkind = \"hold\"\nduration = 1.0\n[[load.cycle.phases]]\nkind = \"brake\"\ndeceleration = 500.0",
+            "load.cycle.phases[1].deceleration",
+        ),
+    ];
+    for (from, to, key) in cases {
+        let text = good.replacen(from, to, 1);
+        assert_ne!(text, good, "{from}");
+        let (k, why) = key_of(&text);
+        assert_eq!(k, key, "{to}: {why}");
+    }
+    let no_brake = good
+        .replacen(
+            "kind = \"brake\"\nto_kmph = 0.0",
+            "kind = \"hold\"\nduration = 5.0",
+            1,
+        )
+        .replace(
+            "kind = \"accelerate\"\nto_kmph = 100.0\nacceleration = 2.5",
+            "kind = \"hold\"\nduration = 5.0",
+        );
+    let (k, why) = key_of(&no_brake);
+    assert_eq!(k, "load.cycle.phases", "{why}");
+    assert!(why.contains("no braking"), "{why}");
+    let (k, _) = key_of(&good.replace("[time]\n", "[time]\nend = 30.0\n"));
+    assert_eq!(k, "time.end");
+    let (k, _) = key_of(&format!("{good}\n[stress]\nenabled = true\n"));
+    assert_eq!(k, "stress.enabled");
+    let (k, _) = key_of(&good.replace("acceleration = 2.5", "acceleration = 2.5\ncolour = 1"));
+    assert!(k.starts_with("load.cycle.phases"), "{k}");
+}
