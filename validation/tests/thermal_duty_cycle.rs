@@ -295,3 +295,59 @@ fn bad_cycles_name_the_key() {
     let (k, _) = key_of(&good.replace("acceleration = 2.5", "acceleration = 2.5\ncolour = 1"));
     assert!(k.starts_with("load.cycle.phases"), "{k}");
 }
+
+/// The strip duty-cycle seeds (cast iron on the linear path, AISI 304 on the nonlinear
+/// path): no sanity warning; every phase's ledger closed (< 1e-10 on the linear path,
+/// round-off with the real conductivities; < 1e-9 on the Newton path, whose steps stop at
+/// a residual of 1e-12 of the flows; measured: linear 1.1e-11 over the cooling seed,
+/// relative to its largest flow, nonlinear 9e-10); the fade cycle ratchets (each repetition's peak above the one
+/// before) and its heat is ten times one stop's; the cooling seed ends within 40 K of
+/// ambient after 30 min and its cooling phase takes no heat in.
+#[test]
+fn strip_duty_seeds_run_clean() {
+    let dir = cases::batch::seed_dir().join("duty");
+    let seeds = cases::batch::collect_all(&[dir]).expect("duty seeds");
+    let strips: Vec<_> = seeds
+        .iter()
+        .filter(|c| c.label().contains("strip2d"))
+        .collect();
+    assert_eq!(strips.len(), 4);
+    for c in strips {
+        let label = c.label();
+        let text = c.text().unwrap();
+        let cx = CaseContext {
+            file: PathBuf::from(&label),
+            out_dir: PathBuf::from("unused"),
+        };
+        let s = setup(&cx, &text).unwrap_or_else(|e| panic!("{label}: {e}"));
+        let r = run_thermal(&cx, &s).unwrap_or_else(|e| panic!("{label}: {e}"));
+        let w = cases::thermal::sanity::check(&cx, &s, &r).unwrap_or_else(|e| panic!("{e}"));
+        assert!(w.is_empty(), "{label}: {w:?}");
+        let duty = r.duty.as_ref().unwrap();
+        let limit = if s.inputs.nonlinear() { 1e-9 } else { 1e-10 };
+        for p in &duty.phases {
+            assert!(p.energy.balance_residual < limit, "{label}: {:?}", p.energy);
+        }
+        assert!(r.energy.balance_residual < limit, "{label}: {:?}", r.energy);
+        println!(
+            "{label}: peaks {:?}",
+            duty.repetitions
+                .iter()
+                .map(|x| (x.peak_temperature * 10.0).round() / 10.0)
+                .collect::<Vec<_>>()
+        );
+        if label.contains("fade") {
+            assert_eq!(duty.repetitions.len(), 10);
+            for w in duty.repetitions.windows(2) {
+                assert!(w[1].peak_temperature > w[0].peak_temperature, "{label}");
+            }
+            let one = duty.phases[0].energy.heat_in_exact.unwrap();
+            let all = r.energy.heat_in_exact.unwrap();
+            assert!((all - 10.0 * one).abs() < 1e-9 * all, "{label}");
+        } else {
+            let cool = &duty.phases[1];
+            assert_eq!(cool.energy.heat_in, 0.0);
+            assert!(cool.end_max_temperature < 340.0, "{label}: {cool:?}");
+        }
+    }
+}
