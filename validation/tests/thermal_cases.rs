@@ -8,7 +8,8 @@
 //! file's `model`; `history.csv` parses with `output::read_csv`, has `time` as its first
 //! column, at least two rows, times non-decreasing and no NaN, infinity or empty cell
 //! (cases without a time history — the modal `frame2d` cases — may omit it; every other
-//! `*.csv` they write must parse, without empty cells); every `.pvd` passes
+//! `*.csv` they write must parse, without empty cells, numbers except a `kind` text
+//! column in the duty cycles' `phases.csv`); every `.pvd` passes
 //! `output::check_series_consistent` (one array set, `TimeValue` = timestep); a thermal
 //! case with stress has `stress.pvd` (with `temperature`, `displacement`, `stress`,
 //! `von_mises`, `principal_1`) and a `stress_history.csv` with one row per stress
@@ -36,11 +37,22 @@ fn model_of(file: &Path) -> String {
 /// A history table: every cell a number (no empty cells: ParaView and spreadsheets read
 /// them as 0).
 fn read_history(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
+    read_table(path, &[])
+}
+
+/// A table whose cells are numbers except in the named text columns, none empty.
+fn read_table(path: &Path, text: &[&str]) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
     let (header, rows) = output::read_csv_table(path).map_err(|e| e.to_string())?;
     let mut out = Vec::with_capacity(rows.len());
     for (i, r) in rows.iter().enumerate() {
         let mut v = Vec::with_capacity(r.len());
         for (c, cell) in r.iter().enumerate() {
+            if text.contains(&header[c].as_str()) {
+                if cell.is_empty() {
+                    return Err(format!("row {i} column {:?} is empty", header[c]));
+                }
+                continue;
+            }
             v.push(cell.parse::<f64>().map_err(|_| {
                 format!("row {i} column {:?}: {cell:?} is not a number", header[c])
             })?);
@@ -81,7 +93,8 @@ fn check_outputs(file: &Path, model: &str, dir: &Path) -> Result<String, String>
     for entry in std::fs::read_dir(dir).map_err(|e| ctx(e.to_string()))? {
         let p = entry.map_err(|e| ctx(e.to_string()))?.path();
         if p.extension().is_some_and(|e| e == "csv") {
-            read_history(&p).map_err(|e| ctx(format!("{}: {e}", p.display())))?;
+            // phases.csv (duty cycles) names each phase's kind
+            read_table(&p, &["kind"]).map_err(|e| ctx(format!("{}: {e}", p.display())))?;
         }
     }
     if !thermal && !dir.join("history.csv").exists() {
@@ -191,6 +204,10 @@ fn coarse_copy(file: &Path, model: &str, copy: &Path) -> PathBuf {
         return file.to_path_buf();
     }
     let text = std::fs::read_to_string(file).unwrap();
+    // the duty-cycle seeds set their own (coarse) steps per phase
+    if text.contains("load.cycle") {
+        return file.to_path_buf();
+    }
     let coarse = text.replace("steps = 200", "steps = 10");
     assert_ne!(
         coarse,

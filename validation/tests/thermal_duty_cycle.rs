@@ -351,3 +351,49 @@ fn strip_duty_seeds_run_clean() {
         }
     }
 }
+
+/// Drag braking at 100 km/h: 60 s down a 6 % gradient (P = m g V G/√(1 + G²)), then 30 s
+/// at a given 2 kW: constant flux q = σP/(n_f A_p) in each phase, so the lumped mean
+/// temperature follows θ = qτ/(ρcL)(1 − e^(−s/τ)) + θ₀ e^(−s/τ) phase by phase. Asserted:
+/// the exact heat of each phase equal to σ P d/(n_f A_p) × face width (1e-12) and the end
+/// mean temperatures within 0.01 K of the recursion (the phases raise it ~20 K).
+#[test]
+fn drag_braking_follows_the_lumped_recursion() {
+    let cycle = r#"
+[load.cycle]
+[[load.cycle.phases]]
+kind = "drag"
+gradient = 0.06
+duration = 60.0
+steps = 60
+
+[[load.cycle.phases]]
+kind = "drag"
+power = 2000.0
+duration = 30.0
+steps = 30
+"#;
+    let (_, r) = run(&case("", cycle, 100));
+    let duty = r.duty.as_ref().unwrap();
+    let v = 100.0 / 3.6;
+    let area = PI * (R2 * R2 - R1 * R1);
+    let g = 0.06_f64;
+    let powers = [MASS * 9.81 * v * g / (1.0 + g * g).sqrt(), 2000.0];
+    let mut theta = 0.0;
+    for (p, power) in duty.phases.iter().zip(powers) {
+        let q = SIGMA * power / (2.0 * area);
+        let d = p.end - p.start;
+        let exact = q * d * (R2 - R1);
+        let fe_exact = p.energy.heat_in_exact.unwrap();
+        assert!(
+            (fe_exact - exact).abs() < 1e-12 * exact,
+            "{fe_exact} vs {exact}"
+        );
+        theta = lumped_phase(theta, q, 0.0, d, H0);
+        let fe = p.end_mean_temperature - 300.0;
+        println!("drag phase {}: FE {fe:.5} K, lumped {theta:.5} K", p.phase);
+        assert!((fe - theta).abs() < 0.01, "{fe} vs {theta}");
+        assert!(p.energy.balance_residual < 1e-8, "{:?}", p.energy);
+    }
+    assert!(theta > 15.0, "{theta}");
+}

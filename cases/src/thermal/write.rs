@@ -152,7 +152,8 @@ fn write_phases(dir: &Path, duty: &super::analysis::DutyResult) -> Result<(), ou
                 num(e.heat_in),
                 opt(e.heat_in_exact),
                 num(e.convection_out),
-                opt(e.radiation_out),
+                // no radiation boundary: none left by radiation
+                num(e.radiation_out.unwrap_or(0.0)),
                 num(e.stored),
                 num(e.balance_residual),
             ]
