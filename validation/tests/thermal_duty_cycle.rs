@@ -30,7 +30,8 @@
 //! - **Bad input**: phases that do not connect in speed, a repeated cycle not ending at
 //!   its start speed, a cycle with no braking, a brake phase speeding up, a key of
 //!   another phase kind, a cool phase while moving, `until` before the phase start,
-//!   `time.end` with a cycle, the stress pass with a cycle: input errors naming the key.
+//!   `time.end` with a cycle, the stress pass with a cycle, more output files over the
+//!   whole cycle than a case may write: input errors naming the key.
 
 use cases::thermal::{run_thermal, setup, ThermalResult, ThermalSetup};
 use cases::{CaseContext, CaseError};
@@ -290,6 +291,12 @@ fn bad_cycles_name_the_key() {
     assert!(why.contains("no braking"), "{why}");
     let (k, _) = key_of(&good.replace("[time]\n", "[time]\nend = 30.0\n"));
     assert_eq!(k, "time.end");
+    // 60 steps a repetition is within the file budget, 1000 repetitions of it are not
+    let many = good
+        .replace("repeat = 5", "repeat = 1000")
+        .replace("output_every = 100000", "output_every = 1");
+    let (k, why) = key_of(&many);
+    assert_eq!(k, "time.output_every", "{why}");
     let (k, _) = key_of(&format!("{good}\n[stress]\nenabled = true\n"));
     assert_eq!(k, "stress.enabled");
     let (k, _) = key_of(&good.replace("acceleration = 2.5", "acceleration = 2.5\ncolour = 1"));

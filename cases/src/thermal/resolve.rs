@@ -256,6 +256,12 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
                     10_000_000,
                     " (summed over the cycle's phases)",
                 )?;
+                // the file budget of the whole run (the parser checked one repetition)
+                let whole = TimeSpec {
+                    steps,
+                    ..c.time.clone()
+                };
+                whole.check_output_budget(ctx, 0, None, 2)?;
                 load = cycle_load(&cycle, load.summary);
                 Some(cycle)
             }
