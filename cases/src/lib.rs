@@ -66,12 +66,13 @@ impl ModelKind {
         match self {
             ModelKind::Thermal(thermal::ThermalKind::Strip) => "strip2d",
             ModelKind::Thermal(thermal::ThermalKind::Sector) => "sector3d",
+            ModelKind::Thermal(thermal::ThermalKind::Mesh) => "mesh",
             ModelKind::Frame2d => "frame2d",
             ModelKind::BouncePitch => "bounce_pitch",
         }
     }
 
-    const ALL: &'static str = "strip2d, sector3d, frame2d, bounce_pitch";
+    const ALL: &'static str = "strip2d, sector3d, mesh, frame2d, bounce_pitch";
 
     /// Read the `model` key of a document.
     pub fn of(ctx: &CaseContext, doc: &toml::Table) -> Result<Self, CaseError> {
@@ -81,6 +82,7 @@ impl ModelKind {
                 match m.as_str() {
                     "strip2d" => Ok(ModelKind::Thermal(ThermalKind::Strip)),
                     "sector3d" => Ok(ModelKind::Thermal(ThermalKind::Sector)),
+                    "mesh" => Ok(ModelKind::Thermal(ThermalKind::Mesh)),
                     "frame2d" => Ok(ModelKind::Frame2d),
                     "bounce_pitch" => Ok(ModelKind::BouncePitch),
                     other => Err(ctx

@@ -12,6 +12,11 @@ Writes MSH 4.1 files, ASCII unless the name ends in `_bin.msh`:
   "ab" (y = 0), "left" (x = 0), "right" (x = 0.6), "top" (y = 1.0), surface "plate".
 - t3_quad8.msh, t3_tri6_bin.msh: the NAFEMS T3 bar 0.1 m × 0.01 m, curves "x0", "x1",
   surface "bar".
+- slab_tet10.msh, slab_hex20.msh: the slab 0.1 m × 0.02 m × 0.02 m (x, y, z), Tet10 /
+  transfinite Hex20, surfaces "xmin" … "zmax", volume "solid" (the `model = "mesh"` tests).
+- annulus_tri6.msh, annulus_quad8.msh: the r–x section r ∈ [0.05, 0.15] m, x ∈ [0, 0.01]
+  m of an annulus (r along x), curves "inner", "outer", "face" (y = 0), "back" (y =
+  0.01), surface "disc".
 - reference.json: Gmsh's own reference coordinates of element types 8, 9, 11, 16, 17
   (gmsh.model.mesh.getElementProperties), for the node-order test.
 """
@@ -93,6 +98,49 @@ def rectangle(path, lx, ly, quads, binary, sides, surface, n):
     write(path, binary)
 
 
+def slab(path, hexes):
+    gmsh.model.add("slab")
+    v = gmsh.model.occ.addBox(0, 0, 0, 0.1, 0.02, 0.02)
+    gmsh.model.occ.synchronize()
+    gmsh.model.setPhysicalName(3, gmsh.model.addPhysicalGroup(3, [v]), "solid")
+    sides = {"xmin": (0, 0), "xmax": (0, 0.1), "ymin": (1, 0), "ymax": (1, 0.02),
+             "zmin": (2, 0), "zmax": (2, 0.02)}
+    name_boundary(3, v, sides)
+    if hexes:
+        for d, t in gmsh.model.getEntities(1):
+            x0, _, _, x1, _, _ = gmsh.model.getBoundingBox(d, t)
+            gmsh.model.mesh.setTransfiniteCurve(t, 6 if abs(x1 - x0) > 0.05 else 2)
+        for d, t in gmsh.model.getEntities(2):
+            gmsh.model.mesh.setTransfiniteSurface(t)
+            gmsh.model.mesh.setRecombine(2, t)
+        gmsh.model.mesh.setTransfiniteVolume(v)
+    else:
+        gmsh.option.setNumber("Mesh.MeshSizeMax", 0.012)
+    options(hexes)
+    gmsh.model.mesh.generate(3)
+    write(path, False)
+
+
+def annulus(path, quads):
+    gmsh.model.add("annulus")
+    s = gmsh.model.occ.addRectangle(0.05, 0, 0, 0.1, 0.01)
+    gmsh.model.occ.synchronize()
+    gmsh.model.setPhysicalName(2, gmsh.model.addPhysicalGroup(2, [s]), "disc")
+    sides = {"inner": (0, 0.05), "outer": (0, 0.15), "face": (1, 0.0), "back": (1, 0.01)}
+    name_boundary(2, s, sides)
+    if quads:
+        for d, t in gmsh.model.getEntities(1):
+            x0, y0, _, x1, y1, _ = gmsh.model.getBoundingBox(d, t)
+            gmsh.model.mesh.setTransfiniteCurve(t, 21 if abs(x1 - x0) > 0.05 else 3)
+        gmsh.model.mesh.setTransfiniteSurface(s)
+        gmsh.model.mesh.setRecombine(2, s)
+    else:
+        gmsh.option.setNumber("Mesh.MeshSizeMax", 0.004)
+    options(quads)
+    gmsh.model.mesh.generate(2)
+    write(path, False)
+
+
 def main(out):
     os.makedirs(out, exist_ok=True)
     gmsh.initialize()
@@ -117,6 +165,10 @@ def main(out):
     t3 = {"x0": (0, 0.0), "x1": (0, 0.1)}
     rectangle(os.path.join(out, "t3_quad8.msh"), 0.1, 0.01, True, False, t3, "bar", (20, 1))
     rectangle(os.path.join(out, "t3_tri6_bin.msh"), 0.1, 0.01, False, True, t3, "bar", (40, 4))
+    slab(os.path.join(out, "slab_tet10.msh"), False)
+    slab(os.path.join(out, "slab_hex20.msh"), True)
+    annulus(os.path.join(out, "annulus_tri6.msh"), False)
+    annulus(os.path.join(out, "annulus_quad8.msh"), True)
     gmsh.finalize()
 
 

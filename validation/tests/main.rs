@@ -28,6 +28,7 @@ mod thermal_determinism;
 mod thermal_elements;
 mod thermal_energy;
 mod thermal_flux_steps;
+mod thermal_mesh_model;
 mod thermal_nonlinear_cases;
 mod thermal_sanity;
 mod thermal_seed_check;

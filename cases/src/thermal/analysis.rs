@@ -36,6 +36,10 @@ pub struct Energy {
     /// heat out by radiation, trapezoidal in time, J (nonlinear path with radiation)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub radiation_out: Option<f64>,
+    /// heat out through prescribed temperatures (mesh cases with `[[temperature]]`), J
+    /// (steady: W)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prescribed_out: Option<f64>,
     /// ∫ρc(T − T₀)dΩ at the end (nonlinear path: ∫(H(T) − H(T₀))dΩ), J
     pub stored: f64,
     pub balance_residual: f64,
@@ -60,6 +64,8 @@ pub struct SchemeLedger {
 pub enum ThermalPath {
     /// C dT/dt + K T = f, factorised once per step size.
     Linear,
+    /// K T = f̄ (analysis = "steady"; the energy ledger holds powers, W).
+    Steady,
     /// Newton per step (temperature tables or radiation).
     Nonlinear {
         newton_iterations: usize,
@@ -127,19 +133,25 @@ fn heat_model(s: &ThermalSetup) -> HeatModel<'_> {
             specific_heat: i.disc.specific_heat,
         },
         convection: s
-            .convection_sets
+            .convection
             .iter()
-            .map(|set| ConvectionBc {
-                set: set.clone(),
-                film_coefficient: i.convection.film_coefficient,
-                ambient: i.convection.ambient,
+            .map(|c| ConvectionBc {
+                set: c.set.clone(),
+                film_coefficient: c.film_coefficient,
+                ambient: c.ambient,
             })
             .collect(),
         fluxes: vec![FluxBc {
             set: "pad_band".into(),
             account: "heat_in".into(),
             spatial: Arc::new(move |x: &[f64; 3]| space.eval(radius_of(x))),
-            time: i.load.time.to_fn(),
+            time: if s.steady {
+                // the steady model carries the load's mean over [0, end]
+                let mean = i.load.time.integral_to(i.end_time) / i.end_time;
+                Arc::new(move |_| mean)
+            } else {
+                i.load.time.to_fn()
+            },
         }],
         cell_points: s.cell_points,
         face_points: s.face_points,
@@ -401,6 +413,7 @@ fn energy(s: &ThermalSetup, report: &TransientReport) -> Energy {
             .map(|q| q * i.load.time.integral_to(i.end_time)),
         convection_out: e.boundary_exchange_trapezoid - e.account_trapezoid("convection"),
         radiation_out: None,
+        prescribed_out: s.prescribed.as_ref().map(|_| -e.prescribed),
         stored: e.stored,
         balance_residual: e.residual(),
         max_step_residual: report.max_residual,
@@ -410,6 +423,60 @@ fn energy(s: &ThermalSetup, report: &TransientReport) -> Energy {
             convection_out: e.boundary_exchange - e.account("convection"),
             radiation_out: None,
             stored: e.stored_scheme,
+        },
+    }
+}
+
+/// The ledger of a steady solve, in watts: heat in by the flux, out by convection, out
+/// through the prescribed temperatures (the reactions), and the relative residual of
+/// in − out (round-off when the solve is right). With K T = f and 1ᵀK_cond = 0,
+/// 1ᵀ(K T − f_conv) is the convected power, and (K T − f) at the prescribed nodes is the
+/// power they supply.
+fn steady_energy(sys: &solver::heat::HeatSystem, t: &[f64]) -> Energy {
+    let n = sys.n();
+    let mut kt = vec![0.0; n];
+    sys.stiffness.mul_vec(t, &mut kt);
+    let mut heat_in = 0.0;
+    let mut f_conv = 0.0;
+    let mut f = vec![0.0; n];
+    for l in &sys.loads {
+        let g = (l.time)(0.0);
+        let sum: f64 = l.vector.iter().sum::<f64>() * g;
+        if l.account == "heat_in" {
+            heat_in += sum;
+        } else {
+            f_conv += sum;
+        }
+        for (fi, v) in f.iter_mut().zip(&l.vector) {
+            *fi += g * v;
+        }
+    }
+    let total_kt: f64 = kt.iter().sum();
+    let convection_out = total_kt - f_conv;
+    // the residual of every equation: zero at free nodes, the reaction at prescribed ones
+    // heat supplied at the prescribed nodes
+    let supplied: f64 = kt.iter().zip(&f).map(|(a, b)| a - b).sum();
+    let scale = heat_in
+        .abs()
+        .max(convection_out.abs())
+        .max(supplied.abs())
+        .max(1e-300);
+    let residual = (heat_in + supplied - convection_out) / scale;
+    Energy {
+        heat_in,
+        heat_in_exact: None,
+        convection_out,
+        radiation_out: None,
+        prescribed_out: Some(-supplied),
+        stored: 0.0,
+        balance_residual: residual,
+        max_step_residual: residual,
+        time_discretisation_residual: 0.0,
+        scheme_ledger: SchemeLedger {
+            heat_in,
+            convection_out,
+            radiation_out: None,
+            stored: 0.0,
         },
     }
 }
@@ -426,6 +493,7 @@ fn energy_nonlinear(s: &ThermalSetup, report: &NonlinearReport) -> Energy {
             .map(|q| q * i.load.time.integral_to(i.end_time)),
         convection_out: e.convection_trapezoid,
         radiation_out: radiates.then_some(e.radiation_trapezoid),
+        prescribed_out: s.prescribed.as_ref().map(|_| -e.prescribed),
         stored: e.stored,
         balance_residual: e.residual(),
         max_step_residual: report.max_residual,
@@ -464,12 +532,18 @@ fn nonlinear_model(s: &ThermalSetup) -> Result<NonlinearModel<'_>, solver::Solve
             heat_capacity: table(d.heat_capacity_rows())?,
         },
         convection: s
-            .convection_sets
+            .convection
             .iter()
-            .map(|set| FilmBc {
-                set: set.clone(),
-                film: s.inputs.film(),
-                ambient: s.inputs.convection.ambient,
+            .map(|c| FilmBc {
+                set: c.set.clone(),
+                film: match &s.model {
+                    super::Model::Mesh(_) => {
+                        let h = c.film_coefficient;
+                        Arc::new(move |_| h)
+                    }
+                    _ => s.inputs.film(),
+                },
+                ambient: c.ambient,
             })
             .collect(),
         radiation,
@@ -549,7 +623,7 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
             &initial,
             i.scheme,
             grid,
-            None,
+            s.prescribed.as_ref(),
             options,
             chosen.as_mut(),
             &mut observer,
@@ -563,6 +637,31 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         };
         let t = (report.factor_seconds, report.step_seconds);
         (energy_nonlinear(s, &report), path, t.0, t.1)
+    } else if s.steady {
+        let system = assemble_heat(&heat_model(s)).map_err(analysis)?;
+        assemble = clock.elapsed().as_secs_f64();
+        let (mut chosen, report) =
+            choose_solver(s.linear, &system.capacity.pattern, i.scheme).map_err(analysis)?;
+        solver_name = chosen.name();
+        linear = report;
+        let t0 = Instant::now();
+        let field =
+            solver::transient::solve_steady(&system, 0.0, s.prescribed.as_ref(), chosen.as_mut())
+                .map_err(analysis)?;
+        let factorize = t0.elapsed().as_secs_f64();
+        rec.observe(&Step {
+            step: 0,
+            time: 0.0,
+            temperature: &field,
+        });
+        rec.rise_integral =
+            (s.surface_probe.value(&field) - i.initial_temperature) * rec.stop.min(i.end_time);
+        (
+            steady_energy(&system, &field),
+            ThermalPath::Steady,
+            factorize,
+            0.0,
+        )
     } else {
         let system = assemble_heat(&heat_model(s)).map_err(analysis)?;
         assemble = clock.elapsed().as_secs_f64();
@@ -583,7 +682,7 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
             &initial,
             i.scheme,
             grid,
-            None,
+            s.prescribed.as_ref(),
             chosen.as_mut(),
             &mut observer,
         )

@@ -154,6 +154,7 @@ pub fn estimate_within(
             "mesh.size, mesh.hole_size_ratio or mesh.layers",
         ),
         super::Model::Strip(_) => ("mesh", "the [mesh] divisions"),
+        super::Model::Mesh(_) => ("mesh.file", "the imported mesh"),
     };
     let steps = s.inputs.steps.max(1) as f64;
     let limit = limits.seconds;

@@ -20,6 +20,8 @@ pub mod compare;
 pub mod elastic;
 pub mod estimate;
 pub mod load;
+pub mod mesh_model;
+pub mod mesh_schema;
 pub mod model;
 pub mod resolve;
 pub mod sanity;
@@ -40,8 +42,13 @@ use std::time::Instant;
 
 /// Resolve a parsed case and mesh its model.
 pub fn setup_case(ctx: &CaseContext, case: &ThermalCase) -> Result<ThermalSetup, CaseError> {
-    let inputs = resolve::resolve(ctx, &case.common)?;
     let model = match &case.model {
+        ModelSpec::Mesh(spec) => {
+            let mut common = case.common.clone();
+            let m = mesh_model::prepare(ctx, &mut common, spec)?;
+            let inputs = resolve::resolve(ctx, &common)?;
+            return Model::Mesh(Box::new(m)).build(ctx, inputs);
+        }
         ModelSpec::Strip { geometry, mesh } => Model::Strip(StripModel {
             geometry: *geometry,
             mesh: mesh.clone(),
@@ -51,6 +58,7 @@ pub fn setup_case(ctx: &CaseContext, case: &ThermalCase) -> Result<ThermalSetup,
             mesh: mesh.clone(),
         }),
     };
+    let inputs = resolve::resolve(ctx, &case.common)?;
     model.build(ctx, inputs)
 }
 
@@ -59,7 +67,12 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<ThermalSetup, CaseError> {
     let doc = crate::parse::parse_toml(ctx, text)?;
     let kind = match crate::ModelKind::of(ctx, &doc)? {
         crate::ModelKind::Thermal(k) => k,
-        _ => return Err(ctx.input_error("model", "expected a thermal model: strip2d or sector3d")),
+        _ => {
+            return Err(ctx.input_error(
+                "model",
+                "expected a thermal model: strip2d, sector3d or mesh",
+            ))
+        }
     };
     setup_case(ctx, &ThermalCase::parse(ctx, kind, doc)?)
 }

@@ -8,6 +8,7 @@
 //! sector of the vented (drilled) disc, coordinates (x, y, z) with z the depth, Hex20.
 
 use super::load::SpaceShape;
+use super::mesh_model::{MeshModel, MeshSummary, PAD_BAND};
 use super::resolve::{Band, LinearChoice, Resolved};
 use super::schema::{ProbeSpec, SectorGeometry, SectorMesh, StripGeometry, StripMesh};
 use crate::parse::{check_positive, check_range};
@@ -19,6 +20,7 @@ use serde::Serialize;
 use solver::heat::{interpolation_weights, locate};
 use solver::mapping::Geometry;
 use std::f64::consts::PI;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// The strip model: its geometry and `[mesh]` table.
@@ -40,6 +42,7 @@ pub struct SectorModel {
 pub enum Model {
     Strip(StripModel),
     Sector(SectorModel),
+    Mesh(Box<MeshModel>),
 }
 
 /// A mesh point as reported in `summary.json`.
@@ -57,6 +60,13 @@ pub enum Location {
         r: f64,
         theta_deg: f64,
     },
+    /// A point of an imported 3D mesh and its distance from the disc axis.
+    Mesh {
+        x: f64,
+        y: f64,
+        z: f64,
+        r: f64,
+    },
 }
 
 /// The mesh part of `summary.json`.
@@ -72,6 +82,17 @@ pub enum MeshInfo {
         spec: Box<SectorSpec>,
         report: Box<SectorReport>,
     },
+    Mesh(Box<MeshSummary>),
+}
+
+/// Convection on one face set (summary.json `convection.by_set`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SetFilm {
+    pub set: String,
+    /// h, W/(m² K)
+    pub film_coefficient: f64,
+    /// T∞, K
+    pub ambient: f64,
 }
 
 /// A probe located in the mesh: interpolation weights of the FE field at its point.
@@ -117,6 +138,13 @@ pub struct ThermalSetup {
     pub geometry: Geometry,
     /// Convection on these face sets.
     pub convection_sets: Vec<String>,
+    /// Convection per face set (mesh cases; strip and sector: one h and T∞ on all of
+    /// `convection_sets`).
+    pub convection: Vec<SetFilm>,
+    /// Prescribed nodal temperatures (mesh cases).
+    pub prescribed: Option<solver::transient::Prescribed>,
+    /// Steady analysis K T = f̄ instead of the transient (mesh cases).
+    pub steady: bool,
     /// Radiation: (emissivity, surroundings K, face sets) per `[[radiation]]` table.
     pub radiation: Vec<(f64, f64, Vec<String>)>,
     pub probes: Vec<Probe>,
@@ -161,6 +189,7 @@ impl Model {
         match self {
             Model::Strip(_) => "strip2d",
             Model::Sector(_) => "sector3d",
+            Model::Mesh(_) => "mesh",
         }
     }
 
@@ -169,13 +198,18 @@ impl Model {
         match self {
             Model::Strip(s) => s.geometry.name(),
             Model::Sector(_) => "solid",
+            Model::Mesh(m) => match m.geometry {
+                Geometry::Planar { .. } => "planar",
+                Geometry::Axisymmetric => "axisymmetric",
+                Geometry::Solid => "solid",
+            },
         }
     }
 
     /// The mesh coordinates of radius r, depth x and (sector) angle θ in degrees.
     pub fn probe_point(&self, r: f64, x: f64, theta_deg: Option<f64>) -> [f64; 3] {
         match self {
-            Model::Strip(_) => [r, x, 0.0],
+            Model::Strip(_) | Model::Mesh(_) => [r, x, 0.0],
             Model::Sector(s) => {
                 let t = theta_deg.unwrap_or(0.5 * s.sector.angle_deg).to_radians();
                 [r * t.cos(), r * t.sin(), x]
@@ -187,6 +221,13 @@ impl Model {
     pub fn location(&self, x: &[f64; 3]) -> Location {
         match self {
             Model::Strip(_) => Location::Strip { r: x[0], x: x[1] },
+            Model::Mesh(m) if m.frame.dim == 2 => Location::Strip { r: x[0], x: x[1] },
+            Model::Mesh(m) => Location::Mesh {
+                x: x[0],
+                y: x[1],
+                z: x[2],
+                r: m.frame.radius(x),
+            },
             Model::Sector(_) => Location::Sector {
                 x: x[0],
                 y: x[1],
@@ -197,11 +238,16 @@ impl Model {
         }
     }
 
-    /// The disc radius of a mesh point (strip: x₀; sector: √(x² + y²)).
-    pub fn radius_of(&self) -> fn(&[f64; 3]) -> f64 {
+    /// The disc radius of a mesh point (strip: x₀; sector: √(x² + y²); mesh: the
+    /// distance from its disc axis).
+    pub fn radius_of(&self) -> Arc<dyn Fn(&[f64; 3]) -> f64 + Send + Sync> {
         match self {
-            Model::Strip(_) => |x| x[0],
-            Model::Sector(_) => |x| x[0].hypot(x[1]),
+            Model::Strip(_) => Arc::new(|x| x[0]),
+            Model::Sector(_) => Arc::new(|x| x[0].hypot(x[1])),
+            Model::Mesh(m) => {
+                let f = m.frame;
+                Arc::new(move |x| f.radius(x))
+            }
         }
     }
 
@@ -209,6 +255,7 @@ impl Model {
         match self {
             Model::Strip(s) => mesh_strip(ctx, s, r),
             Model::Sector(s) => mesh_sector(ctx, s, r),
+            Model::Mesh(m) => mesh_file(ctx, m, r),
         }
     }
 
@@ -216,13 +263,39 @@ impl Model {
     pub fn build(self, ctx: &CaseContext, inputs: Resolved) -> Result<ThermalSetup, CaseError> {
         let m = self.mesh(ctx, &inputs)?;
         check_aspect(ctx, &m.info, &inputs)?;
-        let convection_sets = face_sets(
-            ctx,
-            "convection.sets",
-            inputs.convection.sets.as_ref(),
-            &m.mesh,
-            m.default_sets,
-        )?;
+        let (convection_sets, convection, prescribed, steady) = match &self {
+            Model::Mesh(mm) => {
+                let (sets, films) = mesh_convection(ctx, mm, &m.mesh)?;
+                let p = mesh_prescribed(ctx, mm, &m.mesh)?;
+                let steady = mm.spec.analysis == super::mesh_schema::AnalysisName::Steady;
+                if steady && inputs.nonlinear() {
+                    return Err(ctx.input_error(
+                        "analysis",
+                        "\"steady\" solves the linear model only: no temperature tables and no \
+                         [[radiation]]",
+                    ));
+                }
+                (sets, films, p, steady)
+            }
+            _ => {
+                let sets = face_sets(
+                    ctx,
+                    "convection.sets",
+                    inputs.convection.sets.as_ref(),
+                    &m.mesh,
+                    m.default_sets,
+                )?;
+                let films = sets
+                    .iter()
+                    .map(|set| SetFilm {
+                        set: set.clone(),
+                        film_coefficient: inputs.convection.film_coefficient,
+                        ambient: inputs.convection.ambient,
+                    })
+                    .collect();
+                (sets, films, None, false)
+            }
+        };
         let mut radiation = Vec::new();
         for (i, r) in inputs.radiation.iter().enumerate() {
             let key = format!("radiation[{i}].sets");
@@ -237,6 +310,9 @@ impl Model {
             mesh: m.mesh,
             geometry: m.geometry,
             convection_sets,
+            convection,
+            prescribed,
+            steady,
             radiation,
             probes,
             surface_probe,
@@ -280,6 +356,8 @@ fn check_aspect(ctx: &CaseContext, info: &MeshInfo, r: &Resolved) -> Result<(), 
             spec.size * spec.hole_size_ratio,
             "mesh.size",
         ),
+        // checked when the mesh was read, naming the file
+        MeshInfo::Mesh(_) => return Ok(()),
     };
     let aspect = quality.max_aspect_ratio;
     if aspect <= MAX_ASPECT_RATIO {
@@ -320,7 +398,10 @@ fn mesh_error(ctx: &CaseContext, e: mesh::MeshError) -> CaseError {
 pub fn solver_error(ctx: &CaseContext, model: &Model, e: solver::SolverError) -> CaseError {
     match e {
         e @ solver::SolverError::MemoryLimit { .. } => {
-            let (key, hint) = memory_key(matches!(model, Model::Sector(_)));
+            let (key, hint) = match model {
+                Model::Mesh(_) => ("mesh.file", "use a coarser mesh"),
+                _ => memory_key(matches!(model, Model::Sector(_))),
+            };
             ctx.input_error(key, format!("{e}; {hint}"))
         }
         other => CaseError::Analysis {
@@ -562,6 +643,9 @@ fn place_probes(
     r: &Resolved,
 ) -> Result<(Vec<Probe>, Probe), CaseError> {
     let re = r.band.effective_radius;
+    if let Model::Mesh(m) = model {
+        return place_mesh_probes(ctx, m, mesh, re);
+    }
     let h = r.disc_dims.half_thickness;
     let mut probes = Vec::new();
     if r.probes.is_empty() {
@@ -579,6 +663,176 @@ fn place_probes(
     let at = model.probe_point(re, 0.0, None);
     let surface = Probe::locate(ctx, mesh, "surface_re", at, "pad")?;
     Ok((probes, surface))
+}
+
+/// A mesh case: the pad band from its sets, the imported mesh's geometry.
+fn mesh_file(ctx: &CaseContext, m: &MeshModel, r: &Resolved) -> Result<Meshed, CaseError> {
+    let clock = Instant::now();
+    let mesh = m.mesh_with_band(ctx, &r.band)?;
+    let info = MeshInfo::Mesh(Box::new(m.summary(&mesh)));
+    Ok(Meshed {
+        mesh,
+        geometry: m.geometry,
+        info,
+        seconds: m.read_seconds + clock.elapsed().as_secs_f64(),
+        default_sets: &[],
+        cell_points: m.spec.mesh.cell_points,
+        face_points: m.spec.mesh.face_points,
+        flux_integral_exact: None,
+    })
+}
+
+/// The `[[convection]]` tables of a mesh case, checked against the mesh: the sets in
+/// order and one film per set (a set in two tables is an error).
+fn mesh_convection(
+    ctx: &CaseContext,
+    m: &MeshModel,
+    mesh: &Mesh,
+) -> Result<(Vec<String>, Vec<SetFilm>), CaseError> {
+    let mut sets = Vec::new();
+    let mut films = Vec::new();
+    for (i, c) in m.spec.convection.iter().enumerate() {
+        check_range(
+            ctx,
+            &format!("convection[{i}].film_coefficient"),
+            c.film_coefficient,
+            0.0,
+            1e6,
+            "W/(m² K)",
+        )?;
+        check_range(
+            ctx,
+            &format!("convection[{i}].ambient"),
+            c.ambient,
+            1.0,
+            5000.0,
+            "K",
+        )?;
+        for (j, name) in c.sets.iter().enumerate() {
+            let key = format!("convection[{i}].sets[{j}]");
+            if !mesh.face_sets.contains_key(name)
+                || name == PAD_BAND && !m.imported.mesh.face_sets.contains_key(name)
+            {
+                return Err(super::mesh_model::unknown_set(
+                    ctx,
+                    &key,
+                    name,
+                    m.imported.mesh.face_sets.keys(),
+                ));
+            }
+            if sets.contains(name) {
+                return Err(ctx.input_error(key, format!("set `{name}` already convects")));
+            }
+            sets.push(name.clone());
+            films.push(SetFilm {
+                set: name.clone(),
+                film_coefficient: c.film_coefficient,
+                ambient: c.ambient,
+            });
+        }
+    }
+    Ok((sets, films))
+}
+
+/// The `[[temperature]]` tables of a mesh case: node sets (or face sets' nodes) with a
+/// constant temperature each; a node given two different temperatures is an error.
+fn mesh_prescribed(
+    ctx: &CaseContext,
+    m: &MeshModel,
+    mesh: &Mesh,
+) -> Result<Option<solver::transient::Prescribed>, CaseError> {
+    if m.spec.temperature.is_empty() {
+        return Ok(None);
+    }
+    let mut value = std::collections::BTreeMap::new();
+    for (i, t) in m.spec.temperature.iter().enumerate() {
+        check_range(
+            ctx,
+            &format!("temperature[{i}].temperature"),
+            t.temperature,
+            1.0,
+            5000.0,
+            "K",
+        )?;
+        let nodes = match mesh.node_sets.get(&t.set) {
+            Some(n) => n.clone(),
+            None => mesh.face_set_nodes(&t.set).ok_or_else(|| {
+                let mut known: Vec<&String> = m.imported.mesh.node_sets.keys().collect();
+                known.extend(m.imported.mesh.face_sets.keys());
+                known.sort();
+                known.dedup();
+                super::mesh_model::unknown_set(
+                    ctx,
+                    &format!("temperature[{i}].set"),
+                    &t.set,
+                    known.into_iter(),
+                )
+            })?,
+        };
+        for n in nodes {
+            if let Some(old) = value.insert(n, t.temperature) {
+                if old != t.temperature {
+                    return Err(ctx.input_error(
+                        format!("temperature[{i}].set"),
+                        format!(
+                            "node {} of `{}` already has the temperature {old} K",
+                            m.imported.node_ids[n], t.set
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(Some(solver::transient::Prescribed {
+        dofs: value.keys().copied().collect(),
+        values: value.values().copied().collect(),
+    }))
+}
+
+/// The probes of a mesh case (points in mesh coordinates; without any, `surface` at the
+/// pad-band node nearest the effective radius) and the surface point of the seed check.
+fn place_mesh_probes(
+    ctx: &CaseContext,
+    m: &MeshModel,
+    mesh: &Mesh,
+    re: f64,
+) -> Result<(Vec<Probe>, Probe), CaseError> {
+    let node = m.surface_node(mesh, re);
+    let at = mesh.coords[node];
+    let surface = |name: &str| Probe {
+        name: name.into(),
+        point: at,
+        weights: vec![(node, 1.0)],
+    };
+    let mut probes = Vec::new();
+    if m.spec.probe.is_empty() {
+        probes.push(surface("surface"));
+    }
+    for (i, p) in m.spec.probe.iter().enumerate() {
+        let spec = ProbeSpec {
+            name: p.name.clone(),
+            r: 0.0,
+            x: 0.0,
+            theta_deg: None,
+        };
+        check_probe_name(ctx, i, &spec, &probes)?;
+        let key = format!("probe[{i}].point");
+        let dim = mesh.dim();
+        let ok = p.point.len() == 3 || (dim == 2 && p.point.len() == 2);
+        if !ok || p.point.iter().any(|v| !v.is_finite()) {
+            return Err(ctx.input_error(
+                key,
+                format!("{:?} must be {dim} finite coordinates, m", p.point),
+            ));
+        }
+        let point = [
+            p.point[0],
+            p.point[1],
+            p.point.get(2).copied().unwrap_or(0.0),
+        ];
+        probes.push(Probe::locate(ctx, mesh, &p.name, point, &key)?);
+    }
+    Ok((probes, surface("surface_re")))
 }
 
 /// Probe names must be non-empty, unique and usable as CSV column names.

@@ -58,6 +58,7 @@ pub fn first_axial_element(s: &ThermalSetup) -> f64 {
             t / (0..n).map(|k| q.powi(k as i32)).sum::<f64>()
         }
         (Model::Sector(m), _) => t / m.mesh.layers.max(1) as f64,
+        (Model::Mesh(m), _) => m.first_element_depth(&s.mesh),
         (Model::Strip(_), _) => t,
     }
 }
@@ -109,6 +110,10 @@ pub fn check(
     }
     let a = disc.diffusivity();
     let t_b = disc.penetration_time(l_e);
+    if s.steady {
+        // no time steps and no penetration depth in a steady solve
+        return Ok(w);
+    }
     if r.dt > STEP_PENETRATION_LIMIT * t_b {
         warn(
             "time_step",

@@ -1000,6 +1000,8 @@ pub enum ModelSpec {
         mesh: SectorMesh,
         compare: Compare,
     },
+    /// `model = "mesh"`: an imported mesh.
+    Mesh(Box<super::mesh_schema::MeshSpec>),
 }
 
 /// Extra field files of the stress pass: one per named stress time at most.
@@ -1032,6 +1034,7 @@ pub struct ThermalCase {
 pub enum ThermalKind {
     Strip,
     Sector,
+    Mesh,
 }
 
 /// The [`Common`] part of a strip or sector document (the two share these tables).
@@ -1105,6 +1108,20 @@ impl ThermalCase {
                         mesh: d.mesh,
                         compare: d.compare,
                     },
+                }
+            }
+            ThermalKind::Mesh => {
+                let d: super::mesh_schema::MeshDoc = from_table(ctx, "", doc)?;
+                d.time.check_output_budget(
+                    ctx,
+                    stress_files(&d.stress),
+                    None,
+                    arrays(&d.stress),
+                )?;
+                let (common, spec) = d.split(ctx, load)?;
+                ThermalCase {
+                    common,
+                    model: ModelSpec::Mesh(Box::new(spec)),
                 }
             }
         })

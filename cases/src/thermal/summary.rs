@@ -37,6 +37,10 @@ pub struct Convection {
     /// h(V) = film_coefficient + coefficient · V^exponent (V in m/s), when given
     #[serde(skip_serializing_if = "Option::is_none")]
     pub speed_law: Option<super::schema::SpeedLaw>,
+    /// mesh cases: h and T∞ of each set (`film_coefficient`/`ambient` above are then 0
+    /// and the first set's ambient)
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub by_set: Vec<super::model::SetFilm>,
 }
 
 /// `max_temperature`: over all nodes and steps.
@@ -187,6 +191,10 @@ impl ThermalSummary {
                 ambient: i.convection.ambient,
                 sets: s.convection_sets.clone(),
                 speed_law: i.convection.speed_law.clone(),
+                by_set: match s.model {
+                    super::Model::Mesh(_) => s.convection.clone(),
+                    _ => Vec::new(),
+                },
             },
             initial_temperature: i.initial_temperature,
             load: i.load.summary.clone(),
