@@ -19,6 +19,7 @@ What it sets up, from the result's summary.json:
   - planar strip: the axial (y) coordinate scaled so the strip is 1/4 as deep as it is
     wide (a 3 mm x 85 mm strip is otherwise a sliver); the scale is in the view title;
   - sector: shown as is, seen from the friction face (z = 0);
+  - mesh (an imported 3D mesh): shown as is, seen obliquely from below z = 0;
   - colours unlit (Ambient 1, Diffuse 0), so the colour bar reads true on every face.
 """
 
@@ -110,6 +111,8 @@ CAMERA = {
     "strip2d/planar": ([0.0, 0.0, 1.0], [0.0, 1.0, 0.0]),
     "strip2d/axisymmetric": ([0.5, -0.9, 0.6], [0.0, 1.0, 0.0]),
     "sector3d": ([0.3, -0.4, -1.0], [0.0, -1.0, 0.0]),
+    # an imported 3D mesh: seen obliquely from below z = 0 (the seed's outboard face)
+    "mesh": ([0.5, -0.6, -1.0], [0.0, 0.0, 1.0]),
 }
 
 

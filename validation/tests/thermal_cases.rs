@@ -13,7 +13,7 @@
 //! case with stress has `stress.pvd` (with `temperature`, `displacement`, `stress`,
 //! `von_mises`, `principal_1`) and a `stress_history.csv` with one row per stress
 //! solve of `summary.json`; thermal cases
-//! (`strip2d`, `sector3d`) also have `result.pvd` whose every `result_NNNN.vtu` exists,
+//! (`strip2d`, `sector3d`, `mesh`) also have `result.pvd` whose every `result_NNNN.vtu` exists,
 //! `nodes`/`elements` > 0, a finite `max_temperature.value` ≥ the initial temperature and
 //! a balance residual < 1e-8. Per-case wall time is printed (dev profile) so slow cases
 //! can be given coarse settings.
@@ -77,7 +77,7 @@ fn check_outputs(file: &Path, model: &str, dir: &Path) -> Result<String, String>
     if summary["model"].as_str() != Some(model) {
         return Err(ctx(format!("summary model {} ≠ {model}", summary["model"])));
     }
-    let thermal = model == "strip2d" || model == "sector3d";
+    let thermal = model == "strip2d" || model == "sector3d" || model == "mesh";
     for entry in std::fs::read_dir(dir).map_err(|e| ctx(e.to_string()))? {
         let p = entry.map_err(|e| ctx(e.to_string()))?.path();
         if p.extension().is_some_and(|e| e == "csv") {
