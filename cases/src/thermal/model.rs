@@ -240,7 +240,7 @@ impl Model {
 
     /// The disc radius of a mesh point (strip: x₀; sector: √(x² + y²); mesh: the
     /// distance from its disc axis).
-    pub fn radius_of(&self) -> Arc<dyn Fn(&[f64; 3]) -> f64 + Send + Sync> {
+    pub fn radius_of(&self) -> solver::heat::SpaceFn {
         match self {
             Model::Strip(_) => Arc::new(|x| x[0]),
             Model::Sector(_) => Arc::new(|x| x[0].hypot(x[1])),

@@ -132,6 +132,7 @@ fn unknown_key_in_each_sub_table() {
         let own: &[&str] = match kind {
             ThermalKind::Strip => &[],
             ThermalKind::Sector => &["sector", "compare"],
+            ThermalKind::Mesh => unreachable!("KINDS lists strip and sector"),
         };
         for table in common.iter().chain(own) {
             let text = vehicle(name, "", "")
