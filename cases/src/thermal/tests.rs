@@ -39,7 +39,10 @@ fn vehicle(model: &str, top: &str, extra: &str) -> String {
 fn parse(kind: ThermalKind, text: &str) -> Result<ThermalCase, CaseError> {
     let table = crate::parse::parse_toml(&ctx(), text)?;
     let case = ThermalCase::parse(&ctx(), kind, table)?;
-    super::resolve::resolve(&ctx(), &case.common)?;
+    // a mesh case's disc dimensions come from its mesh file (resolved in setup_case)
+    if kind != ThermalKind::Mesh {
+        super::resolve::resolve(&ctx(), &case.common)?;
+    }
     Ok(case)
 }
 
