@@ -88,7 +88,13 @@ pub fn short_line(o: &CaseOutcome) -> String {
 /// A number to 6 significant digits, without trailing zeros in the exponent form.
 pub fn significant(x: f64) -> String {
     if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
-        let digits = (5 - x.abs().log10().floor() as i32).clamp(0, 9) as usize;
+        // log10(0) = −∞ would overflow the subtraction: 0 prints with 5 decimals
+        let magnitude = if x == 0.0 {
+            0
+        } else {
+            x.abs().log10().floor() as i32
+        };
+        let digits = (5 - magnitude).clamp(0, 9) as usize;
         format!("{x:.digits$}")
     } else {
         format!("{x:.5e}")
@@ -240,4 +246,15 @@ pub fn metrics_with_location(o: &CaseOutcome, w: &Written) -> Vec<(String, f64)>
         m.push(("max_temperature_r".into(), r));
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    /// Zero (a steady run's time, a zero rise) prints instead of overflowing.
+    #[test]
+    fn significant_prints_zero_and_magnitudes() {
+        assert_eq!(super::significant(0.0), "0.00000");
+        assert_eq!(super::significant(318.62593), "318.626");
+        assert_eq!(super::significant(8.1e6), "8.10000e6");
+    }
 }

@@ -26,6 +26,9 @@
 //!   same case as `model = "mesh"` on the strip's mesh written to `.msh` and read back,
 //!   with the friction face cut by the pad radii and the convection sets given by name:
 //!   probe histories agree to 1e-9 K, the heat in to 1e-12 relative.
+//! - **stress** (Tet10, Hex20): a uniform 100 K rise with rollers on x = 0, y = 0, z = 0
+//!   (constraints by set name) is a free expansion: von Mises < 1e-6 E α ΔT and the far
+//!   corner displaced by α ΔT |(L, W, H)| to 1e-9 (measured: 5e-6 Pa, exact to print).
 //! - **bad input**: unknown set names in every place a set is named → an input error
 //!   naming the key; a 2D mesh without `mesh.geometry`; a key not in the schema; a
 //!   distorted element named by its id.
@@ -446,4 +449,66 @@ fn mesh_distorted_element_is_an_error_naming_it() {
     let (k, reason) = input_key(setup_in(dir.path(), &text));
     assert_eq!(k, "mesh.file");
     assert!(reason.contains("element 1 is badly distorted"), "{reason}");
+}
+
+/// Stress on an imported mesh: a uniform rise ΔT = 100 K (steady, no flux, the end x = L
+/// convecting to 400 K) with rollers on the three planes x = 0, y = 0, z = 0 is a free
+/// expansion: zero stress (below 1e-6 of E α ΔT) and the farthest corner displaced by
+/// α ΔT |(L, W, H)| (1e-9 relative), on Tet10 and Hex20.
+#[test]
+fn mesh_stress_free_expansion_tet10_hex20() {
+    for file in ["slab_tet10.msh", "slab_hex20.msh"] {
+        let dir = tempfile::tempdir().unwrap();
+        let text = format!(
+            r#"
+name = "free"
+model = "mesh"
+analysis = "steady"
+initial_temperature = 300.0
+[mesh]
+file = "{}"
+pad_set = "xmin"
+[disc]
+material = "cast_iron"
+[[convection]]
+sets = ["xmax"]
+film_coefficient = 40.0
+ambient = 400.0
+{}
+[stress]
+enabled = true
+reference_temperature = 300.0
+[[stress.constraints]]
+set = "xmin"
+component = "x"
+[[stress.constraints]]
+set = "ymin"
+component = "y"
+[[stress.constraints]]
+set = "zmin"
+component = "z"
+"#,
+            gmsh(file),
+            STEADY_LOAD.replace("20000.0", "0.0")
+        );
+        let case = dir.path().join("free.toml");
+        std::fs::write(&case, text).unwrap();
+        let out = dir.path().join("out");
+        cases::run_case(&case, &out).unwrap_or_else(|e| panic!("{e}"));
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        let disc = &s["materials"]["disc"];
+        let (e, alpha) = (
+            disc["young_modulus"].as_f64().unwrap(),
+            disc["thermal_expansion"].as_f64().unwrap(),
+        );
+        let st = &s["stress"];
+        let vm = st["max_von_mises"]["value"].as_f64().unwrap();
+        let u = st["times"][0]["max_displacement"].as_f64().unwrap();
+        let exact = alpha * 100.0 * (0.1f64.powi(2) + 2.0 * 0.02f64.powi(2)).sqrt();
+        println!("{file}: von Mises {vm:.3e} Pa, max |u| {u:.6e} m (exact {exact:.6e} m)");
+        assert!(vm < 1e-6 * e * alpha * 100.0, "{file}: {vm} Pa");
+        assert!((u - exact).abs() < 1e-9 * exact, "{file}: {u} vs {exact}");
+    }
 }
