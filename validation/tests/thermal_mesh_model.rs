@@ -512,3 +512,45 @@ component = "z"
         assert!((u - exact).abs() < 1e-9 * exact, "{file}: {u} vs {exact}");
     }
 }
+
+/// The shipped example's Gmsh script builds the disc it documents: run
+/// `cases/seeds/mesh/vented_sector.py` into a temporary file and check the Tet10 mesh's
+/// volume and friction area against the geometry in closed form (two ring sectors of
+/// angle φ, area φ/2 (R² − r²) each, and a vane of width w across the channel height c,
+/// trimmed by the rims: c ∫_{−w/2}^{w/2} (√(R² − y²) − √(r² − y²)) dy), to 1e-4 (curved
+/// second-order faces), and that every set the seed case names exists.
+#[test]
+fn mesh_vented_sector_script_builds_the_documented_disc() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("vs.msh");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../cases/seeds/mesh/vented_sector.py");
+    let run = std::process::Command::new("python3")
+        .arg(&script)
+        .arg(&out)
+        .output()
+        .expect("python3");
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let im = mesh::import::read_mesh(&out).unwrap();
+    assert_eq!(im.mesh.kind, mesh::CellKind::Tet10);
+    let (r, big, t, c, w, phi) = (0.090f64, 0.150f64, 0.007, 0.010, 0.006, 20f64.to_radians());
+    let f = |y: f64, a: f64| 0.5 * (y * (a * a - y * y).sqrt() + a * a * (y / a).asin());
+    let vane = c * 2.0 * ((f(w / 2.0, big) - f(0.0, big)) - (f(w / 2.0, r) - f(0.0, r)));
+    let ring = 0.5 * phi * (big * big - r * r);
+    let volume = 2.0 * ring * t + vane;
+    let v = mesh::quality::total_measure(&im.mesh);
+    assert!((v - volume).abs() < 1e-4 * volume, "volume {v} vs {volume}");
+    let a = mesh::quality::face_set_measure(&im.mesh, "friction").unwrap();
+    assert!(
+        (a - 2.0 * ring).abs() < 1e-4 * 2.0 * ring,
+        "friction {a} vs {}",
+        2.0 * ring
+    );
+    for set in ["friction", "vent", "inner_rim", "outer_rim", "cuts"] {
+        assert!(im.mesh.face_sets.contains_key(set), "{set}");
+    }
+    assert!(im.cell_sets.contains_key("disc"));
+}

@@ -86,6 +86,9 @@ pub struct MeshSummary {
     pub cell_kind: String,
     pub frame: Frame,
     pub pad_band_faces: usize,
+    /// ∫ dΓ over the heated faces with the geometry's measure (planar: per metre of
+    /// depth; axisymmetric: the full annulus), m²: compare with the band you meant
+    pub pad_band_area: f64,
     pub quality: QualityReport,
     pub node_sets: Vec<String>,
     pub face_sets: Vec<String>,
@@ -446,6 +449,8 @@ impl MeshModel {
             cell_kind: format!("{:?}", mesh.kind),
             frame: self.frame,
             pad_band_faces: mesh.face_sets[PAD_BAND].len(mesh.face_kind()),
+            pad_band_area: solver::heat::face_set_measure(mesh, PAD_BAND, self.geometry)
+                .unwrap_or(f64::NAN),
             quality: self.quality.clone(),
             node_sets: im.mesh.node_sets.keys().cloned().collect(),
             face_sets: im.mesh.face_sets.keys().cloned().collect(),
