@@ -23,12 +23,15 @@
 //!   them, stored ∫ρc(T − T₀)dΩ at the end; the trapezoidal `heat_in` differs from it by
 //!   the time discretisation, reported apart).
 //! - **strip via the mesh model**: the `strip2d` case (planar and axisymmetric) and the
-//!   same case as `model = "mesh"` on the strip's mesh written to `.msh` and read back,
+//!   same case as `model = "mesh"` on the strip's mesh written to `.msh` (binary) and to
+//!   `.inp` and read back,
 //!   with the friction face cut by the pad radii and the convection sets given by name:
 //!   probe histories agree to 1e-9 K, the heat in to 1e-12 relative.
 //! - **stress** (Tet10, Hex20): a uniform 100 K rise with rollers on x = 0, y = 0, z = 0
 //!   (constraints by set name) is a free expansion: von Mises < 1e-6 E α ΔT and the far
 //!   corner displaced by α ΔT |(L, W, H)| to 1e-9 (measured: 5e-6 Pa, exact to print).
+//! - **friction face from the normal**: without a named set, the boundary faces facing
+//!   `mesh.normal` are the set "zmin" exactly, and the run is identical.
 //! - **bad input**: unknown set names in every place a set is named → an input error
 //!   naming the key; a 2D mesh without `mesh.geometry`; a key not in the schema; a
 //!   distorted element named by its id.
@@ -238,6 +241,25 @@ ambient = 320.0
     )
 }
 
+/// Without `friction_set`/`pad_set` the friction face is every boundary face facing
+/// `mesh.normal` (within 1°): on the slab, normal −z selects exactly the faces of the set
+/// "zmin", and the run equals the one naming it (identical histories).
+#[test]
+fn mesh_friction_face_from_the_normal_equals_the_named_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let named = braking_case(&gmsh("slab_tet10.msh"), "", "zmin", ["zmax", "xmax"]);
+    let by_normal = named.replace("friction_set = \"zmin\"", "normal = [0.0, 0.0, -1.0]");
+    let (s1, r1) = run_in(dir.path(), &named);
+    let (s2, r2) = run_in(dir.path(), &by_normal);
+    let mut a = s1.mesh.face_sets["pad_band"].nodes.clone();
+    let mut b = s2.mesh.face_sets["pad_band"].nodes.clone();
+    assert!(!a.is_empty());
+    a.sort_unstable();
+    b.sort_unstable();
+    assert_eq!(a, b);
+    assert_eq!(r1.history, r2.history);
+}
+
 #[test]
 fn mesh_transient_energy_balance() {
     for (file, extra, friction, sets) in [
@@ -314,6 +336,8 @@ fn mesh_strip_from_msh_equals_strip2d() {
         let msh = mesh::import::write::to_msh(&s1.mesh, &Default::default(), true);
         let path: PathBuf = dir.path().join("strip.msh");
         std::fs::write(&path, msh).unwrap();
+        let inp = mesh::import::write::to_inp(&s1.mesh, &Default::default()).unwrap();
+        std::fs::write(dir.path().join("strip.inp"), inp).unwrap();
         let text = format!(
             r#"
 name = "strip-mesh"
@@ -346,23 +370,25 @@ point = [0.1, 0.003]
 "#,
             material()
         );
-        let (s2, r2) = run_in(dir.path(), &text);
-        assert_eq!(s1.mesh.num_nodes(), s2.mesh.num_nodes());
-        assert_eq!(
-            s1.mesh.face_sets["pad_band"].nodes.len(),
-            s2.mesh.face_sets["pad_band"].nodes.len()
-        );
-        let mut worst: f64 = 0.0;
-        for (a, b) in r1.history.iter().zip(&r2.history) {
-            for (x, y) in a.iter().zip(b) {
-                worst = worst.max((x - y).abs());
+        for file in ["strip.msh", "strip.inp"] {
+            let (s2, r2) = run_in(dir.path(), &text.replace("strip.msh", file));
+            assert_eq!(s1.mesh.num_nodes(), s2.mesh.num_nodes());
+            assert_eq!(
+                s1.mesh.face_sets["pad_band"].nodes.len(),
+                s2.mesh.face_sets["pad_band"].nodes.len()
+            );
+            let mut worst: f64 = 0.0;
+            for (a, b) in r1.history.iter().zip(&r2.history) {
+                for (x, y) in a.iter().zip(b) {
+                    worst = worst.max((x - y).abs());
+                }
             }
+            println!("{geometry} {file}: largest probe difference {worst:.3e} K");
+            assert!(worst < 1e-9, "{geometry}: {worst:e} K");
+            let (h1, h2) = (r1.energy.heat_in, r2.energy.heat_in);
+            assert!((h1 - h2).abs() < 1e-12 * h1, "{h1} vs {h2}");
+            assert!((r1.max_value - r2.max_value).abs() < 1e-9);
         }
-        println!("{geometry}: largest probe difference {worst:.3e} K");
-        assert!(worst < 1e-9, "{geometry}: {worst:e} K");
-        let (h1, h2) = (r1.energy.heat_in, r2.energy.heat_in);
-        assert!((h1 - h2).abs() < 1e-12 * h1, "{h1} vs {h2}");
-        assert!((r1.max_value - r2.max_value).abs() < 1e-9);
     }
 }
 
