@@ -1,9 +1,10 @@
-//! The thermal case pipeline of `strip2d` and `sector3d`, one way for both:
+//! The thermal case pipeline of `strip2d`, `sector3d` and `mesh` (an imported mesh,
+//! [`mesh_model`], [`mesh_schema`]), one way for all:
 //!
 //! ```text
 //!   schema   the typed case file (parsed once from the document table)
 //!   resolve  materials, pad band, the load's flux q(r, t), end time and scheme
-//!   model    mesh, face sets, boundary conditions, probes (strip or sector)
+//!   model    mesh, face sets, boundary conditions, probes (strip, sector or file)
 //!   estimate run time, memory and output size from the mesh, refused over the limits
 //!   analysis assemble C, K, f(t); integrate; record probes, extremes, fields, energy
 //!   stress   optional one-way coupled elastic solves at chosen times
