@@ -80,6 +80,13 @@ pub fn deck(ctx: &CaseContext, s: &ThermalSetup) -> Result<Deck, CaseError> {
             StripGeometry::Axisymmetric => ("CAX8", None),
         },
         Model::Sector(_) => ("DC3D20", None),
+        Model::Mesh(_) => {
+            return Err(ctx.input_error(
+                "model",
+                "\"mesh\" cases are not exported yet (their mesh is already a Gmsh or \
+                 CalculiX file); export supports \"strip2d\" and \"sector3d\"",
+            ))
+        }
     };
     let mut notes = Vec::new();
     if let Scheme::Bdf2 | Scheme::Theta { theta: ..1.0 } = i.scheme {
@@ -228,6 +235,9 @@ fn check_linear(ctx: &CaseContext, s: &ThermalSetup) -> Result<(), CaseError> {
     }
     if i.convection.speed_law.is_some() {
         return refuse("convection.speed_law", "a speed-dependent film coefficient");
+    }
+    if i.cycle.is_some() {
+        return refuse("load.cycle", "a duty cycle");
     }
     Ok(())
 }

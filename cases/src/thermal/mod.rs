@@ -1,9 +1,10 @@
-//! The thermal case pipeline of `strip2d` and `sector3d`, one way for both:
+//! The thermal case pipeline of `strip2d`, `sector3d` and `mesh` (an imported mesh,
+//! [`mesh_model`], [`mesh_schema`]), one way for all:
 //!
 //! ```text
 //!   schema   the typed case file (parsed once from the document table)
 //!   resolve  materials, pad band, the load's flux q(r, t), end time and scheme
-//!   model    mesh, face sets, boundary conditions, probes (strip or sector)
+//!   model    mesh, face sets, boundary conditions, probes (strip, sector or file)
 //!   estimate run time, memory and output size from the mesh, refused over the limits
 //!   analysis assemble C, K, f(t); integrate; record probes, extremes, fields, energy
 //!   stress   optional one-way coupled elastic solves at chosen times
@@ -21,6 +22,8 @@ pub mod cycle;
 pub mod elastic;
 pub mod estimate;
 pub mod load;
+pub mod mesh_model;
+pub mod mesh_schema;
 pub mod model;
 pub mod resolve;
 pub mod sanity;
@@ -41,8 +44,13 @@ use std::time::Instant;
 
 /// Resolve a parsed case and mesh its model.
 pub fn setup_case(ctx: &CaseContext, case: &ThermalCase) -> Result<ThermalSetup, CaseError> {
-    let inputs = resolve::resolve(ctx, &case.common)?;
     let model = match &case.model {
+        ModelSpec::Mesh(spec) => {
+            let mut common = case.common.clone();
+            let m = mesh_model::prepare(ctx, &mut common, spec)?;
+            let inputs = resolve::resolve(ctx, &common)?;
+            return Model::Mesh(Box::new(m)).build(ctx, inputs);
+        }
         ModelSpec::Strip { geometry, mesh } => Model::Strip(StripModel {
             geometry: *geometry,
             mesh: mesh.clone(),
@@ -52,6 +60,7 @@ pub fn setup_case(ctx: &CaseContext, case: &ThermalCase) -> Result<ThermalSetup,
             mesh: mesh.clone(),
         }),
     };
+    let inputs = resolve::resolve(ctx, &case.common)?;
     model.build(ctx, inputs)
 }
 
@@ -60,7 +69,12 @@ pub fn setup(ctx: &CaseContext, text: &str) -> Result<ThermalSetup, CaseError> {
     let doc = crate::parse::parse_toml(ctx, text)?;
     let kind = match crate::ModelKind::of(ctx, &doc)? {
         crate::ModelKind::Thermal(k) => k,
-        _ => return Err(ctx.input_error("model", "expected a thermal model: strip2d or sector3d")),
+        _ => {
+            return Err(ctx.input_error(
+                "model",
+                "expected a thermal model: strip2d, sector3d or mesh",
+            ))
+        }
     };
     setup_case(ctx, &ThermalCase::parse(ctx, kind, doc)?)
 }
