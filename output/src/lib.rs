@@ -48,4 +48,4 @@ pub use vtu::{
     write_vtu, write_vtu_with, CellType, Cells, Compression, DataFormat, Field, FieldData, VtuData,
     VtuOptions, BLOCK_SIZE, STANDARD_UNITS, TENSOR_COMPONENTS,
 };
-pub use vtu_read::{read_vtu_fields, VtuFields};
+pub use vtu_read::{read_vtu_fields, read_vtu_fields_and_cells, VtuCells, VtuFields};

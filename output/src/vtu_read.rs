@@ -40,10 +40,36 @@ impl VtuFields {
     }
 }
 
+/// The cells of one `.vtu`: VTK type id per cell and the flat connectivity, cell `e`
+/// being `connectivity[offsets[e − 1]..offsets[e]]` (`offsets[−1]` = 0).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct VtuCells {
+    pub types: Vec<u8>,
+    pub offsets: Vec<usize>,
+    pub connectivity: Vec<usize>,
+}
+
 /// Read the points and the scalar `Float64` point arrays `names` of the `.vtu` at `path`.
 ///
 /// An array that is absent, not a scalar or not `Float64` is an error naming it.
 pub fn read_vtu_fields(path: &Path, names: &[&str]) -> Result<VtuFields, OutputError> {
+    read_vtu(path, names, false).map(|(f, _)| f)
+}
+
+/// [`read_vtu_fields`] and the cells (`Int64` `connectivity` and `offsets`, `UInt8`
+/// `types`), for interpolation with the element shape functions.
+pub fn read_vtu_fields_and_cells(
+    path: &Path,
+    names: &[&str],
+) -> Result<(VtuFields, VtuCells), OutputError> {
+    read_vtu(path, names, true)
+}
+
+fn read_vtu(
+    path: &Path,
+    names: &[&str],
+    with_cells: bool,
+) -> Result<(VtuFields, VtuCells), OutputError> {
     let bytes = fs::read(path).map_err(|e| OutputError::io(path, "read", e))?;
     let head_len = find_bytes(&bytes, b"<AppendedData")
         .ok_or_else(|| parse_err(path, "no <AppendedData> (only appended raw files are read)"))?;
@@ -118,7 +144,50 @@ pub fn read_vtu_fields(path: &Path, names: &[&str]) -> Result<VtuFields, OutputE
             read(tag, &format!("point array {name:?}"), 1)?,
         ));
     }
-    Ok(VtuFields { points, arrays })
+    let mut cells = VtuCells::default();
+    if with_cells {
+        let tags = data_arrays(section(xml, "Cells"));
+        let find = |name: &str, ty: &str| -> Result<Vec<u8>, OutputError> {
+            let (tag, _) = tags
+                .iter()
+                .find(|(t, _)| attr(t, "Name").as_deref() == Some(name))
+                .ok_or_else(|| parse_err(path, format!("no cell array {name:?}")))?;
+            if attr(tag, "type").as_deref() != Some(ty) {
+                return Err(parse_err(path, format!("cell array {name:?} is not {ty}")));
+            }
+            let offset: usize = attr(tag, "offset")
+                .and_then(|o| o.parse().ok())
+                .ok_or_else(|| parse_err(path, format!("{name}: not appended (no offset)")))?;
+            decode(path, data, offset, zlib, name)
+        };
+        let ints = |raw: Vec<u8>, name: &str| -> Result<Vec<usize>, OutputError> {
+            raw.chunks_exact(8)
+                .map(|c| {
+                    let v = i64::from_le_bytes(c.try_into().unwrap_or([0; 8]));
+                    usize::try_from(v)
+                        .map_err(|_| parse_err(path, format!("{name}: negative entry {v}")))
+                })
+                .collect()
+        };
+        cells.connectivity = ints(find("connectivity", "Int64")?, "connectivity")?;
+        cells.offsets = ints(find("offsets", "Int64")?, "offsets")?;
+        cells.types = find("types", "UInt8")?;
+        let bad_end = cells
+            .offsets
+            .last()
+            .is_some_and(|&e| e != cells.connectivity.len());
+        if cells.types.len() != cells.offsets.len()
+            || bad_end
+            || cells.offsets.windows(2).any(|w| w[1] < w[0])
+            || cells.connectivity.iter().any(|&i| i >= npoint)
+        {
+            return Err(parse_err(
+                path,
+                "inconsistent cells (types, offsets and connectivity do not agree)",
+            ));
+        }
+    }
+    Ok((VtuFields { points, arrays }, cells))
 }
 
 /// The little-endian u64 at `data[at..at + 8]`.
@@ -214,6 +283,10 @@ mod tests {
         assert_eq!(got.points, points);
         assert_eq!(got.array("temperature").unwrap(), t.as_slice());
         assert_eq!(got.array("temperature_rise").unwrap(), rise.as_slice());
+        let (_, cells) = read_vtu_fields_and_cells(&path, &[]).unwrap();
+        assert_eq!(cells.types, vec![23]);
+        assert_eq!(cells.offsets, vec![8]);
+        assert_eq!(cells.connectivity, conn);
         let err = read_vtu_fields(&path, &["von_mises"])
             .unwrap_err()
             .to_string();

@@ -2,12 +2,18 @@
 //!
 //! Coordinates: strip points are (r, x, 0), x the depth below the friction face; sector
 //! points are (x, y, z) with z the depth and θ = atan2(y, x). A temperature at a point that
-//! is not a probe is taken at the **nearest stored node** of the **nearest stored time**
-//! (the field files are written every `time.output_every` steps): no interpolation in
-//! space or time, and the note of the comparison row says which file, time and node were
-//! used. Probes are interpolated by the solver at every step and should be preferred.
+//! is not a probe is the FE field there: the cell containing the point is found and
+//! `T(ξ) = Σ_i N_i(ξ) T_i` evaluated with its shape functions (the cells are read from the
+//! field file). In time the stored files (written every `time.output_every` steps) are
+//! interpolated linearly, so between them the value is an approximation of the solution
+//! that was computed; the note of the comparison row names the files, times and cell.
+//! Probes are interpolated by the solver at every step and should be preferred.
 
-use output::{read_vtu_fields, PvdEntry, VtuFields};
+use std::path::Path;
+
+use mesh::locate::{interpolation_weights, PointLocator};
+use mesh::{CellKind, Mesh};
+use output::{read_vtu_fields, read_vtu_fields_and_cells, PvdEntry, VtuCells, VtuFields};
 
 use crate::case::CaseResult;
 
@@ -35,20 +41,73 @@ fn nearest_entry(entries: &[PvdEntry], t: f64) -> Option<&PvdEntry> {
         .min_by(|a, b| (a.time - t).abs().total_cmp(&(b.time - t).abs()))
 }
 
-fn nearest_node(points: &[[f64; 3]], p: [f64; 3]) -> Option<(usize, f64)> {
-    points
-        .iter()
-        .enumerate()
-        .map(|(k, q)| {
-            (
-                k,
-                ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2)).sqrt(),
-            )
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
+/// The stored times around `t`: `(first, second, weight of second)`; one entry (weight 0)
+/// when t is a stored time or outside the stored range (then the nearest end).
+fn bracket(entries: &[PvdEntry], t: f64) -> Option<(&PvdEntry, &PvdEntry, f64)> {
+    let mut sorted: Vec<&PvdEntry> = entries.iter().collect();
+    sorted.sort_by(|a, b| a.time.total_cmp(&b.time));
+    let (first, last) = (*sorted.first()?, *sorted.last()?);
+    if t <= first.time {
+        return Some((first, first, 0.0));
+    }
+    if t >= last.time {
+        return Some((last, last, 0.0));
+    }
+    let k = sorted.partition_point(|e| e.time <= t);
+    let (a, b) = (sorted[k - 1], sorted[k]);
+    let w = (t - a.time) / (b.time - a.time);
+    let tol = 1e-12 * b.time.abs().max(1.0);
+    if (t - a.time).abs() <= tol {
+        Some((a, a, 0.0))
+    } else {
+        Some((a, b, w))
+    }
 }
 
-/// Temperature (K) at (r, depth, θ) and time t from the nearest stored node and file.
+/// The cell kind of a VTK cell type id, when it is one brakefe meshes use.
+fn kind_of(vtk: u8) -> Option<CellKind> {
+    match vtk {
+        23 => Some(CellKind::Quad8),
+        25 => Some(CellKind::Hex20),
+        22 => Some(CellKind::Tri6),
+        24 => Some(CellKind::Tet10),
+        _ => None,
+    }
+}
+
+/// The mesh of a field file (one cell kind; VTK node order is the mesh's own order).
+fn mesh_of(file: &Path, points: &[[f64; 3]], cells: VtuCells) -> Result<Mesh, String> {
+    let name = file.display();
+    let first = *cells.types.first().ok_or(format!("{name}: no cells"))?;
+    let kind = kind_of(first).ok_or(format!(
+        "{name}: VTK cell type {first} is not Quad8, Hex20, Tri6 or Tet10"
+    ))?;
+    if cells.types.iter().any(|&t| t != first) {
+        return Err(format!(
+            "{name}: mixed cell types (one kind per result file expected)"
+        ));
+    }
+    let n = kind.nodes();
+    let regular = cells
+        .offsets
+        .iter()
+        .enumerate()
+        .all(|(e, &o)| o == (e + 1) * n);
+    if !regular {
+        return Err(format!("{name}: a cell without {n} nodes"));
+    }
+    Ok(Mesh {
+        kind,
+        coords: points.to_vec(),
+        cells: cells.connectivity,
+        node_sets: Default::default(),
+        face_sets: Default::default(),
+    })
+}
+
+/// Temperature (K) at (r, depth, θ) and time t: the FE field of the stored file(s) at
+/// that point, `T = Σ_i N_i(ξ) T_i` in the cell that contains it (shape functions of the
+/// element, ξ by inverse mapping), linear in time between the two stored files around t.
 pub fn temperature_at(
     case: &CaseResult,
     r: f64,
@@ -57,34 +116,71 @@ pub fn temperature_at(
     t: f64,
 ) -> Result<(f64, String), String> {
     let entries = case.series("result").map_err(|e| e.to_string())?;
-    let entry = nearest_entry(&entries, t)
+    let (a, b, w) = bracket(&entries, t)
         .ok_or_else(|| format!("case {:?} has no result.pvd field series", case.name))?;
-    let fields = read_vtu_fields(&entry.file, &["temperature"]).map_err(|e| e.to_string())?;
+    let (fa, cells) =
+        read_vtu_fields_and_cells(&a.file, &["temperature"]).map_err(|e| e.to_string())?;
+    let mesh = mesh_of(&a.file, &fa.points, cells)?;
     let p = target(case, r, depth, theta_deg);
-    let (k, dist) = nearest_node(&fields.points, p).ok_or("empty field file")?;
-    let limit = 0.01 * case.number("pad_band.outer_radius").unwrap_or(0.1);
-    if dist > limit {
-        return Err(format!(
-            "({r} m, {depth} m) is {:.2} mm from the nearest node: outside the disc",
-            dist * 1e3
+    let (cell, xi) = PointLocator::new(&mesh).locate(p).ok_or_else(|| {
+        format!(
+            "({r} m, {depth} m{}) is outside the mesh of {}",
+            theta_deg.map_or(String::new(), |th| format!(", {th}°")),
+            a.file.display()
+        )
+    })?;
+    let weights = interpolation_weights(&mesh, cell, xi);
+    let at = |f: &VtuFields, file: &Path| -> Result<f64, String> {
+        let t = f
+            .array("temperature")
+            .ok_or_else(|| format!("{}: no temperature", file.display()))?;
+        if t.len() != mesh.num_nodes() {
+            return Err(format!(
+                "{}: {} temperatures for {} nodes of {}",
+                file.display(),
+                t.len(),
+                mesh.num_nodes(),
+                a.file.display()
+            ));
+        }
+        Ok(weights.iter().map(|&(i, n)| n * t[i]).sum())
+    };
+    let va = at(&fa, &a.file)?;
+    let file_name = |e: &PvdEntry| {
+        e.file
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    };
+    let place = format!(
+        "interpolated in cell {cell} at ξ = ({:.4}, {:.4}, {:.4})",
+        xi[0], xi[1], xi[2]
+    );
+    if w == 0.0 {
+        let clamp = if (a.time - t).abs() > 1e-12 * t.abs().max(1.0) {
+            format!(" (the stored time nearest to t = {t} s)")
+        } else {
+            String::new()
+        };
+        return Ok((
+            va,
+            format!(
+                "not a probe: field {} at t = {:.6} s{clamp}, {place}",
+                file_name(a),
+                a.time
+            ),
         ));
     }
-    let q = fields.points[k];
-    let value = fields.array("temperature").map_or(f64::NAN, |a| a[k]);
-    let file = entry
-        .file
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let fb = read_vtu_fields(&b.file, &["temperature"]).map_err(|e| e.to_string())?;
+    let vb = at(&fb, &b.file)?;
     Ok((
-        value,
+        (1.0 - w) * va + w * vb,
         format!(
-            "not a probe: nearest stored field {file} (t = {:.6} s) and nearest node ({:.6}, {:.6}, {:.6}) m, {:.3} mm away",
-            entry.time,
-            q[0],
-            q[1],
-            q[2],
-            dist * 1e3
+            "not a probe: fields {} (t = {:.6} s) and {} (t = {:.6} s), linear in time, {place}",
+            file_name(a),
+            a.time,
+            file_name(b),
+            b.time
         ),
     ))
 }

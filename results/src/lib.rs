@@ -7,7 +7,7 @@
 //! | [`units`]    | units (K, °C, Pa, MPa, m, mm, s, …) and tolerances                |
 //! | [`reported`] | the reported-values table `case,quantity,value,unit,time,location,tolerance,source` |
 //! | [`mod@compare`]  | each reported row against the results; `comparison.csv`           |
-//! | [`field`]    | values from stored field files (nearest node, profiles)           |
+//! | [`field`]    | values from stored field files (FE interpolation, profiles)       |
 //! | [`report`]   | the self-contained HTML report and its SVG plots                  |
 //!
 //! Depends on `output` (CSV/VTU reading, plots, HTML, atomic writes) and nothing of the

@@ -4,5 +4,6 @@
 
 mod common;
 mod compare_fixtures;
+mod field_interpolation;
 mod report_html;
 mod reported_errors;
