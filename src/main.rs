@@ -281,6 +281,42 @@ fn real_main() -> Result<ExitCode> {
     }
 }
 
+/// A progress bar on stderr for the stages of one run (time steps, stress solves): one bar
+/// per stage, removed when the stage ends.
+fn install_progress_bar() {
+    let bar: std::sync::Mutex<Option<ProgressBar>> = std::sync::Mutex::new(None);
+    cases::progress::set_sink(move |p| {
+        use cases::progress::Progress;
+        let Ok(mut bar) = bar.lock() else { return };
+        match p {
+            Progress::Start { stage, total } => {
+                if let Some(old) = bar.take() {
+                    old.finish_and_clear();
+                }
+                let b = ProgressBar::new(total as u64);
+                b.set_style(
+                    ProgressStyle::with_template(
+                        "{msg:14} {bar:40} {pos}/{len} {elapsed} (eta {eta})",
+                    )
+                    .expect("valid template"),
+                );
+                b.set_message(stage.to_string());
+                *bar = Some(b);
+            }
+            Progress::Done(n) => {
+                if let Some(b) = bar.as_ref() {
+                    b.set_position(n as u64);
+                }
+            }
+            Progress::Finish => {
+                if let Some(b) = bar.take() {
+                    b.finish_and_clear();
+                }
+            }
+        }
+    });
+}
+
 /// `brakefe batch`: every case of `inputs` (default: the seed cases) into `out`, one line
 /// per finished case on stderr (with a progress bar on a terminal), then `summary.csv`.
 fn batch(
@@ -437,7 +473,13 @@ fn run(
         case_toml: cases::trace::toml_text(&doc),
         study: input.generated.as_ref().map(|g| g.info.clone()),
     };
-    let o = cases::run_doc(&ctx, doc, &trace, std::time::Instant::now())?;
+    if std::io::stderr().is_terminal() {
+        install_progress_bar();
+    }
+    let o = cases::run_doc(&ctx, doc, &trace, std::time::Instant::now());
+    // a stage cut short by an error leaves its bar: clear it before the message
+    cases::progress::report(cases::progress::Progress::Finish);
+    let o = o?;
     say!("{}: {} → {}", o.name, o.model, o.out_dir.display());
     for line in cases::readout::terminal_lines(&o) {
         say!("  {line}");

@@ -9,6 +9,7 @@ pub mod dynamics;
 pub mod error;
 pub mod merge;
 pub mod parse;
+pub mod progress;
 #[cfg(test)]
 mod proptests;
 pub mod readout;

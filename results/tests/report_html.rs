@@ -111,3 +111,73 @@ fn fixture_report_has_every_plot() {
         "overlay in the legend"
     );
 }
+
+/// A study of six strip cases: material × speed, the mass zipped with the material. The
+/// report overlays the surface histories of each material's three speeds on one plot
+/// (the mass, determined by the material, is not a plot axis of its own), and labels the
+/// series with the study's axis values.
+#[test]
+fn study_overlays_one_plot_per_material_one_series_per_speed() {
+    let dir = tempfile::tempdir().unwrap();
+    for (material, mass) in [("cast_iron", 191.0), ("stainless_steel", 261.0)] {
+        for speed in [40.0, 50.0, 60.0] {
+            let name = format!("s-{material}-{speed}");
+            let summary = serde_json::json!({
+                "case": name, "model": "strip2d", "geometry": "planar",
+                "initial_temperature": 300.0, "end_time": 4.0,
+                "materials": {"disc": {"name": material}},
+                "pad_band": {"effective_radius": 0.11},
+                "load": {"mass": mass, "speed": speed / 3.6, "stop_time": 4.0},
+                "max_temperature": {"value": 300.0 + speed, "time": 2.0},
+                "seed_check": {"delta_t_avg_seed": speed * mass / 400.0, "fe_surface_avg_rise": speed / 1.9},
+                "probes": [{"name": "surface", "location": {"r": 0.11, "x": 0.0}}],
+                "warnings": [],
+                "study": {"name": "s1", "file": "s1.study.toml", "values": {
+                    "disc.material": material, "load.mass": mass, "load.speed_kmph": speed}}
+            });
+            let d = dir.path().join(&name);
+            std::fs::create_dir_all(&d).unwrap();
+            std::fs::write(d.join("summary.json"), summary.to_string()).unwrap();
+            std::fs::write(
+                d.join("history.csv"),
+                format!(
+                    "time,surface,mid_plane\n0,300,300\n2,{},310\n4,320,315\n",
+                    300.0 + speed
+                ),
+            )
+            .unwrap();
+        }
+    }
+    let cases = load_dir(dir.path()).unwrap();
+    let html_path = dir.path().join("out/report.html");
+    write_report(dir.path(), &cases, None, &html_path).unwrap();
+    let html = std::fs::read_to_string(&html_path).unwrap();
+    let (figs, _) = figures(&html);
+    let overlays: BTreeMap<&String, &usize> = figs
+        .iter()
+        .filter(|(k, _)| k.ends_with("--overlay"))
+        .collect();
+    assert_eq!(overlays.len(), 2, "{figs:?}");
+    assert!(overlays.values().all(|&&n| n == 3), "{overlays:?}");
+    assert!(
+        overlays.keys().any(|k| k.contains("cast_iron")),
+        "{overlays:?}"
+    );
+    assert!(
+        overlays.keys().all(|k| !k.contains("mass")),
+        "zipped axis dropped: {overlays:?}"
+    );
+    for speed in [40, 50, 60] {
+        assert!(
+            html.contains(&format!("speed_kmph = {speed}")),
+            "series label {speed}"
+        );
+    }
+    // The group plots are labelled by the axes that vary (speed is their x axis).
+    assert!(html.contains("FE material = stainless_steel"));
+    let avg = figs
+        .iter()
+        .find(|(k, _)| k.ends_with("--avg-rise"))
+        .unwrap();
+    assert_eq!(*avg.1, 4, "FE and formula per material");
+}

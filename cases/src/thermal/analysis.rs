@@ -10,6 +10,7 @@
 use super::model::ThermalSetup;
 use super::resolve::LinearChoice;
 use super::schema::StressTime;
+use crate::progress::{self, Progress};
 use crate::{CaseContext, CaseError};
 use serde::Serialize;
 use solver::heat::{assemble_heat, ConvectionBc, FluxBc, HeatModel, ThermalMaterial};
@@ -524,12 +525,17 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         drop(pattern);
         solver_name = chosen.name();
         linear = report;
+        progress::report(Progress::Start {
+            stage: "time steps",
+            total: i.steps,
+        });
         let mut observer = |st: &NonlinearStepState| -> Result<(), solver::SolverError> {
             rec.observe(&Step {
                 step: st.step,
                 time: st.time,
                 temperature: st.temperature,
             });
+            progress::report(Progress::Done(st.step));
             Ok(())
         };
         // modified Newton (the tangent is refactorised only when an iteration reduces
@@ -570,12 +576,17 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
             choose_solver(s.linear, &system.capacity.pattern, i.scheme).map_err(analysis)?;
         solver_name = chosen.name();
         linear = report;
+        progress::report(Progress::Start {
+            stage: "time steps",
+            total: i.steps,
+        });
         let mut observer = |st: &StepState| -> Result<(), solver::SolverError> {
             rec.observe(&Step {
                 step: st.step,
                 time: st.time,
                 temperature: st.temperature,
             });
+            progress::report(Progress::Done(st.step));
             Ok(())
         };
         let report = solve_transient(
@@ -591,6 +602,7 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         let t = (report.factor_seconds, report.step_seconds);
         (energy(s, &report), ThermalPath::Linear, t.0, t.1)
     };
+    progress::report(Progress::Finish);
     let solve = clock.elapsed().as_secs_f64() - assemble;
     Ok(ThermalResult {
         surface_avg_rise: rec.rise_integral / rec.stop.min(i.end_time),

@@ -5,6 +5,7 @@
 use super::analysis::{nearest_step, ThermalResult};
 use super::elastic::{extra_fields, ElementMaximum, ExtraFields, StressPlan};
 use super::model::{Location, ThermalSetup};
+use crate::progress::{self, Progress};
 use crate::{CaseContext, CaseError};
 use serde::Serialize;
 use solver::elastic::{Idealisation, StressField};
@@ -251,7 +252,11 @@ pub fn stress_pass(
             },
         },
     };
-    for &step in &steps {
+    progress::report(Progress::Start {
+        stage: "stress solves",
+        total: steps.len(),
+    });
+    for (done, &step) in steps.iter().enumerate() {
         let Some(k) = result.fields.iter().position(|f| f.0 == step) else {
             return Err(CaseError::Analysis {
                 file: ctx.file.clone(),
@@ -292,7 +297,9 @@ pub fn stress_pass(
             .scalars
             .extend(named_components(plan.idealisation, &s.mesh.coords, &field));
         out.extra.push((k, arrays));
+        progress::report(Progress::Done(done + 1));
     }
+    progress::report(Progress::Finish);
     out.summary.timing.solves = clock.elapsed().as_secs_f64();
     Ok(out)
 }

@@ -13,6 +13,7 @@ use std::collections::BTreeMap;
 
 use output::{Chart, Legend, Series, SeriesStyle};
 
+use super::axes::Axes;
 use super::{plot_id, Block, Plot, KELVIN_OFFSET};
 use crate::case::CaseResult;
 use crate::compare::{short, Comparison};
@@ -132,9 +133,14 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
         })
         .collect();
     b.push(Block::Table(header, rows, None));
+    let axes = Axes::of(cases);
+    let speed_axis = axes.varying.iter().find(|k| k.contains("speed")).cloned();
     let geometry = |c: &CaseResult| {
         let mut l = format!("{} {}", c.model(), c.text("geometry"));
-        if key.starts_with("study ") {
+        let by_axes = axes.label_of(c, speed_axis.as_deref());
+        if key.starts_with("study ") && c.value("study.values").is_some() && !by_axes.is_empty() {
+            l = by_axes;
+        } else if key.starts_with("study ") {
             let (m, re, _) = load_of(c);
             l = format!(
                 "{l} {} {m} kg r_e {re:.0} mm",
@@ -205,7 +211,89 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
             legend: Legend::default(),
         },
     }));
+    overlays(b, key, cases, &axes);
     table_2d_3d(b, cases);
+}
+
+/// The probe column overlaid across a group: `surface` when present, else the first.
+fn overlay_column(c: &CaseResult) -> Option<String> {
+    let h = c.history.as_ref()?;
+    let names: Vec<&String> = h.header.iter().skip(1).collect();
+    names
+        .iter()
+        .find(|n| n.as_str() == "surface")
+        .or(names.first())
+        .map(|n| n.to_string())
+}
+
+/// The surface temperature histories of the group's cases on one plot per combination
+/// of the varying axes other than the series axis (one series per value of that axis,
+/// e.g. one curve per speed for each material, geometry and load).
+fn overlays(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult], axes: &Axes) {
+    let Some(series_axis) = axes.series.as_deref() else {
+        return;
+    };
+    let mut plots: BTreeMap<String, Vec<&CaseResult>> = BTreeMap::new();
+    for c in cases {
+        if overlay_column(c).is_some() {
+            plots
+                .entry(axes.label_of(c, Some(series_axis)))
+                .or_default()
+                .push(c);
+        }
+    }
+    for (combo, mut members) in plots {
+        if members.len() < 2 {
+            continue;
+        }
+        members.sort_by(|a, b| {
+            let (na, ta) = axes.series_value(a);
+            let (nb, tb) = axes.series_value(b);
+            match (na, nb) {
+                (Some(x), Some(y)) => x.total_cmp(&y),
+                _ => ta.cmp(&tb),
+            }
+            .then(a.name.cmp(&b.name))
+        });
+        let labels: Vec<String> = members
+            .iter()
+            .map(|c| super::axes::label(series_axis, &axes.series_value(c).1))
+            .collect();
+        let series: Vec<Series> = members
+            .iter()
+            .zip(&labels)
+            .enumerate()
+            .filter_map(|(k, (c, l))| {
+                let col = overlay_column(c)?;
+                let pts = c.history.as_ref()?.curve(&col)?;
+                // Same axis value twice (cases differing in something else): name them.
+                let l = if labels.iter().filter(|m| *m == l).count() > 1 {
+                    format!("{l} ({})", c.name)
+                } else {
+                    l.clone()
+                };
+                Some(Series::new(l, pts, SeriesStyle::Line).with_colour(k))
+            })
+            .collect();
+        let col = overlay_column(members[0]).unwrap_or_default();
+        let what = if combo.is_empty() {
+            key.to_string()
+        } else {
+            format!("{key}, {combo}")
+        };
+        b.push(Block::Plot(Plot {
+            id: plot_id(&format!("{key} {combo}"), "overlay"),
+            caption: format!("{what}: temperature at the {col} probe against time, one curve per {} (history.csv, every step)", series_axis.rsplit('.').next().unwrap_or(series_axis)),
+            chart: Chart {
+                title: format!("{col} temperature: {what}"),
+                x_label: "time (s)".into(),
+                y_label: "temperature (K)".into(),
+                secondary: Some((-KELVIN_OFFSET, "temperature (°C)".into())),
+                series,
+                legend: Legend::default(),
+            },
+        }));
+    }
 }
 
 /// Table 6.10 layout: per sector case, the sector and both strips' peak temperature, its

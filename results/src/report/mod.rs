@@ -11,6 +11,7 @@
 //!
 //! Plots are collected as [`output::Chart`]s first and drawn in parallel.
 
+mod axes;
 mod dynamics;
 mod groups;
 mod thermal;
