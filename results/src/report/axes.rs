@@ -2,9 +2,9 @@
 //!
 //! A case's axis values are its `study.values` in `summary.json` (dotted key → value) when
 //! it came from a study, else its geometry and initial speed. An axis *varies* in a group
-//! when its cases hold more than one value; of axes that go together (zipped: each value of
-//! one gives exactly one value of the other, both ways, e.g. the mass and its rear load
-//! fraction) only the first is kept. The *series axis* of an overlay is the speed when it
+//! when its cases hold more than one value; an axis whose value follows from the axes
+//! kept before it (in key order) is not kept: zipped values (the mass and its rear load
+//! fraction) and settings that go with one load (stress on for one mass and radius). The *series axis* of an overlay is the speed when it
 //! varies, else the last varying axis; the other varying axes select the plot.
 
 use std::collections::BTreeMap;
@@ -73,17 +73,16 @@ impl Axes {
             if distinct.len() < 2 {
                 continue;
             }
-            // A function of `a` giving `b` over the group's cases.
-            let determines = |a: &str, b: &str| {
-                let mut f: BTreeMap<String, String> = BTreeMap::new();
-                values
-                    .iter()
-                    .all(|m| f.entry(get(m, a)).or_insert_with(|| get(m, b)) == &get(m, b))
+            // Whether the values of the axes `a` together give the value of `b` (a
+            // function over the group's cases).
+            let determines = |a: &[String], b: &str| {
+                let mut f: BTreeMap<Vec<String>, String> = BTreeMap::new();
+                values.iter().all(|m| {
+                    let at: Vec<String> = a.iter().map(|k| get(m, k)).collect();
+                    f.entry(at).or_insert_with(|| get(m, b)) == &get(m, b)
+                })
             };
-            let zipped = varying
-                .iter()
-                .any(|j| determines(j, &k) && determines(&k, j));
-            if !zipped {
+            if !determines(&varying, &k) {
                 varying.push(k);
             }
         }
@@ -102,6 +101,51 @@ impl Axes {
         self.varying
             .iter()
             .filter(|k| Some(k.as_str()) != except)
+            .map(|k| label(k, values.get(k).map_or("–", String::as_str)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The values alone of [`Axes::label_of`] (`cast_iron · 191`), for short titles.
+    pub(crate) fn values_of(&self, c: &CaseResult, except: Option<&str>) -> String {
+        let values: BTreeMap<String, String> = axis_values(c).into_iter().collect();
+        self.varying
+            .iter()
+            .filter(|k| Some(k.as_str()) != except)
+            .map(|k| values.get(k).map_or("–", String::as_str))
+            .collect::<Vec<_>>()
+            .join(" · ")
+    }
+
+    /// [`Axes::values_of`] without the axes `skip` as well.
+    pub(crate) fn values_except(
+        &self,
+        c: &CaseResult,
+        except: Option<&str>,
+        skip: &[String],
+    ) -> String {
+        let values: BTreeMap<String, String> = axis_values(c).into_iter().collect();
+        self.varying
+            .iter()
+            .filter(|k| Some(k.as_str()) != except && !skip.contains(k))
+            .map(|k| label(k, values.get(k).map_or("–", String::as_str)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The values of exactly the axes `keys` (`cast_iron · planar`).
+    pub(crate) fn values_only(&self, c: &CaseResult, keys: &[String]) -> String {
+        let values: BTreeMap<String, String> = axis_values(c).into_iter().collect();
+        keys.iter()
+            .map(|k| values.get(k).map_or("–", String::as_str))
+            .collect::<Vec<_>>()
+            .join(" · ")
+    }
+
+    /// `key = value` of exactly the axes `keys`.
+    pub(crate) fn labels_only(&self, c: &CaseResult, keys: &[String]) -> String {
+        let values: BTreeMap<String, String> = axis_values(c).into_iter().collect();
+        keys.iter()
             .map(|k| label(k, values.get(k).map_or("–", String::as_str)))
             .collect::<Vec<_>>()
             .join(", ")

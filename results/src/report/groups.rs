@@ -134,10 +134,81 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
         .collect();
     b.push(Block::Table(header, rows, None));
     let axes = Axes::of(cases);
+    for (part, members, skip) in parts(key, cases, &axes) {
+        speed_plots(b, key, &part, &members, &axes, &skip);
+    }
+    overlays(b, key, cases, &axes);
+    table_2d_3d(b, cases);
+}
+
+/// At most this many FE series on one plot against speed: a larger study is split by its
+/// leading varying axes (e.g. one plot per material and geometry).
+const MAX_SERIES: usize = 6;
+
+/// The parts of a group for the plots against speed: `(", material = cast_iron", cases,
+/// axes fixed in the part)`; the whole group when it is small or not a study with values.
+fn parts<'c>(
+    key: &str,
+    cases: &[&'c CaseResult],
+    axes: &Axes,
+) -> Vec<(String, Vec<&'c CaseResult>, Vec<String>)> {
+    let others: Vec<String> = axes
+        .varying
+        .iter()
+        .filter(|k| !k.contains("speed"))
+        .cloned()
+        .collect();
+    let studied =
+        key.starts_with("study ") && cases.iter().all(|c| c.value("study.values").is_some());
+    let mut split = 0;
+    while studied && split < others.len() {
+        let mut count: BTreeMap<(String, String), ()> = BTreeMap::new();
+        for c in cases {
+            count.insert(
+                (
+                    axes.values_only(c, &others[..split]),
+                    axes.values_only(c, &others[split..]),
+                ),
+                (),
+            );
+        }
+        let mut per_part: BTreeMap<&String, usize> = BTreeMap::new();
+        for (p, _) in count.keys() {
+            *per_part.entry(p).or_default() += 1;
+        }
+        if per_part.values().all(|&n| n <= MAX_SERIES) {
+            break;
+        }
+        split += 1;
+    }
+    let fixed = others[..split].to_vec();
+    let mut out: BTreeMap<String, Vec<&CaseResult>> = BTreeMap::new();
+    for c in cases {
+        let part = if fixed.is_empty() {
+            String::new()
+        } else {
+            format!(", {}", axes.labels_only(c, &fixed))
+        };
+        out.entry(part).or_default().push(c);
+    }
+    out.into_iter()
+        .map(|(p, m)| (p, m, fixed.clone()))
+        .collect()
+}
+
+/// Average rise and peak temperature against speed of `cases` (a group or one part).
+fn speed_plots(
+    b: &mut Vec<Block>,
+    key: &str,
+    part: &str,
+    cases: &[&CaseResult],
+    axes: &Axes,
+    skip: &[String],
+) {
     let speed_axis = axes.varying.iter().find(|k| k.contains("speed")).cloned();
     let geometry = |c: &CaseResult| {
         let mut l = format!("{} {}", c.model(), c.text("geometry"));
-        let by_axes = axes.label_of(c, speed_axis.as_deref());
+        let by_axes = axes.values_except(c, speed_axis.as_deref(), skip);
         if key.starts_with("study ") && c.value("study.values").is_some() && !by_axes.is_empty() {
             l = by_axes;
         } else if key.starts_with("study ") {
@@ -155,9 +226,11 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
         |c| c.number("seed_check.fe_surface_avg_rise"),
     )
     .into_iter()
-    .map(|(l, p)| Series::new(l, p, SeriesStyle::LineMarkers))
+    .enumerate()
+    .map(|(k, (l, p))| Series::new(l, p, SeriesStyle::LineMarkers).with_colour(k))
     .collect();
-    // The formula does not depend on the geometry: one series per load.
+    // The formula does not depend on the geometry: one series per load, in the colour of
+    // the FE series of the same label.
     let formula = by_label(
         cases,
         |c| {
@@ -174,14 +247,19 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
         p.dedup_by(|a, b| a.0 == b.0);
         if !seen.contains(&p) {
             seen.push(p.clone());
-            rise.push(Series::new(l, p, SeriesStyle::Dashed));
+            let same = l.strip_prefix("seed formula").unwrap_or(&l).to_string();
+            let colour = rise
+                .iter()
+                .position(|s| s.label.strip_prefix("FE") == Some(same.as_str()))
+                .unwrap_or(rise.len());
+            rise.push(Series::new(l, p, SeriesStyle::Dashed).with_colour(colour));
         }
     }
     b.push(Block::Plot(Plot {
-        id: plot_id(key, "avg-rise"),
-        caption: format!("{key}: average surface temperature rise against the initial speed, FE (solid) and the seed formula (dashed)"),
+        id: plot_id(&format!("{key}{part}"), "avg-rise"),
+        caption: format!("{key}{part}: average surface temperature rise against the initial speed, FE (solid) and the seed formula (dashed)"),
         chart: Chart {
-            title: format!("{key}: average surface rise"),
+            title: format!("{}: average surface rise", if part.is_empty() { key } else { part.trim_start_matches(", ") }),
             x_label: "initial speed V₁ (km/h)".into(),
             y_label: "average surface rise (K = °C)".into(),
             secondary: None,
@@ -198,12 +276,19 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
     .map(|(l, p)| Series::new(l, p, SeriesStyle::LineMarkers))
     .collect();
     b.push(Block::Plot(Plot {
-        id: plot_id(key, "peak"),
+        id: plot_id(&format!("{key}{part}"), "peak"),
         caption: format!(
-            "{key}: peak temperature (over all nodes and steps) against the initial speed"
+            "{key}{part}: peak temperature (over all nodes and steps) against the initial speed"
         ),
         chart: Chart {
-            title: format!("{key}: peak temperature"),
+            title: format!(
+                "{}: peak temperature",
+                if part.is_empty() {
+                    key
+                } else {
+                    part.trim_start_matches(", ")
+                }
+            ),
             x_label: "initial speed V₁ (km/h)".into(),
             y_label: "peak temperature (K)".into(),
             secondary: Some((-KELVIN_OFFSET, "peak temperature (°C)".into())),
@@ -211,8 +296,6 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
             legend: Legend::default(),
         },
     }));
-    overlays(b, key, cases, &axes);
-    table_2d_3d(b, cases);
 }
 
 /// The probe column overlaid across a group: `surface` when present, else the first.
@@ -281,11 +364,17 @@ fn overlays(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult], axes: &Axes) {
         } else {
             format!("{key}, {combo}")
         };
+        let short = axes.values_of(members[0], Some(series_axis));
+        let title = if short.is_empty() {
+            format!("{col} temperature: {key}")
+        } else {
+            format!("{col} temperature: {short}")
+        };
         b.push(Block::Plot(Plot {
             id: plot_id(&format!("{key} {combo}"), "overlay"),
             caption: format!("{what}: temperature at the {col} probe against time, one curve per {} (history.csv, every step)", series_axis.rsplit('.').next().unwrap_or(series_axis)),
             chart: Chart {
-                title: format!("{col} temperature: {what}"),
+                title,
                 x_label: "time (s)".into(),
                 y_label: "temperature (K)".into(),
                 secondary: Some((-KELVIN_OFFSET, "temperature (°C)".into())),
