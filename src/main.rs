@@ -111,7 +111,14 @@ enum Command {
     },
     /// Write only the mesh of a case (VTU, with node sets as point data).
     Mesh {
+        /// A case file, or a study file with --case.
         case: PathBuf,
+        /// The case of a study file to mesh.
+        #[arg(long = "case", value_name = "NAME")]
+        case_name: Option<String>,
+        /// Overrides KEY=VALUE, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
@@ -198,10 +205,20 @@ fn real_main() -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Check { inputs } => check(&inputs),
-        Command::Mesh { case, out } => {
-            let dir = out.join(format!("{}-mesh", cases::case_name(&case)?));
+        Command::Mesh {
+            case,
+            case_name,
+            set,
+            out,
+        } => {
+            let (doc, name) = case_doc(&case, case_name.as_deref(), &set)?;
+            let dir = out.join(format!("{name}-mesh"));
             cases::batch::prepare_out(&out)?;
-            let path = cases::mesh_case(&case, &dir)?;
+            let ctx = cases::CaseContext {
+                file: case.clone(),
+                out_dir: dir,
+            };
+            let path = cases::mesh_doc(&ctx, doc)?;
             say!("mesh written to {}", path.display());
             Ok(ExitCode::SUCCESS)
         }
@@ -414,12 +431,13 @@ fn merge(inputs: &[PathBuf], out: Option<PathBuf>) -> Result<ExitCode> {
 
 /// `brakefe run`: one case file (or one case of a study), with `--set` overrides checked
 /// before anything runs; prints the rounded summary with units.
-fn run(
+/// The case of `file` to run or mesh: a case file, or the case `case_name` of a study
+/// file (or its only case), with `--set` overrides applied and checked; and its name.
+fn pick_case(
     file: &std::path::Path,
-    sets: &[String],
     case_name: Option<&str>,
-    out: &std::path::Path,
-) -> Result<ExitCode> {
+    sets: &[String],
+) -> Result<(cases::batch::CaseInput, toml::Table, String)> {
     let input = if cases::batch::is_study_file(file) {
         let all = cases::batch::study_inputs(file)?;
         let names: Vec<String> = all.iter().filter_map(|c| c.name().ok()).collect();
@@ -454,7 +472,7 @@ fn run(
     };
     let ctx = cases::CaseContext {
         file: file.to_path_buf(),
-        out_dir: out.to_path_buf(),
+        out_dir: std::path::PathBuf::new(),
     };
     let doc = cases::apply_overrides(&ctx, input.doc()?, sets)?;
     let name = match doc.get("name") {
@@ -464,6 +482,25 @@ fn run(
         }
         _ => cases::case_name(file)?,
     };
+    Ok((input, doc, name))
+}
+
+/// [`pick_case`] without the input.
+fn case_doc(
+    file: &std::path::Path,
+    case_name: Option<&str>,
+    sets: &[String],
+) -> Result<(toml::Table, String)> {
+    pick_case(file, case_name, sets).map(|(_, d, n)| (d, n))
+}
+
+fn run(
+    file: &std::path::Path,
+    sets: &[String],
+    case_name: Option<&str>,
+    out: &std::path::Path,
+) -> Result<ExitCode> {
+    let (input, doc, name) = pick_case(file, case_name, sets)?;
     cases::batch::prepare_out(out)?;
     let ctx = cases::CaseContext {
         file: file.to_path_buf(),

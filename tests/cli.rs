@@ -670,3 +670,60 @@ fn killed_batch_resumes_with_the_missing_cases() {
         without_timing(&full.join("summary.csv"))
     );
 }
+
+/// `mesh STUDY --case NAME` meshes one case of a study (with `--set` overrides as for
+/// `run`): twice the radial elements give twice the cells; a study without `--case`
+/// and an unknown case name are errors listing the study's cases.
+#[test]
+fn mesh_a_study_case() {
+    let dir = scratch("mesh-study");
+    let study = small_study(&dir, "");
+    let out = dir.join("out");
+    let cells = |radial: &str| {
+        let o = brakefe(&[
+            "mesh",
+            study.to_str().unwrap(),
+            "--case",
+            "small-stainless_steel-261kg",
+            "--set",
+            &format!("mesh.radial_elements={radial}"),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+        let bytes = fs::read(
+            out.join("small-stainless_steel-261kg-mesh/small-stainless_steel-261kg_mesh.vtu"),
+        )
+        .unwrap();
+        let vtu = String::from_utf8_lossy(&bytes);
+        let at = vtu.find("NumberOfCells=\"").expect("a VTU piece") + "NumberOfCells=\"".len();
+        vtu[at..at + vtu[at..].find('"').unwrap()]
+            .parse::<usize>()
+            .unwrap()
+    };
+    assert_eq!(cells("8"), 2 * cells("4"));
+    let o = brakefe(&[
+        "mesh",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        text(&o.stderr).contains("--case NAME"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = brakefe(&[
+        "mesh",
+        study.to_str().unwrap(),
+        "--case",
+        "nope",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = text(&o.stderr);
+    assert!(
+        err.contains("no case `nope`") && err.contains("small-cast_iron-191kg"),
+        "{err}"
+    );
+}

@@ -221,8 +221,14 @@ pub fn mesh_case(file: &Path, out_dir: &Path) -> Result<PathBuf, CaseError> {
         out_dir: out_dir.to_path_buf(),
     };
     let doc = parse::parse_toml(&ctx, &text)?;
-    match ModelKind::of(&ctx, &doc)? {
-        ModelKind::Thermal(kind) => thermal::mesh_only(&ctx, kind, doc),
+    mesh_doc(&ctx, doc)
+}
+
+/// Mesh a thermal case document (a study case, a case with overrides) into `ctx.out_dir`;
+/// returns the VTU path.
+pub fn mesh_doc(ctx: &CaseContext, doc: toml::Table) -> Result<PathBuf, CaseError> {
+    match ModelKind::of(ctx, &doc)? {
+        ModelKind::Thermal(kind) => thermal::mesh_only(ctx, kind, doc),
         _ => Err(ctx.input_error(
             "model",
             "this model has no mesh to write; expected strip2d or sector3d",
