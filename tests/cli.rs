@@ -727,3 +727,47 @@ fn mesh_a_study_case() {
         "{err}"
     );
 }
+
+/// summary.csv's dynamics input columns: the mass and rotary inertia of the body (the
+/// bounce_pitch `[body]`, the frame2d lumped mass), the braking system, and the pitch
+/// moment M_z ≈ 774 N m the seed files state for the 191 kg conventional brake.
+#[test]
+fn summary_dynamics_input_columns() {
+    let dir = scratch("dyn-inputs");
+    let seeds = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/seeds/dynamics");
+    let out = dir.join("out");
+    let o = brakefe(&[
+        "batch",
+        seeds
+            .join("motorcycle_conventional_191kg.toml")
+            .to_str()
+            .unwrap(),
+        seeds
+            .join("motorcycle_conventional_191kg_ode.toml")
+            .to_str()
+            .unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let csv = fs::read_to_string(out.join("summary.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("{name}"))
+    };
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        assert_eq!(r.len(), header.len());
+        assert_eq!(r[col("mass [kg]")], "191");
+        assert_eq!(r[col("rotary_inertia [kg m^2]")], "335");
+        assert_eq!(r[col("braking_system")], "conventional", "{r:?}");
+        let mz: f64 = r[col("pitch_moment [N m]")].parse().unwrap();
+        assert!((mz - 774.0).abs() < 0.5, "{mz}");
+        assert!(r[col("brake_force [N]")].parse::<f64>().unwrap() > 0.0);
+    }
+}

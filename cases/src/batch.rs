@@ -512,7 +512,8 @@ fn run_one(f: &CaseInput, name: String, out: &Path, force: bool) -> BatchRow {
 
 /// Write `summary.csv` with a fixed header, so that the tables of batches run separately
 /// can be concatenated: case, file, study, model, status, seconds, error, warnings (their
-/// count; empty for a failed case), the input columns ([`crate::readout::INPUT_COLUMNS`]),
+/// count; empty for a failed case), the input columns ([`crate::readout::INPUT_COLUMNS`],
+/// then [`crate::readout::DYNAMICS_INPUT_COLUMNS`]),
 /// the thermal metrics, the dynamics metrics (units in brackets), then any other metric a
 /// case reported (a dynamics peak of an output the seeds do not have).
 pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::OutputError> {
@@ -559,12 +560,15 @@ pub fn write_summary(rows: &[BatchRow], path: &Path) -> Result<(), output::Outpu
 /// The columns every `summary.csv` starts with (see [`write_summary`]); the extra metric
 /// columns of a batch follow them, sorted.
 pub fn fixed_header() -> Vec<String> {
-    use crate::readout::{DYNAMICS_METRICS, INPUT_COLUMNS, THERMAL_METRICS};
+    use crate::readout::{
+        DYNAMICS_INPUT_COLUMNS, DYNAMICS_METRICS, INPUT_COLUMNS, THERMAL_METRICS,
+    };
     let mut header: Vec<String> = [
         "case", "file", "study", "model", "status", "seconds", "error", "warnings",
     ]
     .iter()
     .chain(INPUT_COLUMNS.iter())
+    .chain(DYNAMICS_INPUT_COLUMNS.iter())
     .map(|s| s.to_string())
     .collect();
     header.extend(
@@ -599,6 +603,7 @@ fn summary_row(r: &BatchRow, written: Option<&WrittenRow>, metric_keys: &[&str])
                 o.warnings.len().to_string(),
             ]);
             v.extend(crate::readout::input_cells(o, w));
+            v.extend(crate::readout::dynamics_input_cells(o, w));
             for m in metric_keys {
                 v.push(
                     metrics
@@ -623,6 +628,7 @@ fn summary_row(r: &BatchRow, written: Option<&WrittenRow>, metric_keys: &[&str])
                 String::new(),
             ]);
             v.extend((0..crate::readout::INPUT_COLUMNS.len()).map(|_| String::new()));
+            v.extend((0..crate::readout::DYNAMICS_INPUT_COLUMNS.len()).map(|_| String::new()));
             v.extend(metric_keys.iter().map(|_| String::new()));
         }
     }

@@ -211,10 +211,74 @@ pub const DYNAMICS_METRICS: [(&str, &str); 12] = [
     ("shaft_torque_peak", "shaft_torque_peak [N m]"),
 ];
 
-/// The input cells of a finished case ([`INPUT_COLUMNS`]; empty for a dynamics case).
+/// The input columns of `summary.csv` for the dynamics family (after [`INPUT_COLUMNS`],
+/// whose `mass [kg]` a dynamics case fills too): the braking system, the rotary (pitch)
+/// inertia, and the braking pitch moment and brake force derived from the inputs.
+pub const DYNAMICS_INPUT_COLUMNS: [&str; 4] = [
+    "braking_system",
+    "rotary_inertia [kg m^2]",
+    "pitch_moment [N m]",
+    "brake_force [N]",
+];
+
+/// Sum of `key` over the `[[elements]]` of type `mass` of a frame2d case.
+fn lumped(case: &toml::Table, key: &str) -> Option<f64> {
+    let els = case.get("elements")?.as_array()?;
+    let v: Vec<f64> = els
+        .iter()
+        .filter(|e| e.get("type").and_then(toml::Value::as_str) == Some("mass"))
+        .filter_map(|e| match e.get(key)? {
+            toml::Value::Float(x) => Some(*x),
+            toml::Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        })
+        .collect();
+    (!v.is_empty()).then(|| v.iter().sum())
+}
+
+/// The mass and rotary inertia of a dynamics case: bounce_pitch `[body]`, frame2d the sum
+/// over its lumped masses.
+fn dynamics_body(o: &CaseOutcome, w: &Written) -> (Option<f64>, Option<f64>) {
+    if o.model == "bounce_pitch" {
+        (w.case_num("body", "mass"), w.case_num("body", "inertia"))
+    } else {
+        (lumped(&w.case, "mass"), lumped(&w.case, "rotary_inertia"))
+    }
+}
+
+/// The cells of [`DYNAMICS_INPUT_COLUMNS`] (empty for a thermal case).
+pub fn dynamics_input_cells(o: &CaseOutcome, w: &Written) -> Vec<String> {
+    if o.model == "strip2d" || o.model == "sector3d" {
+        return vec![String::new(); DYNAMICS_INPUT_COLUMNS.len()];
+    }
+    let num = |x: Option<f64>| x.map(|v| format!("{v}")).unwrap_or_default();
+    let system = w
+        .case
+        .get("braking")
+        .and_then(|b| b.get("system"))
+        .and_then(toml::Value::as_str)
+        .unwrap_or_default()
+        .to_string();
+    vec![
+        system,
+        num(dynamics_body(o, w).1),
+        num(w.num(&["braking", "pitch_moment"])),
+        num(w.num(&["braking", "brake_force"])),
+    ]
+}
+
+/// The input cells of a finished case ([`INPUT_COLUMNS`]; a dynamics case fills only
+/// `mass [kg]`).
 pub fn input_cells(o: &CaseOutcome, w: &Written) -> Vec<String> {
     if !(o.model == "strip2d" || o.model == "sector3d") {
-        return vec![String::new(); INPUT_COLUMNS.len()];
+        let mut v = vec![String::new(); INPUT_COLUMNS.len()];
+        if let (Some(k), Some(m)) = (
+            INPUT_COLUMNS.iter().position(|c| *c == "mass [kg]"),
+            dynamics_body(o, w).0,
+        ) {
+            v[k] = format!("{m}");
+        }
+        return v;
     }
     let num = |x: Option<f64>| x.map(|v| format!("{v}")).unwrap_or_default();
     let speed = w
