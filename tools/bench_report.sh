@@ -2,7 +2,8 @@
 # Benchmark of `brakefe report` over a results directory (default: out/, the default batch)
 # and of `brakefe compare` over 100 cases (the strip cases of that directory copied to 100
 # case directories, 5 reported rows each: peak, probe at the stop, a point, the average
-# rise, a curve). Prints the median of N runs (default 5). Release build:
+# rise, a curve; the point row interpolates the stored fields). Prints the median of N runs
+# (default 5). Release build:
 #   cargo run --release -- batch --out out && tools/bench_report.sh out
 set -euo pipefail
 results="${1:-out}"
@@ -27,6 +28,8 @@ printf 't,T\n0.5,310\n1.5,330\n2.5,345\n' > "$work/curve.csv"
     name="bench-$k"
     mkdir -p "$work/many/$name"
     cp "$src/summary.json" "$src/history.csv" "$work/many/$name/"
+    # the point row interpolates the stored fields: link them
+    for f in "$src"/result.pvd "$src"/result_*.vtu; do ln -s "$(realpath "$f")" "$work/many/$name/"; done
     echo "$name,peak_temperature,400,K,,,1 K,bench"
     echo "$name,temperature,120,°C,stop,surface,2 %,bench"
     echo "$name,temperature,120,°C,1.0,r=$(python3 -c "import json;print(json.load(open('$src/summary.json'))['pad_band']['effective_radius'])") x=0.0015,2 K,bench"
@@ -34,6 +37,12 @@ printf 't,T\n0.5,310\n1.5,330\n2.5,345\n' > "$work/curve.csv"
     echo "$name,history,$work/curve.csv,K,,mid_plane,5 K,bench"
   done
 } > "$work/many.csv"
+# every row must be compared (exit 0 or 1), not stopped by an error (exit 2)
+set +e
+"$bin" compare "$work/many" --reported "$work/many.csv" --out "$work/cmp.csv" >/dev/null 2>"$work/cmp.err"
+rc=$?
+set -e
+if [ "$rc" -gt 1 ]; then echo "compare failed (exit $rc):"; cat "$work/cmp.err"; exit 1; fi
 for _ in $(seq "$runs"); do
   t0=$(date +%s.%N); "$bin" compare "$work/many" --reported "$work/many.csv" --out "$work/cmp.csv" >/dev/null || true; t1=$(date +%s.%N)
   awk "BEGIN {print $t1 - $t0}"

@@ -103,6 +103,8 @@ fn fixture_report_has_every_plot() {
             "{id}"
         );
     }
+    // warnings are listed with their message, flagged
+    assert!(html.contains("tyre_lift_off") && html.contains("is negative from 1.500 s"));
     // the comparison table and units: K with °C alongside
     assert!(html.contains("Comparison with reported values"));
     assert!(html.contains("350.00 K (76.85 °C)"));

@@ -35,6 +35,7 @@ pub(crate) fn case_blocks(case: &CaseResult) -> Vec<Block> {
     if !case.text("description").is_empty() {
         b.push(Block::Paragraph(case.text("description").to_string()));
     }
+    b.extend(super::warnings_block(case));
     if let Some(h) = &case.history {
         let used = std::cell::RefCell::new(vec![false; h.header.len()]);
         let take = |cols: &[&str], scale: f64| -> Vec<Series> {

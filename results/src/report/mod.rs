@@ -59,6 +59,33 @@ pub struct ReportSummary {
     pub cases: (usize, usize),
 }
 
+/// The warnings of a case's `summary.json` (stress above the material's strength, tyre
+/// lift-off, doubtful results) as a table, rows marked `bad`; `None` when there are none.
+pub(crate) fn warnings_block(case: &CaseResult) -> Option<Block> {
+    let list = case.value("warnings")?.as_array()?;
+    if list.is_empty() {
+        return None;
+    }
+    let rows: Vec<Vec<String>> = list
+        .iter()
+        .map(|w| {
+            let t = |k: &str| {
+                w.get(k)
+                    .and_then(|v| v.as_str())
+                    .unwrap_or_default()
+                    .to_string()
+            };
+            vec![t("kind"), t("message")]
+        })
+        .collect();
+    let classes = vec!["bad".to_string(); rows.len()];
+    Some(Block::Table(
+        vec!["warning".into(), "message".into()],
+        rows,
+        Some(classes),
+    ))
+}
+
 /// `T K (T − 273.15 °C)` with 2 decimals.
 pub(crate) fn kelvin(t: f64) -> String {
     format!("{:.2} K ({:.2} °C)", t, t - KELVIN_OFFSET)

@@ -36,6 +36,7 @@ pub(crate) fn case_blocks(
         format!("{name} ({}, {})", case.model(), case.text("geometry")),
     )];
     b.push(numbers_table(case));
+    b.extend(super::warnings_block(case));
     if let Some(p) = probe_plot(case, comparison) {
         b.push(Block::Plot(p));
     }

@@ -59,7 +59,8 @@ pub fn fixture_dir() -> tempfile::TempDir {
 
     let dynamics = serde_json::json!({
         "case": "fix-dyn", "model": "bounce_pitch",
-        "modal": {"frequencies_hz": [1.5, 4.0]}
+        "modal": {"frequencies_hz": [1.5, 4.0]},
+        "warnings": [{"kind": "tyre_lift_off", "message": "`front_force` is negative from 1.500 s (lowest -5.0 N)", "time": 1.5}]
     });
     write_case(
         dir.path(),
