@@ -183,3 +183,48 @@ fn study_overlays_one_plot_per_material_one_series_per_speed() {
         .unwrap();
     assert_eq!(*avg.1, 4, "FE and formula per material");
 }
+
+/// A study of 2 materials × 4 effective radii × 2 speeds: 8 FE series against speed are
+/// more than one plot holds (6), so the plots are split by the leading axis (material):
+/// two average-rise plots of 4 FE and 4 formula series each, and 8 overlays of 2 speeds.
+#[test]
+fn large_study_plots_split_by_the_leading_axis() {
+    let dir = tempfile::tempdir().unwrap();
+    for material in ["cast_iron", "stainless_steel"] {
+        for re in [0.055, 0.084, 0.1, 0.11] {
+            for speed in [40.0, 60.0] {
+                let name = format!("l-{material}-{re}-{speed}");
+                let summary = serde_json::json!({
+                    "case": name, "model": "strip2d", "geometry": "planar",
+                    "initial_temperature": 300.0, "end_time": 4.0,
+                    "materials": {"disc": {"name": material}},
+                    "pad_band": {"effective_radius": re},
+                    "load": {"mass": 191.0, "speed": speed / 3.6, "stop_time": 4.0},
+                    "max_temperature": {"value": 300.0 + speed * re * 10.0, "time": 2.0},
+                    "seed_check": {"delta_t_avg_seed": speed * re, "fe_surface_avg_rise": speed * re * 1.1},
+                    "probes": [{"name": "surface", "location": {"r": re, "x": 0.0}}],
+                    "warnings": [],
+                    "study": {"name": "big", "file": "big.study.toml", "values": {
+                        "disc.material": material, "pad.effective_radius": re, "load.speed_kmph": speed}}
+                });
+                let d = dir.path().join(&name);
+                std::fs::create_dir_all(&d).unwrap();
+                std::fs::write(d.join("summary.json"), summary.to_string()).unwrap();
+                std::fs::write(d.join("history.csv"), "time,surface\n0,300\n4,320\n").unwrap();
+            }
+        }
+    }
+    let cases = load_dir(dir.path()).unwrap();
+    let html_path = dir.path().join("out/report.html");
+    write_report(dir.path(), &cases, None, &html_path).unwrap();
+    let (figs, _) = figures(&std::fs::read_to_string(&html_path).unwrap());
+    let count = |suffix: &str| -> Vec<usize> {
+        figs.iter()
+            .filter(|(k, _)| k.starts_with("study_big") && k.ends_with(suffix))
+            .map(|(_, n)| *n)
+            .collect()
+    };
+    assert_eq!(count("--avg-rise"), vec![8, 8], "{figs:?}");
+    assert_eq!(count("--peak"), vec![4, 4], "{figs:?}");
+    assert_eq!(count("--overlay"), vec![2; 8], "{figs:?}");
+}
