@@ -771,3 +771,64 @@ fn summary_dynamics_input_columns() {
         assert!(r[col("brake_force [N]")].parse::<f64>().unwrap() > 0.0);
     }
 }
+
+/// A point that is not a probe, on a real run: 2 nm off each probe (beyond the 1 nm at
+/// which a point is taken for the probe), at a stored field time, the FE field read from
+/// the files equals the probe the solver interpolated at that step to 1e-8 relative (the
+/// 2 nm move itself changes T by ~1e-7 K). It checks the coordinates, the depth axis and
+/// the cells read back end to end; off-node accuracy is checked in the results crate.
+#[test]
+fn compare_point_matches_the_probe_at_a_stored_time() {
+    let dir = scratch("point-vs-probe");
+    let out = dir.join("out");
+    let o = brakefe(&["run", strip(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let case = "strip2d-ci-191kg-r55-60kmph-planar";
+    let pvd = fs::read_to_string(out.join(case).join("result.pvd")).unwrap();
+    let t: Vec<&str> = pvd
+        .split("timestep=\"")
+        .skip(1)
+        .map(|s| &s[..s.find('"').unwrap()])
+        .collect();
+    let t = t[t.len() / 2];
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join(case).join("summary.json")).unwrap())
+            .unwrap();
+    let mut rows = String::from("case,quantity,value,unit,time,location,tolerance,source\n");
+    for p in s["probes"].as_array().unwrap() {
+        let (r, x) = (
+            p["location"]["r"].as_f64().unwrap(),
+            p["location"]["x"].as_f64().unwrap(),
+        );
+        let name = p["name"].as_str().unwrap();
+        rows.push_str(&format!("{case},temperature,300,K,{t},{name},,\n"));
+        rows.push_str(&format!(
+            "{case},temperature,300,K,{t},r={} x={x},,\n",
+            r + 1e-8
+        ));
+    }
+    let table = dir.join("rep.csv");
+    fs::write(&table, rows).unwrap();
+    let cmp = dir.join("cmp.csv");
+    let o = brakefe(&[
+        "compare",
+        out.to_str().unwrap(),
+        "--reported",
+        table.to_str().unwrap(),
+        "--out",
+        cmp.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let csv = fs::read_to_string(&cmp).unwrap();
+    let values: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(6).unwrap().parse().unwrap())
+        .collect();
+    assert!(values.len() >= 4, "{csv}");
+    for pair in values.chunks(2) {
+        assert!((pair[0] - pair[1]).abs() <= 1e-8 * pair[0], "{csv}");
+    }
+    // the probes differ from each other: the check is not trivially equal values
+    assert!((values[0] - values[2]).abs() > 0.1, "{csv}");
+}
