@@ -804,7 +804,7 @@ fn compare_point_matches_the_probe_at_a_stored_time() {
         rows.push_str(&format!("{case},temperature,300,K,{t},{name},,\n"));
         rows.push_str(&format!(
             "{case},temperature,300,K,{t},r={} x={x},,\n",
-            r + 1e-8
+            r + 2e-9
         ));
     }
     let table = dir.join("rep.csv");
