@@ -5,7 +5,10 @@
 //! strips, the planar/axisymmetric geometries of one row block of the source's Tables
 //! 6.7/6.8). Per group: the average-rise table (mass, r_e, speed, seed formula ΔT_avg, FE
 //! surface average, difference), average rise and peak temperature against speed (one
-//! series per geometry), and for sectors the 2D-vs-3D table (the layout of Table 6.10).
+//! series per geometry; in a study, per combination of its varying axes, split into
+//! several plots when more than `MAX_SERIES` FE series would share one), the overlays
+//! of the surface-probe histories (one curve per value of the series axis, usually the
+//! speed), and for sectors the 2D-vs-3D table (the layout of Table 6.10).
 //! Across groups: the average rise against speed per model, geometry and material, one
 //! FE and one formula series per load (the source's Fig. 6.16).
 

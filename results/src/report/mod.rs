@@ -5,9 +5,11 @@
 //! `study.name` of `summary.json` when present, else model · material · mass · r_e) the
 //! average-rise table (seed formula ΔT_avg against the FE surface average, the layout of
 //! the source's Tables 6.7/6.8), average rise and peak temperature against speed, and for
-//! sectors the 2D-vs-3D table (Table 6.10 layout); the average rise against speed per model
-//! and material (the source's Fig. 6.16); per thermal case its numbers and plots
-//! (`thermal.rs`); per dynamics case (`dynamics.rs`).
+//! sectors the 2D-vs-3D table (Table 6.10 layout), and the overlays of the surface
+//! histories across the study's series axis (`axes.rs` finds the varying axes and labels
+//! the series by them); the average rise against speed per model and material (the
+//! source's Fig. 6.16); per thermal case its numbers, warnings and plots (`thermal.rs`);
+//! per dynamics case (`dynamics.rs`).
 //!
 //! Plots are collected as [`output::Chart`]s first and drawn in parallel.
 
