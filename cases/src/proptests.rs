@@ -161,8 +161,8 @@ const SEEDS: [&str; 4] = [
 ];
 
 fn seed_doc(i: usize) -> toml::Value {
-    let path = crate::batch::seed_dir().join(SEEDS[i]);
-    let text = std::fs::read_to_string(&path).expect("seed case");
+    // a seed case file, or a case of a seed study
+    let text = crate::batch::seed_text(SEEDS[i]);
     toml::Value::Table(text.parse().expect("seed case is TOML"))
 }
 
@@ -178,7 +178,7 @@ proptest! {
         seed in 0usize..4,
     ) {
         for t in [text, {
-            let s = std::fs::read_to_string(crate::batch::seed_dir().join(SEEDS[seed])).unwrap();
+            let s = crate::batch::seed_text(SEEDS[seed]);
             let mut at = cut.min(s.len());
             while !s.is_char_boundary(at) { at -= 1; }
             format!("{}{junk}{}", &s[..at], &s[at..])

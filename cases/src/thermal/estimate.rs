@@ -340,7 +340,7 @@ mod tests {
     }
 
     fn seed(path: &str, edit: &[(&str, &str)]) -> ThermalSetup {
-        let mut text = std::fs::read_to_string(crate::batch::seed_dir().join(path)).unwrap();
+        let mut text = crate::batch::seed_text(path);
         for (from, to) in edit {
             assert!(text.contains(from), "{from}");
             text = text.replacen(from, to, 1);
