@@ -725,3 +725,165 @@ fn killed_batch_resumes_with_the_missing_cases() {
         without_timing(&full.join("summary.csv"))
     );
 }
+
+/// `mesh STUDY --case NAME` meshes one case of a study (with `--set` overrides as for
+/// `run`): twice the radial elements give twice the cells; a study without `--case`
+/// and an unknown case name are errors listing the study's cases.
+#[test]
+fn mesh_a_study_case() {
+    let dir = scratch("mesh-study");
+    let study = small_study(&dir, "");
+    let out = dir.join("out");
+    let cells = |radial: &str| {
+        let o = brakefe(&[
+            "mesh",
+            study.to_str().unwrap(),
+            "--case",
+            "small-stainless_steel-261kg",
+            "--set",
+            &format!("mesh.radial_elements={radial}"),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+        let bytes = fs::read(
+            out.join("small-stainless_steel-261kg-mesh/small-stainless_steel-261kg_mesh.vtu"),
+        )
+        .unwrap();
+        let vtu = String::from_utf8_lossy(&bytes);
+        let at = vtu.find("NumberOfCells=\"").expect("a VTU piece") + "NumberOfCells=\"".len();
+        vtu[at..at + vtu[at..].find('"').unwrap()]
+            .parse::<usize>()
+            .unwrap()
+    };
+    assert_eq!(cells("8"), 2 * cells("4"));
+    let o = brakefe(&[
+        "mesh",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        text(&o.stderr).contains("--case NAME"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = brakefe(&[
+        "mesh",
+        study.to_str().unwrap(),
+        "--case",
+        "nope",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = text(&o.stderr);
+    assert!(
+        err.contains("no case `nope`") && err.contains("small-cast_iron-191kg"),
+        "{err}"
+    );
+}
+
+/// summary.csv's dynamics input columns: the mass and rotary inertia of the body (the
+/// bounce_pitch `[body]`, the frame2d lumped mass), the braking system, and the pitch
+/// moment M_z ≈ 774 N m the seed files state for the 191 kg conventional brake.
+#[test]
+fn summary_dynamics_input_columns() {
+    let dir = scratch("dyn-inputs");
+    let seeds = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/seeds/dynamics");
+    let out = dir.join("out");
+    let o = brakefe(&[
+        "batch",
+        seeds
+            .join("motorcycle_conventional_191kg.toml")
+            .to_str()
+            .unwrap(),
+        seeds
+            .join("motorcycle_conventional_191kg_ode.toml")
+            .to_str()
+            .unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let csv = fs::read_to_string(out.join("summary.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("{name}"))
+    };
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        assert_eq!(r.len(), header.len());
+        assert_eq!(r[col("mass [kg]")], "191");
+        assert_eq!(r[col("rotary_inertia [kg m^2]")], "335");
+        assert_eq!(r[col("braking_system")], "conventional", "{r:?}");
+        let mz: f64 = r[col("pitch_moment [N m]")].parse().unwrap();
+        assert!((mz - 774.0).abs() < 0.5, "{mz}");
+        assert!(r[col("brake_force [N]")].parse::<f64>().unwrap() > 0.0);
+    }
+}
+
+/// A point that is not a probe, on a real run: 2 nm off each probe (beyond the 1 nm at
+/// which a point is taken for the probe), at a stored field time, the FE field read from
+/// the files equals the probe the solver interpolated at that step to 1e-8 relative (the
+/// 2 nm move itself changes T by ~1e-7 K). It checks the coordinates, the depth axis and
+/// the cells read back end to end; off-node accuracy is checked in the results crate.
+#[test]
+fn compare_point_matches_the_probe_at_a_stored_time() {
+    let dir = scratch("point-vs-probe");
+    let out = dir.join("out");
+    let o = brakefe(&["run", strip(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let case = "strip2d-ci-191kg-r55-60kmph-planar";
+    let pvd = fs::read_to_string(out.join(case).join("result.pvd")).unwrap();
+    let t: Vec<&str> = pvd
+        .split("timestep=\"")
+        .skip(1)
+        .map(|s| &s[..s.find('"').unwrap()])
+        .collect();
+    let t = t[t.len() / 2];
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join(case).join("summary.json")).unwrap())
+            .unwrap();
+    let mut rows = String::from("case,quantity,value,unit,time,location,tolerance,source\n");
+    for p in s["probes"].as_array().unwrap() {
+        let (r, x) = (
+            p["location"]["r"].as_f64().unwrap(),
+            p["location"]["x"].as_f64().unwrap(),
+        );
+        let name = p["name"].as_str().unwrap();
+        rows.push_str(&format!("{case},temperature,300,K,{t},{name},,\n"));
+        rows.push_str(&format!(
+            "{case},temperature,300,K,{t},r={} x={x},,\n",
+            r + 2e-9
+        ));
+    }
+    let table = dir.join("rep.csv");
+    fs::write(&table, rows).unwrap();
+    let cmp = dir.join("cmp.csv");
+    let o = brakefe(&[
+        "compare",
+        out.to_str().unwrap(),
+        "--reported",
+        table.to_str().unwrap(),
+        "--out",
+        cmp.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let csv = fs::read_to_string(&cmp).unwrap();
+    let values: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(6).unwrap().parse().unwrap())
+        .collect();
+    assert!(values.len() >= 4, "{csv}");
+    for pair in values.chunks(2) {
+        assert!((pair[0] - pair[1]).abs() <= 1e-8 * pair[0], "{csv}");
+    }
+    // the probes differ from each other: the check is not trivially equal values
+    assert!((values[0] - values[2]).abs() > 0.1, "{csv}");
+}

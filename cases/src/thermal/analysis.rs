@@ -10,6 +10,7 @@
 use super::model::ThermalSetup;
 use super::resolve::{LinearChoice, Segment};
 use super::schema::StressTime;
+use crate::progress::{self, Progress};
 use crate::{CaseContext, CaseError};
 use serde::Serialize;
 use solver::heat::{assemble_heat, ConvectionBc, FluxBc, HeatModel, ThermalMaterial};
@@ -807,6 +808,11 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
     drop(pattern);
     let solver_name = chosen.name();
 
+    let total_steps: usize = segments.iter().map(|g| g.grid.steps).sum();
+    progress::report(Progress::Start {
+        stage: "time steps",
+        total: total_steps,
+    });
     let mut offset = 0;
     let mut runs: Vec<SegmentRun> = Vec::with_capacity(segments.len());
     let mut rows: Vec<PhaseRow> = Vec::new();
@@ -833,6 +839,7 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
                     temperature,
                 });
             }
+            progress::report(Progress::Done(offset + step));
         };
         let run = if nonlinear {
             let model = nonlinear_model(s, seg).map_err(analysis)?;
@@ -922,6 +929,7 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         }
         runs.push(run);
     }
+    progress::report(Progress::Finish);
     let energies: Vec<Energy> = runs.iter().map(|r| r.energy.clone()).collect();
     let energy = if runs.len() == 1 {
         energies[0].clone()

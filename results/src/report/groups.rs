@@ -5,7 +5,10 @@
 //! strips, the planar/axisymmetric geometries of one row block of the source's Tables
 //! 6.7/6.8). Per group: the average-rise table (mass, r_e, speed, seed formula ΔT_avg, FE
 //! surface average, difference), average rise and peak temperature against speed (one
-//! series per geometry), and for sectors the 2D-vs-3D table (the layout of Table 6.10).
+//! series per geometry; in a study, per combination of its varying axes, split into
+//! several plots when more than `MAX_SERIES` FE series would share one), the overlays
+//! of the surface-probe histories (one curve per value of the series axis, usually the
+//! speed), and for sectors the 2D-vs-3D table (the layout of Table 6.10).
 //! Across groups: the average rise against speed per model, geometry and material, one
 //! FE and one formula series per load (the source's Fig. 6.16).
 
@@ -13,6 +16,7 @@ use std::collections::BTreeMap;
 
 use output::{Chart, Legend, Series, SeriesStyle};
 
+use super::axes::Axes;
 use super::{plot_id, Block, Plot, KELVIN_OFFSET};
 use crate::case::CaseResult;
 use crate::compare::{short, Comparison};
@@ -132,9 +136,85 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
         })
         .collect();
     b.push(Block::Table(header, rows, None));
+    let axes = Axes::of(cases);
+    for (part, members, skip) in parts(key, cases, &axes) {
+        speed_plots(b, key, &part, &members, &axes, &skip);
+    }
+    overlays(b, key, cases, &axes);
+    table_2d_3d(b, cases);
+}
+
+/// At most this many FE series on one plot against speed: a larger study is split by its
+/// leading varying axes (e.g. one plot per material and geometry).
+const MAX_SERIES: usize = 6;
+
+/// The parts of a group for the plots against speed: `(", material = cast_iron", cases,
+/// axes fixed in the part)`; the whole group when it is small or not a study with values.
+fn parts<'c>(
+    key: &str,
+    cases: &[&'c CaseResult],
+    axes: &Axes,
+) -> Vec<(String, Vec<&'c CaseResult>, Vec<String>)> {
+    let others: Vec<String> = axes
+        .varying
+        .iter()
+        .filter(|k| !k.contains("speed"))
+        .cloned()
+        .collect();
+    let studied =
+        key.starts_with("study ") && cases.iter().all(|c| c.value("study.values").is_some());
+    let mut split = 0;
+    while studied && split < others.len() {
+        let mut count: BTreeMap<(String, String), ()> = BTreeMap::new();
+        for c in cases {
+            count.insert(
+                (
+                    axes.values_only(c, &others[..split]),
+                    axes.values_only(c, &others[split..]),
+                ),
+                (),
+            );
+        }
+        let mut per_part: BTreeMap<&String, usize> = BTreeMap::new();
+        for (p, _) in count.keys() {
+            *per_part.entry(p).or_default() += 1;
+        }
+        if per_part.values().all(|&n| n <= MAX_SERIES) {
+            break;
+        }
+        split += 1;
+    }
+    let fixed = others[..split].to_vec();
+    let mut out: BTreeMap<String, Vec<&CaseResult>> = BTreeMap::new();
+    for c in cases {
+        let part = if fixed.is_empty() {
+            String::new()
+        } else {
+            format!(", {}", axes.labels_only(c, &fixed))
+        };
+        out.entry(part).or_default().push(c);
+    }
+    out.into_iter()
+        .map(|(p, m)| (p, m, fixed.clone()))
+        .collect()
+}
+
+/// Average rise and peak temperature against speed of `cases` (a group or one part).
+fn speed_plots(
+    b: &mut Vec<Block>,
+    key: &str,
+    part: &str,
+    cases: &[&CaseResult],
+    axes: &Axes,
+    skip: &[String],
+) {
+    let speed_axis = axes.varying.iter().find(|k| k.contains("speed")).cloned();
     let geometry = |c: &CaseResult| {
         let mut l = format!("{} {}", c.model(), c.text("geometry"));
-        if key.starts_with("study ") {
+        let by_axes = axes.values_except(c, speed_axis.as_deref(), skip);
+        if key.starts_with("study ") && c.value("study.values").is_some() && !by_axes.is_empty() {
+            l = by_axes;
+        } else if key.starts_with("study ") {
             let (m, re, _) = load_of(c);
             l = format!(
                 "{l} {} {m} kg r_e {re:.0} mm",
@@ -149,9 +229,11 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
         |c| c.number("seed_check.fe_surface_avg_rise"),
     )
     .into_iter()
-    .map(|(l, p)| Series::new(l, p, SeriesStyle::LineMarkers))
+    .enumerate()
+    .map(|(k, (l, p))| Series::new(l, p, SeriesStyle::LineMarkers).with_colour(k))
     .collect();
-    // The formula does not depend on the geometry: one series per load.
+    // The formula does not depend on the geometry: one series per load, in the colour of
+    // the FE series of the same label.
     let formula = by_label(
         cases,
         |c| {
@@ -168,14 +250,19 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
         p.dedup_by(|a, b| a.0 == b.0);
         if !seen.contains(&p) {
             seen.push(p.clone());
-            rise.push(Series::new(l, p, SeriesStyle::Dashed));
+            let same = l.strip_prefix("seed formula").unwrap_or(&l).to_string();
+            let colour = rise
+                .iter()
+                .position(|s| s.label.strip_prefix("FE") == Some(same.as_str()))
+                .unwrap_or(rise.len());
+            rise.push(Series::new(l, p, SeriesStyle::Dashed).with_colour(colour));
         }
     }
     b.push(Block::Plot(Plot {
-        id: plot_id(key, "avg-rise"),
-        caption: format!("{key}: average surface temperature rise against the initial speed, FE (solid) and the seed formula (dashed)"),
+        id: plot_id(&format!("{key}{part}"), "avg-rise"),
+        caption: format!("{key}{part}: average surface temperature rise against the initial speed, FE (solid) and the seed formula (dashed)"),
         chart: Chart {
-            title: format!("{key}: average surface rise"),
+            title: format!("{}: average surface rise", if part.is_empty() { key } else { part.trim_start_matches(", ") }),
             x_label: "initial speed V₁ (km/h)".into(),
             y_label: "average surface rise (K = °C)".into(),
             secondary: None,
@@ -192,12 +279,19 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
     .map(|(l, p)| Series::new(l, p, SeriesStyle::LineMarkers))
     .collect();
     b.push(Block::Plot(Plot {
-        id: plot_id(key, "peak"),
+        id: plot_id(&format!("{key}{part}"), "peak"),
         caption: format!(
-            "{key}: peak temperature (over all nodes and steps) against the initial speed"
+            "{key}{part}: peak temperature (over all nodes and steps) against the initial speed"
         ),
         chart: Chart {
-            title: format!("{key}: peak temperature"),
+            title: format!(
+                "{}: peak temperature",
+                if part.is_empty() {
+                    key
+                } else {
+                    part.trim_start_matches(", ")
+                }
+            ),
             x_label: "initial speed V₁ (km/h)".into(),
             y_label: "peak temperature (K)".into(),
             secondary: Some((-KELVIN_OFFSET, "peak temperature (°C)".into())),
@@ -205,7 +299,93 @@ fn group_section(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult]) {
             legend: Legend::default(),
         },
     }));
-    table_2d_3d(b, cases);
+}
+
+/// The probe column overlaid across a group: `surface` when present, else the first.
+fn overlay_column(c: &CaseResult) -> Option<String> {
+    let h = c.history.as_ref()?;
+    let names: Vec<&String> = h.header.iter().skip(1).collect();
+    names
+        .iter()
+        .find(|n| n.as_str() == "surface")
+        .or(names.first())
+        .map(|n| n.to_string())
+}
+
+/// The surface temperature histories of the group's cases on one plot per combination
+/// of the varying axes other than the series axis (one series per value of that axis,
+/// e.g. one curve per speed for each material, geometry and load).
+fn overlays(b: &mut Vec<Block>, key: &str, cases: &[&CaseResult], axes: &Axes) {
+    let Some(series_axis) = axes.series.as_deref() else {
+        return;
+    };
+    let mut plots: BTreeMap<String, Vec<&CaseResult>> = BTreeMap::new();
+    for c in cases {
+        if overlay_column(c).is_some() {
+            plots
+                .entry(axes.label_of(c, Some(series_axis)))
+                .or_default()
+                .push(c);
+        }
+    }
+    for (combo, mut members) in plots {
+        if members.len() < 2 {
+            continue;
+        }
+        members.sort_by(|a, b| {
+            let (na, ta) = axes.series_value(a);
+            let (nb, tb) = axes.series_value(b);
+            match (na, nb) {
+                (Some(x), Some(y)) => x.total_cmp(&y),
+                _ => ta.cmp(&tb),
+            }
+            .then(a.name.cmp(&b.name))
+        });
+        let labels: Vec<String> = members
+            .iter()
+            .map(|c| super::axes::label(series_axis, &axes.series_value(c).1))
+            .collect();
+        let series: Vec<Series> = members
+            .iter()
+            .zip(&labels)
+            .enumerate()
+            .filter_map(|(k, (c, l))| {
+                let col = overlay_column(c)?;
+                let pts = c.history.as_ref()?.curve(&col)?;
+                // Same axis value twice (cases differing in something else): name them.
+                let l = if labels.iter().filter(|m| *m == l).count() > 1 {
+                    format!("{l} ({})", c.name)
+                } else {
+                    l.clone()
+                };
+                Some(Series::new(l, pts, SeriesStyle::Line).with_colour(k))
+            })
+            .collect();
+        let col = overlay_column(members[0]).unwrap_or_default();
+        let what = if combo.is_empty() {
+            key.to_string()
+        } else {
+            format!("{key}, {combo}")
+        };
+        let short = axes.values_of(members[0], Some(series_axis));
+        let title = if short.is_empty() {
+            format!("{col} temperature: {key}")
+        } else {
+            format!("{col} temperature: {short}")
+        };
+        b.push(Block::Plot(Plot {
+            id: plot_id(&format!("{key} {combo}"), "overlay"),
+            caption: format!("{what}: temperature at the {col} probe against time, one curve per {} (history.csv, every step)", series_axis.rsplit('.').next().unwrap_or(series_axis)),
+            chart: Chart {
+                title,
+                x_label: "time (s)".into(),
+                y_label: "temperature (K)".into(),
+                secondary: Some((-KELVIN_OFFSET, "temperature (°C)".into())),
+                series,
+                legend: Legend::default(),
+            },
+        }));
+    }
 }
 
 /// Table 6.10 layout: per sector case, the sector and both strips' peak temperature, its

@@ -5,12 +5,15 @@
 //! `study.name` of `summary.json` when present, else model · material · mass · r_e) the
 //! average-rise table (seed formula ΔT_avg against the FE surface average, the layout of
 //! the source's Tables 6.7/6.8), average rise and peak temperature against speed, and for
-//! sectors the 2D-vs-3D table (Table 6.10 layout); the average rise against speed per model
-//! and material (the source's Fig. 6.16); per thermal case its numbers and plots
-//! (`thermal.rs`); per dynamics case (`dynamics.rs`).
+//! sectors the 2D-vs-3D table (Table 6.10 layout), and the overlays of the surface
+//! histories across the study's series axis (`axes.rs` finds the varying axes and labels
+//! the series by them); the average rise against speed per model and material (the
+//! source's Fig. 6.16); per thermal case its numbers, warnings and plots (`thermal.rs`);
+//! per dynamics case (`dynamics.rs`).
 //!
 //! Plots are collected as [`output::Chart`]s first and drawn in parallel.
 
+mod axes;
 mod dynamics;
 mod groups;
 mod thermal;
@@ -56,6 +59,33 @@ pub struct ReportSummary {
     pub plots: usize,
     /// Thermal and dynamics cases reported.
     pub cases: (usize, usize),
+}
+
+/// The warnings of a case's `summary.json` (stress above the material's strength, tyre
+/// lift-off, doubtful results) as a table, rows marked `bad`; `None` when there are none.
+pub(crate) fn warnings_block(case: &CaseResult) -> Option<Block> {
+    let list = case.value("warnings")?.as_array()?;
+    if list.is_empty() {
+        return None;
+    }
+    let rows: Vec<Vec<String>> = list
+        .iter()
+        .map(|w| {
+            let t = |k: &str| {
+                w.get(k)
+                    .and_then(|v| v.as_str())
+                    .unwrap_or_default()
+                    .to_string()
+            };
+            vec![t("kind"), t("message")]
+        })
+        .collect();
+    let classes = vec!["bad".to_string(); rows.len()];
+    Some(Block::Table(
+        vec!["warning".into(), "message".into()],
+        rows,
+        Some(classes),
+    ))
 }
 
 /// `T K (T − 273.15 °C)` with 2 decimals.
