@@ -729,6 +729,10 @@ def prepare_seeds(binary, seeds, work, wall, mem, max_seconds):
         out[fam] = []
         for path, t in items:
             r = reduce_seed(t)
+            mesh = r.get("mesh")
+            if r.get("model") == "mesh" and isinstance(mesh, dict) and isinstance(mesh.get("file"), str):
+                # the mutated case is written elsewhere: its mesh file by absolute path
+                mesh["file"] = os.path.join(os.path.dirname(os.path.abspath(path)), mesh["file"])
             if t.get("model") == "sector3d":
                 c = coarse_sector(r)
                 probe = os.path.join(work, "probe.toml")

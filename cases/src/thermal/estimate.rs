@@ -249,7 +249,10 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
     let (n, nnz, lv) = (f.dofs as f64, f.matrix_values as f64, f.values as f64);
     let dim = s.mesh.dim() as i32;
     let p = s.mesh.kind.nodes() as f64;
-    let g = (s.cell_points as f64).powi(dim);
+    // Gauss points per cell: the tensor rule of a quad/brick, the simplex rule of a
+    // triangle/tetrahedron (as the assembly uses them)
+    let g = mesh::quadrature::Rule::gauss(mesh::shape::cell_shape(s.mesh.kind), s.cell_points).len()
+        as f64;
     let assemble = c.assemble * s.mesh.num_cells() as f64 * g * p * p;
     let steps = i.steps as f64;
     let factorisations = match i.scheme {
@@ -268,7 +271,7 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
         LinearChoice::Cholesky => Method::Cholesky,
         LinearChoice::CholeskyF32 { .. } => Method::CholeskyF32,
     };
-    let (factor, mut step, lv_mem) = match method {
+    let (mut factor, mut step, lv_mem) = match method {
         Method::Cholesky => (c.factor * f.flops * factorisations, c.step * (lv + nnz), lv),
         // half the bytes per value, about two f32 sweeps per step (README "Large models")
         Method::CholeskyF32 => (
@@ -279,9 +282,18 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
         Method::Pcg => (0.0, c.pcg * nnz * n.sqrt(), 0.0),
     };
     if i.nonlinear() {
-        // Newton: a few assemblies of residual and tangent per step and an occasional
-        // refactorisation (modified Newton); errs long for mildly nonlinear runs
-        step += 3.0 * assemble + c.factor * f.flops;
+        // modified Newton, about two iterations per step (a solve and a residual each);
+        // with temperature tables each iteration also assembles the cells, and the
+        // tangent is refactorised more often (taken as every tenth step), without them
+        // the volume matrices are assembled once and the tangent rarely changes (two
+        // factorisations measured over 100 steps of the vented-sector mesh seed)
+        step *= 2.0;
+        if i.disc.is_temperature_dependent() {
+            step += 2.0 * assemble;
+            factor += c.factor * f.flops * (steps / 10.0).ceil();
+        } else {
+            factor += c.factor * f.flops * 2.0;
+        }
     }
     let fields = i.steps.div_ceil(i.output_every.max(1)) + 1;
     let stress_times = stress_times(s, fields);
