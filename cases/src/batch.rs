@@ -463,18 +463,32 @@ pub fn run_cases(
     force: bool,
     progress: &(dyn Fn(&BatchRow) + Sync),
 ) -> Vec<BatchRow> {
-    files
-        .par_iter()
-        .zip(names.into_par_iter())
-        .map(|(f, name)| {
+    // the most expensive cases first, each worker taking the next case when it is free
+    // (`par_bridge`): splitting the list in halves left a core idle behind the run of
+    // sector cases (111 s instead of 66 s for the default batch on 2 cores); the rows
+    // come back in the order given
+    let cost: Vec<f64> = files.iter().map(crate::shard::case_cost).collect();
+    let mut jobs: Vec<(usize, &CaseInput, Result<String, CaseError>)> = files
+        .iter()
+        .zip(names)
+        .enumerate()
+        .map(|(i, (f, n))| (i, f, n))
+        .collect();
+    jobs.sort_by(|a, b| cost[b.0].total_cmp(&cost[a.0]).then(a.0.cmp(&b.0)));
+    let mut rows: Vec<(usize, BatchRow)> = jobs
+        .into_iter()
+        .par_bridge()
+        .map(|(i, f, name)| {
             let row = match name {
                 Err(e) => BatchRow::failed(&f.file, e),
                 Ok(name) => run_one(f, name, out, force),
             };
             progress(&row);
-            row
+            (i, row)
         })
-        .collect()
+        .collect();
+    rows.sort_by_key(|r| r.0);
+    rows.into_iter().map(|r| r.1).collect()
 }
 
 /// One case of [`run_cases`].
