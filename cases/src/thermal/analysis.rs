@@ -762,31 +762,22 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         rec.rise_integral =
             (s.surface_probe.value(&field) - i.initial_temperature) * rec.stop.min(i.end_time);
         let solve = clock.elapsed().as_secs_f64() - assemble;
-        return Ok(ThermalResult {
-            surface_avg_rise: rec.rise_integral / rec.stop.min(i.end_time),
-            times: rec.times,
-            fields: rec.fields,
-            history: rec.history,
-            max_value: rec.max.0,
-            max_time: rec.max.1,
-            max_node: rec.max.2,
-            min_value: rec.min.0,
-            min_time: rec.min.1,
+        let timing = AnalysisTiming {
+            assemble,
+            factorize,
+            steps: 0.0,
+            solve,
+        };
+        let energy = steady_energy(&system, &field);
+        return Ok(rec.into_result(
             dt,
-            peak_step: rec.peak_step,
-            peak_field: rec.peak_field,
-            energy: steady_energy(&system, &field),
-            timing: AnalysisTiming {
-                assemble,
-                factorize,
-                steps: 0.0,
-                solve,
-            },
-            linear_solver: chosen.name(),
-            path: ThermalPath::Steady,
+            energy,
+            timing,
+            chosen.name(),
+            ThermalPath::Steady,
             linear,
-            duty: None,
-        });
+            None,
+        ));
     }
     let mut field = vec![i.initial_temperature; s.mesh.num_nodes()];
     let nonlinear = i.nonlinear();
@@ -959,29 +950,48 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         phases: rows,
     });
     let solve = clock.elapsed().as_secs_f64() - assemble;
-    Ok(ThermalResult {
-        surface_avg_rise: rec.rise_integral / rec.stop.min(i.end_time),
-        times: rec.times,
-        fields: rec.fields,
-        history: rec.history,
-        max_value: rec.max.0,
-        max_time: rec.max.1,
-        max_node: rec.max.2,
-        min_value: rec.min.0,
-        min_time: rec.min.1,
-        dt,
-        peak_step: rec.peak_step,
-        peak_field: rec.peak_field,
-        energy,
-        timing: AnalysisTiming {
-            assemble,
-            factorize,
-            steps,
-            solve,
-        },
-        linear_solver: solver_name,
-        path,
-        linear,
-        duty,
-    })
+    let timing = AnalysisTiming {
+        assemble,
+        factorize,
+        steps,
+        solve,
+    };
+    Ok(rec.into_result(dt, energy, timing, solver_name, path, linear, duty))
+}
+
+impl Recorder<'_> {
+    /// The result of a finished run: what the recorder saw, with the run's ledger, timing
+    /// and solver.
+    #[allow(clippy::too_many_arguments)]
+    fn into_result(
+        self,
+        dt: f64,
+        energy: Energy,
+        timing: AnalysisTiming,
+        linear_solver: &'static str,
+        path: ThermalPath,
+        linear: LinearReport,
+        duty: Option<DutyResult>,
+    ) -> ThermalResult {
+        ThermalResult {
+            surface_avg_rise: self.rise_integral / self.stop.min(self.s.inputs.end_time),
+            times: self.times,
+            fields: self.fields,
+            history: self.history,
+            max_value: self.max.0,
+            max_time: self.max.1,
+            max_node: self.max.2,
+            min_value: self.min.0,
+            min_time: self.min.1,
+            dt,
+            peak_step: self.peak_step,
+            peak_field: self.peak_field,
+            energy,
+            timing,
+            linear_solver,
+            path,
+            linear,
+            duty,
+        }
+    }
 }
