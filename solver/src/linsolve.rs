@@ -34,6 +34,13 @@ pub trait LinearSolver: Send {
     fn iteration_count(&self) -> Option<(usize, usize)> {
         None
     }
+    /// Whether a solve is exact up to round-off (a direct factorisation): A x = b then
+    /// holds to the backward error of the factor, which callers may rely on to update
+    /// A x without a product. False for an iterative solver (its solves stop at a
+    /// tolerance).
+    fn is_direct(&self) -> bool {
+        false
+    }
 }
 
 /// Largest memory, in bytes, the numeric Cholesky factorisation may take (the factor
@@ -300,6 +307,9 @@ impl LinearSolver for Cholesky {
 
     fn name(&self) -> &'static str {
         "cholesky"
+    }
+    fn is_direct(&self) -> bool {
+        true
     }
 }
 

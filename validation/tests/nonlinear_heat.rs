@@ -299,6 +299,133 @@ fn tangent_reuse_agrees_with_full_newton() {
     assert!(rep.factorizations < 300 && rep.factorizations < full.factorizations);
 }
 
+/// Modified Newton with the volume terms carried by the solve (constant k and ρc, a
+/// direct solver: after the first evaluation of a step only the faces are integrated)
+/// and the balance shift reaches full Newton's solution, which evaluates everything at
+/// every iterate: a plate heated, radiating and convecting with h(t), its mid-plane
+/// held 50 K above the start (so the prescribed rows' reaction is exercised), BDF2.
+/// Temperatures agree to 1e-8 K and every ledger term to 1e-9, and the shifted run's
+/// ledger closes to round-off.
+#[test]
+fn volume_terms_from_the_update_match_full_newton() {
+    let mesh = bar(0.004, 0.01, 6);
+    let mut m = model(&mesh, constant(40.0, 3.6e6));
+    m.radiation.push(RadiationBc {
+        set: "friction_face".into(),
+        emissivity: 0.7,
+        surroundings: 300.0,
+    });
+    m.convection.push(FilmBc {
+        set: "outer_rim".into(),
+        film: Arc::new(|t| 20.0 + 10.0 * t),
+        ambient: 320.0,
+    });
+    m.fluxes.push(FluxBc {
+        set: "friction_face".into(),
+        account: "heat_in".into(),
+        spatial: Arc::new(|_| 2e5),
+        time: Arc::new(|t| (1.0 - t).max(0.0)),
+    });
+    let held = fixed(&mesh, "mid_plane", 650.0);
+    let grid = TimeGrid {
+        start: 0.0,
+        dt: 0.05,
+        steps: 40,
+    };
+    let run = |options: NewtonOptions| {
+        let mut out = Vec::new();
+        let init = vec![600.0; mesh.num_nodes()];
+        let rep = solve_nonlinear_transient(
+            &m,
+            &init,
+            Scheme::Bdf2,
+            grid,
+            Some(&held),
+            options,
+            &mut Cholesky::new(),
+            &mut |s| {
+                out.extend_from_slice(s.temperature);
+                Ok(())
+            },
+        )
+        .unwrap();
+        (out, rep)
+    };
+    let (full, rf) = run(NewtonOptions {
+        residual_tolerance: 1e-12,
+        update_tolerance: 1e-10,
+        ..Default::default()
+    });
+    let (carried, rc) = run(NewtonOptions {
+        update_tolerance: 1e-10,
+        tangent: TangentUpdate::Reuse {
+            max_contraction: 0.1,
+        },
+        balanced_residual_tolerance: Some(1e-10),
+        ..Default::default()
+    });
+    let diff = full
+        .iter()
+        .zip(&carried)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let (ef, ec) = (&rf.energy, &rc.energy);
+    println!(
+        "full Newton: {} iterations, {} factorisations, ledger {:.1e}; carried + shifted: {} iterations, {} factorisations, ledger {:.1e}; max |ΔT| {diff:.1e} K",
+        rf.iterations, rf.factorizations, rf.max_residual, rc.iterations, rc.factorizations, rc.max_residual
+    );
+    assert!(diff < 1e-8, "{diff}");
+    for (name, a, b) in [
+        ("prescribed", ef.prescribed, ec.prescribed),
+        ("convection", ef.convection_out, ec.convection_out),
+        ("radiation", ef.radiation_out, ec.radiation_out),
+        ("stored", ef.stored, ec.stored),
+    ] {
+        assert!((a - b).abs() <= 1e-9 * a.abs(), "{name}: {a} vs {b}");
+    }
+    assert!(ef.prescribed.abs() > 0.1 * ef.radiation_out.abs());
+    assert!(rc.max_residual < 1e-13, "{}", rc.max_residual);
+    assert!(rc.factorizations < rf.factorizations);
+}
+
+/// The balance shift makes the ledger independent of the residual tolerance: on the
+/// radiating plate (k = 1e6, where ε|K||T| dwarfs the heat flows), a tolerance of 1e-7
+/// leaves the ledger at round-off with the shift, and 1e-7-sized without it; both runs
+/// still follow the closed-form cooling curve.
+#[test]
+fn balance_shift_closes_the_ledger_at_a_loose_tolerance() {
+    let reuse = TangentUpdate::Reuse {
+        max_contraction: 0.1,
+    };
+    let (e_shift, res_shift, _, r1) = cooling_run(
+        1.0,
+        NewtonOptions {
+            tangent: reuse,
+            balanced_residual_tolerance: Some(1e-7),
+            ..Default::default()
+        },
+    );
+    let (e_plain, res_plain, _, r2) = cooling_run(
+        1.0,
+        NewtonOptions {
+            tangent: reuse,
+            residual_tolerance: 1e-7,
+            ..Default::default()
+        },
+    );
+    println!(
+        "tolerance 1e-7: shifted ledger {res_shift:.1e} ({} iterations), unshifted {res_plain:.1e} ({} iterations); errors {e_shift:.2e}, {e_plain:.2e} K",
+        r1.iterations, r2.iterations
+    );
+    assert!(res_shift < 1e-13, "{res_shift}");
+    assert!(res_plain > 100.0 * res_shift.max(1e-16), "{res_plain}");
+    let (e_full, ..) = cooling_run(1.0, NewtonOptions::default());
+    assert!(
+        (e_shift - e_full).abs() < 1e-4 && (e_plain - e_full).abs() < 1e-4,
+        "{e_shift} {e_plain} vs full Newton {e_full}"
+    );
+}
+
 /// With constant k and ρc the volume terms come from C and K assembled once
 /// (`linear_volume`); the Gauss-point loop of the general path (forced here by tables
 /// with a 1e-12 relative slope, which also switches to the LU tangent) gives the same

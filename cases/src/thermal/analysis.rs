@@ -1004,15 +1004,17 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
                 Ok(())
             };
             // modified Newton (the tangent is refactorised only when an iteration reduces
-            // the residual by less than 10×), with a residual tolerance tight enough that
-            // the ledger, which accumulates each step's remaining residual, stays at
-            // round-off over long runs
+            // the residual by less than 10×). The ledger accumulates each step's
+            // remaining Σ_free R_i: where the solver enforces that balance exactly (constant
+            // k and ρc, a direct solver) the residual tolerance is 1e-10, elsewhere 1e-12,
+            // tight enough for the ledger to stay at round-off over long runs
             let options = NewtonOptions {
                 max_cuts: 6,
                 residual_tolerance: 1e-12,
                 tangent: TangentUpdate::Reuse {
                     max_contraction: 0.1,
                 },
+                balanced_residual_tolerance: Some(1e-10),
                 ..Default::default()
             };
             let report = solve_nonlinear_transient_with(

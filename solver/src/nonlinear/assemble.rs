@@ -62,6 +62,17 @@ pub(super) struct Evaluation {
     /// ∫_Γc h (T − T∞) dΓ and ∫_Γr εσ(T⁴ − T_sur⁴) dΓ, W.
     pub convection: f64,
     pub radiation: f64,
+    /// With constant k and ρc ([`Assembler::linear`]): the volume parts of `residual`,
+    /// `flow` and `magnitude` (before the faces are added).
+    pub volume: Vec<f64>,
+    pub volume_flow: Vec<f64>,
+    pub volume_magnitude: Vec<f64>,
+    /// When the tangent was formed: dΓ_q σ′(T_q) at every face point, one vector per
+    /// face family (convection, then radiation), so that the faces' part of that tangent
+    /// can be applied to a vector later ([`Assembler::face_tangent_mul`]).
+    pub face_weights: Vec<Vec<f64>>,
+    /// With [`Assembler::free`]: Σ over the faces of ∫ σ′(T) (Σ_i N_i 1_f,i)² dΓ.
+    pub face_slope: f64,
 }
 
 impl Evaluation {
@@ -71,6 +82,11 @@ impl Evaluation {
             residual: vec![0.0; n],
             magnitude: vec![0.0; n],
             flow: vec![0.0; n],
+            volume: vec![0.0; n],
+            volume_flow: vec![0.0; n],
+            volume_magnitude: vec![0.0; n],
+            face_weights: Vec::new(),
+            face_slope: 0.0,
             tangent,
             capacity_rate: 0.0,
             enthalpy: 0.0,
@@ -272,12 +288,16 @@ fn cell_terms(
 /// A boundary term σ(T) N_i with derivative σ'(T) N_i N_j on one face (weighted measures
 /// `dmeasure`, one per point); totals[0] += ∫σ. `sigma(T)` returns (σ, σ', the magnitude
 /// of the terms that cancel in σ).
-fn face_terms(
+///
+/// With `free` (the face nodes' entries of 1_f, one at free dofs), totals[1] +=
+/// ∫ σ′(T) (Σ_i N_i 1_f,i)² dΓ: the derivative of Σ_free of this term's residual rows
+/// under a uniform shift of the free temperatures.
+fn face_terms<S: Fn(f64) -> (f64, f64, f64)>(
     table: &ShapeTable,
     dmeasure: &[f64],
-    te: &[f64],
+    (te, free): (&[f64], Option<&[f64]>),
     out: &mut ElementOut,
-    sigma: &dyn Fn(f64) -> (f64, f64, f64),
+    sigma: &S,
 ) {
     let nn = table.nnode();
     for q in 0..table.npoints() {
@@ -286,6 +306,10 @@ fn face_terms(
         let t = n.iter().zip(te).map(|(a, b)| a * b).sum();
         let (v, dv, mag) = sigma(t);
         out.totals[0] += w * v;
+        if let Some(f) = free {
+            let nf: f64 = n.iter().zip(f).map(|(a, b)| a * b).sum();
+            out.totals[1] += w * dv * nf * nf;
+        }
         for i in 0..nn {
             out.fe[i] += w * v * n[i];
             out.fref[i] += w * mag * n[i].abs();
@@ -316,6 +340,9 @@ pub(super) struct Assembler<'m> {
     pub radiation_measures: Vec<Vec<f64>>,
     /// Constant k and ρc: the volume terms from C and K assembled once.
     pub linear: Option<std::sync::Arc<super::linear_volume::LinearVolume>>,
+    /// 1_f (one at the free dofs, zero at the prescribed ones), when the faces'
+    /// [`Evaluation::face_slope`] is wanted.
+    pub free: Option<Vec<f64>>,
 }
 
 impl Assembler<'_> {
@@ -353,6 +380,42 @@ impl Assembler<'_> {
             ev.enthalpy = tot[1];
             ev.enthalpy_magnitude = tot[2];
         }
+        self.boundary(x, time, tangent, ev)
+    }
+
+    /// [`Assembler::evaluate`] for constant k and ρc at `x` when `ev.residual`, `ev.flow`
+    /// and `ev.magnitude` already hold the volume terms there (the caller updated them
+    /// from the last evaluation without a pass over the matrices): adds the totals and
+    /// the face terms (no tangent).
+    pub fn evaluate_faces(
+        &self,
+        x: &[f64],
+        time: f64,
+        cap: &Capacity,
+        ev: &mut Evaluation,
+    ) -> Result<(), SolverError> {
+        let lv = self
+            .linear
+            .as_ref()
+            .expect("face-only evaluation needs constant k and ρc");
+        lv.totals(x, cap, ev);
+        self.boundary(x, time, false, ev)
+    }
+
+    /// The convection and radiation terms at `x`, added into `ev`; the face weights of
+    /// the tangent too if `tangent`.
+    fn boundary(
+        &self,
+        x: &[f64],
+        time: f64,
+        tangent: bool,
+        ev: &mut Evaluation,
+    ) -> Result<(), SolverError> {
+        let model = self.model;
+        if tangent {
+            ev.face_weights.clear();
+        }
+        ev.face_slope = 0.0;
         ev.convection = 0.0;
         for (c, (bc, faces)) in model
             .convection
@@ -362,8 +425,12 @@ impl Assembler<'_> {
         {
             let (h, ta) = ((bc.film)(time), bc.ambient);
             let sigma = move |t: f64| (h * (t - ta), h, h * (t.abs() + ta.abs()));
-            ev.convection +=
-                self.faces(faces, &self.convection_measures[c], x, tangent, ev, &sigma)?;
+            let measures = &self.convection_measures[c];
+            ev.convection += self.faces(faces, measures, x, tangent, ev, &sigma)?;
+            if tangent {
+                let w = self.weights(faces, measures, x, &sigma);
+                ev.face_weights.push(w);
+            }
         }
         ev.radiation = 0.0;
         for (r, (bc, faces)) in model
@@ -380,10 +447,57 @@ impl Assembler<'_> {
                     es * (t.powi(4) + ts4),
                 )
             };
-            ev.radiation +=
-                self.faces(faces, &self.radiation_measures[r], x, tangent, ev, &sigma)?;
+            let measures = &self.radiation_measures[r];
+            ev.radiation += self.faces(faces, measures, x, tangent, ev, &sigma)?;
+            if tangent {
+                let w = self.weights(faces, measures, x, &sigma);
+                ev.face_weights.push(w);
+            }
         }
         Ok(())
+    }
+
+    /// dΓ_q σ′(T_q) at every point of `faces` (as `measures`).
+    fn weights<S: Fn(f64) -> (f64, f64, f64)>(
+        &self,
+        faces: &ElementDofs,
+        measures: &[f64],
+        x: &[f64],
+        sigma: &S,
+    ) -> Vec<f64> {
+        let ft = &self.face_table;
+        let np = ft.npoints();
+        let mut out = measures.to_vec();
+        for (f, w) in out.chunks_mut(np).enumerate() {
+            let ids = faces.element(f);
+            for (q, wq) in w.iter_mut().enumerate() {
+                let t: f64 = ft.values(q).iter().zip(ids).map(|(n, &i)| n * x[i]).sum();
+                *wq *= sigma(t).1;
+            }
+        }
+        out
+    }
+
+    /// `out += B v` with B the faces' part of a tangent whose face weights are
+    /// `weights` (from [`Evaluation::face_weights`]): B = Σ_faces Σ_q w_q N(q) N(q)ᵀ.
+    /// Sequential over the faces, in their order (deterministic).
+    pub fn face_tangent_mul(&self, weights: &[Vec<f64>], v: &[f64], out: &mut [f64]) {
+        let ft = &self.face_table;
+        let np = ft.npoints();
+        let families = self.convection_faces.iter().chain(&self.radiation_faces);
+        for (faces, w) in families.zip(weights) {
+            for f in 0..faces.count() {
+                let ids = faces.element(f);
+                for q in 0..np {
+                    let n = ft.values(q);
+                    let vq: f64 = n.iter().zip(ids).map(|(a, &i)| a * v[i]).sum();
+                    let s = w[f * np + q] * vq;
+                    for (a, &i) in n.iter().zip(ids) {
+                        out[i] += s * a;
+                    }
+                }
+            }
+        }
     }
 
     /// The weighted measures of every point of `faces` (set `set`), for `faces` below.
@@ -409,23 +523,31 @@ impl Assembler<'_> {
 
     /// One boundary term over a face family (weighted measures `measures` from
     /// [`Assembler::map_faces`]) at temperature `x`; returns its integral.
-    fn faces(
+    fn faces<S: Fn(f64) -> (f64, f64, f64) + Sync>(
         &self,
         faces: &ElementDofs,
         measures: &[f64],
         x: &[f64],
         tangent: bool,
         ev: &mut Evaluation,
-        sigma: &(dyn Fn(f64) -> (f64, f64, f64) + Sync),
+        sigma: &S,
     ) -> Result<f64, SolverError> {
         let ft = &self.face_table;
         let np = ft.npoints();
+        let free = self.free.as_deref();
         let tot = assemble_family(faces, tangent, ev, |s, f, out| {
+            let ids = faces.element(f);
             s.te[0].clear();
-            s.te[0].extend(faces.element(f).iter().map(|&i| x[i]));
-            face_terms(ft, &measures[f * np..(f + 1) * np], &s.te[0], out, sigma);
+            s.te[0].extend(ids.iter().map(|&i| x[i]));
+            if let Some(ones) = free {
+                s.te[1].clear();
+                s.te[1].extend(ids.iter().map(|&i| ones[i]));
+            }
+            let fields = (&s.te[0][..], free.map(|_| &s.te[1][..]));
+            face_terms(ft, &measures[f * np..(f + 1) * np], fields, out, sigma);
             Ok(())
         })?;
+        ev.face_slope += tot[1];
         Ok(tot[0])
     }
 }

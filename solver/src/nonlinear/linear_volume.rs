@@ -75,6 +75,45 @@ impl LinearVolume {
         })
     }
 
+    /// The totals of [`LinearVolume::evaluate`] at `x`: capacity rate c1ᵀu, enthalpy
+    /// c1ᵀT and its magnitude (three passes over the nodes, no matrix).
+    pub fn totals(&self, x: &[f64], cap: &Capacity, ev: &mut Evaluation) {
+        ev.capacity_rate = if cap.a != 0.0 {
+            (x.iter().zip(cap.t_cur).zip(cap.t_prev).zip(&self.c1))
+                .map(|(((t, tn), tp), c)| c * ((cap.a * (t - tn) - cap.b2 * (tn - tp)) / cap.dt))
+                .sum()
+        } else {
+            0.0
+        };
+        ev.enthalpy = dot(&self.c1, x);
+        ev.enthalpy_magnitude = self
+            .c1
+            .iter()
+            .zip(x)
+            .zip(cap.t_initial)
+            .map(|((c, t), z)| (c * (t - z)).abs())
+            .sum();
+    }
+
+    /// (C v, K v).
+    pub fn products(&self, v: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let mut cv = vec![0.0; v.len()];
+        let mut kv = vec![0.0; v.len()];
+        self.capacity.mul_vec(v, &mut cv);
+        self.conduction.mul_vec(v, &mut kv);
+        (cv, kv)
+    }
+
+    /// Row `j` of (s C + K) times `v` (the volume part of the tangent for s = a/Δt).
+    pub fn row_product(&self, s: f64, j: usize, v: &[f64]) -> f64 {
+        let cp = self.capacity.pattern.col_ptr();
+        let ri = self.capacity.pattern.row_idx();
+        let (c, k) = (&self.capacity.values, &self.conduction.values);
+        (cp[j]..cp[j + 1])
+            .map(|p| (s * c[p] + k[p]) * v[ri[p]])
+            .sum()
+    }
+
     /// The volume part of [`super::assemble::Assembler::evaluate`]: residual,
     /// magnitude, totals, and the tangent a C/Δt + K if `tangent`.
     ///
@@ -143,19 +182,10 @@ impl LinearVolume {
             .zip(ev.flow.par_chunks_mut(ROWS))
             .enumerate()
             .for_each(|(b, ((r, m), f))| rows(b * ROWS, r, m, f));
-        ev.capacity_rate = if transient {
-            v.iter().zip(&self.c1).map(|(vi, c)| c * vi[0]).sum()
-        } else {
-            0.0
-        };
-        ev.enthalpy = dot(&self.c1, x);
-        ev.enthalpy_magnitude = self
-            .c1
-            .iter()
-            .zip(x)
-            .zip(cap.t_initial)
-            .map(|((c, t), z)| (c * (t - z)).abs())
-            .sum();
+        ev.volume.copy_from_slice(&ev.residual);
+        ev.volume_flow.copy_from_slice(&ev.flow);
+        ev.volume_magnitude.copy_from_slice(&ev.magnitude);
+        self.totals(x, cap, ev);
         if tangent {
             let s = cap.a / cap.dt;
             let (c, k) = (&self.capacity.values, &self.conduction.values);

@@ -161,6 +161,15 @@ pub struct NewtonOptions {
     /// is integrated by backward-Euler sub-steps; the observer still sees the grid.
     pub max_cuts: usize,
     pub tangent: TangentUpdate,
+    /// Enforce the discrete global heat balance at every converged step, where that is
+    /// cheap (constant k and ρc, a direct solver, `TangentUpdate::Reuse`): a uniform
+    /// shift of the free temperatures sets Σ_free R_i, the step's contribution to the
+    /// energy ledger's imbalance, to zero up to round-off. The residual then only
+    /// measures the accuracy of the field, so this tolerance (if Some) replaces
+    /// `residual_tolerance` there, and an update also passes when the estimated
+    /// remaining error (the last update times the residual's contraction ρ, over
+    /// 1 − ρ) is below `update_tolerance`. Elsewhere it is ignored.
+    pub balanced_residual_tolerance: Option<f64>,
 }
 
 impl Default for NewtonOptions {
@@ -171,6 +180,7 @@ impl Default for NewtonOptions {
             max_iterations: 25,
             max_cuts: 0,
             tangent: TangentUpdate::EveryIteration,
+            balanced_residual_tolerance: None,
         }
     }
 }

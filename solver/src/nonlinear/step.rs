@@ -71,6 +71,24 @@ struct Newton<'m, 's> {
     /// converged (sub-)step (or at t⁰), for the trapezoidal ledger.
     prev_rates: (Vec<f64>, f64, f64),
     delta: Vec<f64>,
+    /// Volume terms updated from the solve instead of re-evaluated (see
+    /// [`Newton::advance_volume`]): constant k and ρc, a direct solver, a held tangent.
+    incremental: bool,
+    /// The face weights of the tangent the solver holds.
+    held_weights: Vec<Vec<f64>>,
+    /// `ev.volume` and `ev.volume_flow` at the last full evaluation.
+    anchor: (Vec<f64>, Vec<f64>),
+    /// B δ, the faces' part of the held tangent times the update.
+    face_delta: Vec<f64>,
+    /// For the balance shift ([`Newton::balance_shift`]): 1_f (1 at the free dofs, 0 at
+    /// the prescribed ones), C 1_f and K 1_f.
+    balance: Option<Balance>,
+}
+
+struct Balance {
+    ones: Vec<f64>,
+    c1: Vec<f64>,
+    k1: Vec<f64>,
 }
 
 fn face_dofs(model: &NonlinearModel, set: &str) -> Result<ElementDofs, SolverError> {
@@ -228,6 +246,7 @@ impl<'m, 's> Newton<'m, 's> {
             convection_measures: Vec::new(),
             radiation_measures: Vec::new(),
             linear: None,
+            free: None,
         };
         let mut asm = asm;
         asm.convection_measures = (model.convection.iter().zip(&asm.convection_faces))
@@ -253,6 +272,11 @@ impl<'m, 's> Newton<'m, 's> {
         let source_accounts = model.sources.iter().map(|s| account(&s.account)).collect();
         let (bc, bc_source) = dirichlet(n, prescribed);
         let na = accounts.len();
+        let symmetric = model.materials().all(|m| m.conductivity.is_constant());
+        let incremental = asm.linear.is_some()
+            && symmetric
+            && solver.is_direct()
+            && options.tangent != TangentUpdate::EveryIteration;
         Ok(Newton {
             asm,
             loads,
@@ -261,7 +285,7 @@ impl<'m, 's> Newton<'m, 's> {
             bc,
             bc_source,
             bc_values: Vec::new(),
-            symmetric: model.materials().all(|m| m.conductivity.is_constant()),
+            symmetric,
             options,
             solver,
             // its symbolic analysis is cached for the pattern, which `setup` keeps
@@ -274,7 +298,129 @@ impl<'m, 's> Newton<'m, 's> {
             ext_totals: vec![0.0; na],
             prev_rates: (vec![0.0; na], 0.0, 0.0),
             delta: vec![0.0; n],
-        })
+            balance: None,
+            incremental,
+            held_weights: Vec::new(),
+            anchor: (Vec::new(), Vec::new()),
+            face_delta: vec![0.0; n],
+        }
+        .with_balance())
+    }
+
+    /// Prepare the balance shift when it applies.
+    fn with_balance(mut self) -> Self {
+        if self.incremental && self.options.balanced_residual_tolerance.is_some() {
+            let lv = self.asm.linear.as_ref().expect("incremental");
+            let n = self.delta.len();
+            let ones: Vec<f64> = (0..n)
+                .map(|i| if self.bc.is_constrained(i) { 0.0 } else { 1.0 })
+                .collect();
+            let (c1, k1) = lv.products(&ones);
+            self.asm.free = Some(ones.clone());
+            self.balance = Some(Balance { ones, c1, k1 });
+        }
+        self
+    }
+
+    /// The step's imbalance rate as the ledger books it (see [`Run::record`]):
+    /// capacity rate + convection + radiation − loads − the reaction at the prescribed
+    /// dofs. It equals Σ_free R_i, less Σ_i (K T)_i, which vanishes in exact arithmetic;
+    /// formed from the totals it carries no round-off of the conduction terms.
+    fn imbalance(&self) -> f64 {
+        let ev = &self.ev;
+        let reaction: f64 = self.bc.dofs.iter().map(|&p| ev.residual[p]).sum();
+        ev.capacity_rate + ev.convection + ev.radiation
+            - self.ext_totals.iter().sum::<f64>()
+            - reaction
+    }
+
+    /// Shift the free temperatures by a uniform c so that the step's global balance
+    /// ([`Newton::imbalance`], Σ_free R_i) vanishes: c = −Σ_free R_i / 1_fᵀ J 1_f, J the
+    /// tangent at the current field (its faces' part is [`Evaluation::face_slope`]), and
+    /// carry the volume terms across the shift exactly (V (c 1_f) = c (aC/Δt 1_f +
+    /// K 1_f), from vectors formed once). The faces are then evaluated at the shifted
+    /// field; what remains of the sum is second order in c. The shift is tiny (the
+    /// imbalance over the total heat capacity per Δt: ~1e-10 K for a converged step).
+    fn balance_shift(&mut self, x: &mut [f64], coef: f64) {
+        let sum = self.imbalance();
+        let Some(b) = &self.balance else { return };
+        let ev = &mut self.ev;
+        let mut denominator = ev.face_slope;
+        for i in 0..x.len() {
+            if b.ones[i] != 0.0 {
+                denominator += coef * b.c1[i] + b.k1[i];
+            }
+        }
+        if denominator <= 0.0 || !sum.is_finite() {
+            return;
+        }
+        let c = -sum / denominator;
+        for i in 0..x.len() {
+            x[i] += c * b.ones[i];
+            ev.volume[i] += c * (coef * b.c1[i] + b.k1[i]);
+        }
+    }
+
+    /// Evaluate at `x` from scratch, and make it the anchor of the incremental updates.
+    fn evaluate_full(
+        &mut self,
+        x: &[f64],
+        time: f64,
+        cap: &Capacity,
+        tangent: bool,
+    ) -> Result<(), SolverError> {
+        self.asm.evaluate(x, time, cap, tangent, &mut self.ev)?;
+        if self.incremental {
+            self.anchor.0.clone_from(&self.ev.volume);
+            self.anchor.1.clone_from(&self.ev.volume_flow);
+        }
+        Ok(())
+    }
+
+    /// Evaluate at `x` = the last iterate + `delta` (after [`Newton::advance_volume`]):
+    /// the volume terms from the update, the faces and totals from `x`.
+    ///
+    /// The flow of row i (the scale of the residual test) is estimated as the anchor's
+    /// |C u|ᵢ + |K T|ᵢ plus the change of the volume term since; the magnitude (the
+    /// round-off floor) is the anchor's.
+    fn evaluate_from_update(
+        &mut self,
+        x: &[f64],
+        time: f64,
+        cap: &Capacity,
+    ) -> Result<(), SolverError> {
+        let ev = &mut self.ev;
+        let (v0, f0) = &self.anchor;
+        for i in 0..x.len() {
+            ev.residual[i] = ev.volume[i];
+            ev.flow[i] = f0[i] + (ev.volume[i] - v0[i]).abs();
+            ev.magnitude[i] = ev.volume_magnitude[i];
+        }
+        self.asm.evaluate_faces(x, time, cap, ev)
+    }
+
+    /// Carry the volume terms across the update δ just solved for, without a pass over
+    /// C and K. The held factor is of J₀ = V + B (V = aC/Δt + K, B the faces' part at
+    /// the factorisation, prescribed rows and columns eliminated), and δ solves
+    /// J₀ δ = −R on the free rows with δ = 0 at the prescribed ones, so there
+    /// V δ = −R − B δ to the backward error of the factor; on a prescribed row p,
+    /// (V δ)_p is formed from the row. The volume term is linear in T, so
+    /// volume(T + δ) = volume(T) + V δ. The rounding this adds is of the size of
+    /// ε |V| |δ|, below the floor ε |K| |T| of evaluating the volume term directly.
+    fn advance_volume(&mut self, coef: f64) {
+        let lv = self.asm.linear.as_ref().expect("incremental needs C and K");
+        self.face_delta.iter_mut().for_each(|v| *v = 0.0);
+        self.asm
+            .face_tangent_mul(&self.held_weights, &self.delta, &mut self.face_delta);
+        let ev = &mut self.ev;
+        for i in 0..self.delta.len() {
+            if !self.bc.is_constrained(i) {
+                ev.volume[i] += -ev.residual[i] - self.face_delta[i];
+            }
+        }
+        for &p in &self.bc.dofs {
+            ev.volume[p] += lv.row_product(coef, p, &self.delta);
+        }
     }
 
     /// F(t) = Σ g_l(t) f_l + ∫ q_v(x, t) Nᵀ dΩ into `ext`, totals per account.
@@ -335,6 +481,7 @@ impl<'m, 's> Newton<'m, 's> {
             self.lu.factorize(&self.ev.tangent)?;
         }
         self.factored = Some(coef);
+        self.held_weights.clone_from(&self.ev.face_weights);
         self.factorizations += 1;
         self.factor_seconds += clock.elapsed().as_secs_f64();
         Ok(())
@@ -374,10 +521,19 @@ impl<'m, 's> Newton<'m, 's> {
         stats.updates.clear();
         let coef = cap.a / cap.dt;
         let opts = self.options;
+        let balanced = self.balance.is_some();
+        let tolerance = match opts.balanced_residual_tolerance {
+            Some(t) if balanced => t,
+            _ => opts.residual_tolerance,
+        };
         let mut last_update = f64::INFINITY;
         for it in 0..=opts.max_iterations {
             let full = opts.tangent == TangentUpdate::EveryIteration;
-            self.asm.evaluate(x, time, cap, full, &mut self.ev)?;
+            if it > 0 && self.incremental {
+                self.evaluate_from_update(x, time, cap)?;
+            } else {
+                self.evaluate_full(x, time, cap, full)?;
+            }
             let r = self.relative_residual();
             if !r.is_finite() {
                 return Ok(Err(Failure {
@@ -388,8 +544,28 @@ impl<'m, 's> Newton<'m, 's> {
             }
             let prev = stats.residuals.last().copied();
             stats.residuals.push(r);
-            if r <= opts.residual_tolerance && (it == 0 || last_update <= opts.update_tolerance) {
-                return Ok(Ok(self.converged()));
+            // the error left after the last update: about that update times the
+            // residual's contraction ρ over 1 − ρ (a linearly converging iteration)
+            let remaining = match prev {
+                Some(p) if balanced && r < p => last_update * (r / p) / (1.0 - r / p),
+                _ => f64::INFINITY,
+            };
+            let updated = it == 0
+                || last_update <= opts.update_tolerance
+                || remaining <= opts.update_tolerance;
+            if r <= tolerance && updated {
+                if !balanced {
+                    return Ok(Ok(self.converged()));
+                }
+                self.balance_shift(x, coef);
+                self.evaluate_from_update(x, time, cap)?;
+                let rb = self.relative_residual();
+                stats.residuals.push(rb);
+                if rb <= tolerance {
+                    return Ok(Ok(self.converged()));
+                }
+                // (not reached in practice: the shift is far below the residual) go on
+                // with Newton from the shifted field
             }
             if it == opts.max_iterations {
                 return Ok(Err(Failure {
@@ -402,21 +578,24 @@ impl<'m, 's> Newton<'m, 's> {
                 TangentUpdate::EveryIteration => true,
                 TangentUpdate::Reuse { max_contraction } => {
                     // the coefficient a/Δt of the held factorisation, equal up to round-off
-                    !self
-                        .factored
-                        .is_some_and(|f| (f - coef).abs() <= 1e-12 * coef.abs())
-                        || prev.is_some_and(|p| r > max_contraction * p)
+                    // (exactly, when the volume terms are carried by `advance_volume`)
+                    !self.factored.is_some_and(|f| {
+                        (f - coef).abs() <= 1e-12 * coef.abs() && (!self.incremental || f == coef)
+                    }) || prev.is_some_and(|p| r > max_contraction * p)
                 }
             };
             if refactor {
                 if !full {
-                    self.asm.evaluate(x, time, cap, true, &mut self.ev)?;
+                    self.evaluate_full(x, time, cap, true)?;
                     self.relative_residual();
                 }
                 self.factorize(coef)?;
                 stats.factorizations += 1;
             }
             last_update = self.solve_update()?;
+            if self.incremental {
+                self.advance_volume(coef);
+            }
             stats.iterations += 1;
             stats.updates.push(last_update);
             x.iter_mut().zip(&self.delta).for_each(|(t, d)| *t += d);
