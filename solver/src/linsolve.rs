@@ -41,6 +41,29 @@ pub trait LinearSolver: Send {
     fn is_direct(&self) -> bool {
         false
     }
+    /// [`LinearSolver::factorize`], naming the matrix by `key` (a fingerprint of its
+    /// values) so that a solver that keeps earlier factorisations
+    /// ([`Cholesky::keep_factors`]) can [`LinearSolver::recall`] it later.
+    fn factorize_keyed(&mut self, key: u64, a: SymMatrix) -> Result<(), SolverError> {
+        let _ = key;
+        self.factorize_owned(a)
+    }
+    /// Make the factorisation made under `key` the current one, if the solver still
+    /// holds it; false otherwise (the caller then factorises).
+    fn recall(&mut self, key: u64) -> bool {
+        let _ = key;
+        false
+    }
+}
+
+/// A fingerprint of a matrix (its values' bits, its indices, anything else the caller
+/// mixes in): a multiply–rotate fold, fast enough to run over every value when a
+/// factorisation might be reused (a keyed hash such as SipHash takes ~10× longer).
+pub fn fingerprint(seed: u64, words: impl IntoIterator<Item = u64>) -> u64 {
+    const K: u64 = 0x9E37_79B9_7F4A_7C15;
+    words
+        .into_iter()
+        .fold(seed, |h, w| (h.rotate_left(5) ^ w).wrapping_mul(K))
 }
 
 /// Largest memory, in bytes, the numeric Cholesky factorisation may take (the factor
@@ -63,11 +86,47 @@ pub struct Cholesky {
     /// Numeric values of L on the symbolic structure, valid when `factored`.
     values: Vec<f64>,
     factored: bool,
+    /// The key of `values` ([`LinearSolver::factorize_keyed`]).
+    key: Option<u64>,
+    /// Earlier factorisations on the same symbolic structure, most recent last, and the
+    /// bytes they may take ([`Cholesky::keep_factors`]).
+    kept: Vec<(u64, Vec<f64>)>,
+    keep_bytes: u64,
 }
 
 impl Cholesky {
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Keep up to `bytes` of earlier factorisations (8 B per value of L) for
+    /// [`LinearSolver::recall`]; 0 (the default) keeps none. The least recently used
+    /// are dropped first.
+    pub fn keep_factors(&mut self, bytes: u64) {
+        self.keep_bytes = bytes;
+        self.trim_kept(0);
+    }
+
+    /// Drop kept factors, oldest first, until `extra` more values fit the budget.
+    fn trim_kept(&mut self, extra: usize) {
+        let bytes = |kept: &[(u64, Vec<f64>)]| {
+            8 * (kept.iter().map(|k| k.1.len()).sum::<usize>() + extra) as u64
+        };
+        while !self.kept.is_empty() && bytes(&self.kept) > self.keep_bytes {
+            self.kept.remove(0);
+        }
+    }
+
+    /// The current factorisation moves to the kept ones (if it has a key and fits).
+    fn retire_current(&mut self) {
+        if let (true, Some(key)) = (self.factored, self.key.take()) {
+            let len = self.values.len();
+            if 8 * len as u64 <= self.keep_bytes {
+                self.trim_kept(len);
+                self.kept.push((key, std::mem::take(&mut self.values)));
+            }
+        }
+        self.factored = false;
     }
 
     /// The symbolic factor of `pattern`: the cached one if computed for this very pattern,
@@ -79,6 +138,9 @@ impl Cholesky {
         let cached = matches!(&self.symbolic, Some((p, _)) if Arc::ptr_eq(p, pattern));
         if !cached {
             self.symbolic = None;
+            // kept factors belong to the old structure
+            self.kept.clear();
+            self.key = None;
             let s = factorize_symbolic_cholesky(
                 pattern.symbolic().as_ref(),
                 Side::Lower,
@@ -250,6 +312,7 @@ fn factor_flops(raw: &SymbolicCholeskyRaw<usize>) -> f64 {
 impl LinearSolver for Cholesky {
     fn factorize(&mut self, a: &SymMatrix) -> Result<(), SolverError> {
         self.factored = false;
+        self.key = None;
         let mut values = std::mem::take(&mut self.values);
         let sym = self.symbolic_for(&a.pattern)?;
         let len = sym.len_val();
@@ -309,6 +372,28 @@ impl LinearSolver for Cholesky {
         "cholesky"
     }
     fn is_direct(&self) -> bool {
+        true
+    }
+    fn factorize_keyed(&mut self, key: u64, a: SymMatrix) -> Result<(), SolverError> {
+        // a refactorisation under a key replaces what was kept under it
+        self.kept.retain(|k| k.0 != key);
+        self.retire_current();
+        self.factorize(&a)?;
+        self.key = Some(key);
+        Ok(())
+    }
+    fn recall(&mut self, key: u64) -> bool {
+        if self.factored && self.key == Some(key) {
+            return true;
+        }
+        let Some(pos) = self.kept.iter().position(|k| k.0 == key) else {
+            return false;
+        };
+        let (_, values) = self.kept.remove(pos);
+        self.retire_current();
+        self.values = values;
+        self.key = Some(key);
+        self.factored = true;
         true
     }
 }
@@ -657,6 +742,67 @@ mod tests {
             .zip(b)
             .map(|(p, q)| (p - q).abs())
             .fold(0.0, f64::max)
+    }
+
+    /// Kept factorisations: a recalled one solves as the fresh factorisation of its
+    /// matrix did (bit for bit), an unknown key is not recalled, a refactorisation under
+    /// a key replaces what was kept under it, the budget drops the least recently used,
+    /// and a new pattern empties the store.
+    #[test]
+    fn kept_factors_are_recalled_by_key() {
+        let order: Vec<usize> = (0..30).collect();
+        let (a, b) = chain(30, &order);
+        let scaled = |s: f64| {
+            let mut m = a.clone();
+            m.values.iter_mut().for_each(|v| *v *= s);
+            m
+        };
+        let solve = |c: &mut Cholesky| {
+            let mut x = b.clone();
+            c.solve_in_place(&mut x).unwrap();
+            x
+        };
+        let fresh: Vec<Vec<f64>> = [1.0, 2.0, 3.0]
+            .iter()
+            .map(|&s| {
+                let mut c = Cholesky::new();
+                c.factorize(&scaled(s)).unwrap();
+                solve(&mut c)
+            })
+            .collect();
+        let mut c = Cholesky::new();
+        let len = c.analyse(&a.pattern).unwrap().values;
+        // room for two kept factors beside the current one
+        c.keep_factors(2 * 8 * len as u64);
+        for (k, s) in [1.0, 2.0, 3.0].iter().enumerate() {
+            c.factorize_keyed(k as u64, scaled(*s)).unwrap();
+        }
+        assert_eq!(solve(&mut c), fresh[2]);
+        assert!(c.recall(0) && solve(&mut c) == fresh[0]);
+        assert!(c.recall(1) && solve(&mut c) == fresh[1]);
+        assert!(c.recall(2) && solve(&mut c) == fresh[2]);
+        assert!(!c.recall(7));
+        // key 1 refactorised as 3·A: recalling it gives the new factor
+        c.factorize_keyed(1, scaled(3.0)).unwrap();
+        assert!(c.recall(0) && solve(&mut c) == fresh[0]);
+        assert!(c.recall(1) && solve(&mut c) == fresh[2]);
+        // a fourth key: the least recently used (2) goes
+        c.factorize_keyed(3, scaled(2.0)).unwrap();
+        assert!(!c.recall(2));
+        assert!(c.recall(0) && c.recall(1) && c.recall(3));
+        // no budget: nothing kept
+        c.keep_factors(0);
+        assert!(!c.recall(0) && c.recall(3));
+        // a plain factorisation has no key
+        c.factorize(&scaled(1.0)).unwrap();
+        assert!(!c.recall(3));
+        // a new pattern: kept factors of the old one are dropped
+        c.keep_factors(u64::MAX);
+        c.factorize_keyed(4, scaled(1.0)).unwrap();
+        c.factorize_keyed(5, scaled(2.0)).unwrap();
+        let (a2, _) = chain(30, &order);
+        c.factorize_keyed(6, a2).unwrap();
+        assert!(!c.recall(4) && !c.recall(5) && c.recall(6));
     }
 
     /// A pattern dropped before the next one is created may get the same address (the

@@ -24,7 +24,7 @@
 //! to keep.
 
 use crate::heat::HeatSystem;
-use crate::linsolve::{Dirichlet, LinearSolver};
+use crate::linsolve::{fingerprint, Dirichlet, LinearSolver};
 use crate::nonlinear::PiecewiseLinear;
 use crate::sparse::SymMatrix;
 use crate::SolverError;
@@ -342,6 +342,9 @@ struct StepMatrices<'s> {
     /// Their values at the current step's time.
     bc_values: Vec<f64>,
     factored: Option<(f64, f64)>,
+    /// Fingerprint of C, K and the prescribed dofs, for the keys of the factorisations
+    /// (formed at the first one).
+    fingerprint: Option<u64>,
     factorizations: usize,
     factor_seconds: f64,
 }
@@ -359,13 +362,16 @@ impl<'s> StepMatrices<'s> {
             prescribed,
             bc_values: Vec::new(),
             factored: None,
+            fingerprint: None,
             factorizations: 0,
             factor_seconds: 0.0,
         }
     }
 
     /// Factorise a·C + b·K (with the prescribed dofs eliminated) unless the solver
-    /// already holds the factorisation for `coef` = (a, b).
+    /// already holds the factorisation for `coef` = (a, b), or still keeps it from an
+    /// earlier call with the same C, K and prescribed dofs (a duty cycle's segments
+    /// return to the same step sizes; see [`LinearSolver::recall`]).
     fn ensure_factored(
         &mut self,
         coef: (f64, f64),
@@ -375,10 +381,25 @@ impl<'s> StepMatrices<'s> {
             return Ok(());
         }
         let clock = std::time::Instant::now();
+        let base = *self.fingerprint.get_or_insert_with(|| {
+            let (c, k) = (&self.sys.capacity, &self.sys.stiffness);
+            let words = |v: &[usize]| v.iter().map(|&i| i as u64).collect::<Vec<_>>();
+            let h = fingerprint(c.n() as u64, words(c.pattern.col_ptr()));
+            let h = fingerprint(h, c.pattern.row_idx().iter().map(|&i| i as u64));
+            let h = fingerprint(h, c.values.iter().map(|v| v.to_bits()));
+            let h = fingerprint(h, k.values.iter().map(|v| v.to_bits()));
+            fingerprint(h, words(&self.bc.dofs))
+        });
+        let key = fingerprint(base, [coef.0.to_bits(), coef.1.to_bits()]);
+        if solver.recall(key) {
+            self.factored = Some(coef);
+            self.factor_seconds += clock.elapsed().as_secs_f64();
+            return Ok(());
+        }
         let mut a = SymMatrix::combine(coef.0, &self.sys.capacity, coef.1, &self.sys.stiffness);
         self.bc.apply_to_matrix(&mut a);
         // handed over: a solver that keeps A (PCG) holds this one, not a copy
-        solver.factorize_owned(a)?;
+        solver.factorize_keyed(key, a)?;
         self.factored = Some(coef);
         self.factorizations += 1;
         self.factor_seconds += clock.elapsed().as_secs_f64();

@@ -212,6 +212,28 @@ pub struct LinearReport {
     pub memory_limit: Option<u64>,
     /// Mean CG iterations per solve, for the iterative solvers (after the run).
     pub iterations_per_solve: Option<f64>,
+    /// Bytes of earlier Cholesky factorisations the run may keep for reuse (a duty
+    /// cycle's segments return to the same step sizes; [`kept_factor_budget`]).
+    pub kept_factor_bytes: Option<u64>,
+}
+
+/// Most bytes of earlier factorisations a duty cycle keeps: 1 GB.
+pub const KEPT_FACTORS_LIMIT: u64 = 1_000_000_000;
+
+/// The bytes of earlier factorisations a run of `segments` uniform segments keeps: none
+/// for one segment (its backward-Euler start is not needed again, and keeping it would
+/// hold two factors at once), else room for five more factors of `size` (a three-phase
+/// cycle with BDF2 uses six step matrices), at most [`KEPT_FACTORS_LIMIT`] and at most
+/// what `memory_limit` leaves beside the run's estimated peak.
+pub fn kept_factor_budget(size: &FactorSize, segments: usize, memory_limit: Option<u64>) -> u64 {
+    if segments <= 1 {
+        return 0;
+    }
+    let budget = (5 * 8 * size.values as u64).min(KEPT_FACTORS_LIMIT);
+    match memory_limit {
+        Some(m) => budget.min(m.saturating_sub(size.peak_bytes(false))),
+        None => budget,
+    }
 }
 
 impl LinearReport {
@@ -339,7 +361,7 @@ pub fn auto_method(
 fn choose_solver(
     choice: LinearChoice,
     pattern: &Arc<SparsePattern>,
-    scheme: Scheme,
+    (scheme, segments): (Scheme, usize),
 ) -> Result<(Box<dyn LinearSolver>, LinearReport), solver::SolverError> {
     let dofs = pattern.n();
     let mut report = LinearReport {
@@ -367,6 +389,12 @@ fn choose_solver(
             _ => None,
         },
         iterations_per_solve: None,
+        kept_factor_bytes: None,
+    };
+    let keep = |chol: &mut Cholesky, size: &FactorSize, report: &mut LinearReport| {
+        let bytes = kept_factor_budget(size, segments, report.memory_limit);
+        chol.keep_factors(bytes);
+        report.kept_factor_bytes = Some(bytes);
     };
     let pcg = |tolerance: f64| -> Box<dyn LinearSolver> {
         let mut pcg = solver::pcg::Pcg::new();
@@ -407,6 +435,7 @@ fn choose_solver(
             let size = chol.analyse(pattern)?;
             report.set_factor(&size, scheme);
             report.reason = "solver.linear = \"cholesky\"".into();
+            keep(&mut chol, &size, &mut report);
             Box::new(chol)
         }
         LinearChoice::Auto {
@@ -420,7 +449,10 @@ fn choose_solver(
             let (method, reason) = auto_method(&size, scheme, memory_limit);
             report.reason = reason;
             match method {
-                AutoMethod::Cholesky => Box::new(chol),
+                AutoMethod::Cholesky => {
+                    keep(&mut chol, &size, &mut report);
+                    Box::new(chol)
+                }
                 AutoMethod::CholeskyF32 => f32_cg(tolerance, chol),
                 AutoMethod::Pcg => pcg(tolerance),
             }
@@ -910,7 +942,7 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
             assemble_setup(s, &heat_model(s, Arc::new(move |_| mean))).map_err(analysis)?;
         assemble = clock.elapsed().as_secs_f64();
         let (mut chosen, linear) =
-            choose_solver(s.linear, &system.capacity.pattern, i.scheme).map_err(analysis)?;
+            choose_solver(s.linear, &system.capacity.pattern, (i.scheme, 1)).map_err(analysis)?;
         let t0 = Instant::now();
         let field =
             solver::transient::solve_steady(&system, 0.0, s.prescribed.as_ref(), chosen.as_mut())
@@ -957,7 +989,8 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
         let pattern = sys.capacity.pattern.clone();
         (Some(sys), pattern)
     };
-    let (mut chosen, mut linear) = choose_solver(s.linear, &pattern, i.scheme).map_err(analysis)?;
+    let (mut chosen, mut linear) =
+        choose_solver(s.linear, &pattern, (i.scheme, segments.len())).map_err(analysis)?;
     drop(pattern);
     let solver_name = chosen.name();
 

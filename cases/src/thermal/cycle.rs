@@ -138,6 +138,10 @@ pub struct Phase {
     /// s
     pub start: f64,
     pub end: f64,
+    /// end − start as resolved from the phase's definition, the same bits in every
+    /// repetition (end − start rounds differently at every shift of the repetition)
+    #[serde(skip)]
+    pub duration: f64,
     /// m/s at the start and the end (linear in between)
     pub speed_start: f64,
     pub speed_end: f64,
@@ -242,7 +246,7 @@ impl Cycle {
         for p in &self.phases {
             rows.push((p.start, p.flux_start));
             if p.ramp.is_some() {
-                let dt = (p.end - p.start) / p.steps as f64;
+                let dt = p.duration / p.steps as f64;
                 rows.extend((1..p.steps).map(|k| {
                     let t = p.start + k as f64 * dt;
                     (t, p.flux_at(t))
@@ -485,6 +489,7 @@ fn one_repetition(
             kind: p.kind,
             start: t,
             end: t + d,
+            duration: d,
             speed_start: speed,
             speed_end: v_end,
             power_start: p0,

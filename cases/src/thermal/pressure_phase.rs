@@ -158,6 +158,7 @@ pub fn resolve(
             kind: PhaseKind::Pressure,
             start: t0 + tk,
             end: t0 + tk + tau,
+            duration: tau,
             speed_start: speed,
             speed_end: v1,
             power_start: power(a0, speed),

@@ -164,7 +164,8 @@ impl Resolved {
                 Segment {
                     grid: solver::transient::TimeGrid {
                         start: p.start,
-                        dt: (p.end - p.start) / p.steps as f64,
+                        // the same Δt in every repetition (a kept factorisation fits)
+                        dt: p.duration / p.steps as f64,
                         steps: p.steps,
                     },
                     flux: std::sync::Arc::new(move |t| pf.flux_at(t)),
