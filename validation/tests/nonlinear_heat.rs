@@ -388,6 +388,77 @@ fn volume_terms_from_the_update_match_full_newton() {
     assert!(rc.factorizations < rf.factorizations);
 }
 
+/// A duty cycle's segments return to the same step sizes: with the solver keeping its
+/// factorisations (`Cholesky::keep_factors`) the tangents are recalled across segments
+/// (none refactorised after the first visit of each step size) and the temperatures are
+/// those of a solver that refactorises every segment, to 1e-8 K.
+#[test]
+fn kept_tangents_are_recalled_across_segments() {
+    use solver::nonlinear::{solve_nonlinear_transient_with, NonlinearSetup};
+    let mesh = bar(0.004, 0.01, 6);
+    let mut m = model(&mesh, constant(40.0, 3.6e6));
+    m.radiation.push(RadiationBc {
+        set: "friction_face".into(),
+        emissivity: 0.7,
+        surroundings: 300.0,
+    });
+    m.fluxes.push(FluxBc {
+        set: "friction_face".into(),
+        account: "heat_in".into(),
+        spatial: Arc::new(|_| 2e5),
+        time: Arc::new(|_| 1.0),
+    });
+    let options = NewtonOptions {
+        update_tolerance: 1e-10,
+        tangent: TangentUpdate::Reuse {
+            max_contraction: 0.1,
+        },
+        balanced_residual_tolerance: Some(1e-10),
+        ..Default::default()
+    };
+    let run = |keep: u64| {
+        let mut chol = Cholesky::new();
+        chol.keep_factors(keep);
+        let mut setup = NonlinearSetup::default();
+        let mut field = vec![600.0; mesh.num_nodes()];
+        let mut start = 0.0;
+        let mut counts = Vec::new();
+        for (dt, steps) in [(0.05, 10), (0.1, 5), (0.05, 10), (0.1, 5)] {
+            let grid = TimeGrid { start, dt, steps };
+            let rep = solve_nonlinear_transient_with(
+                &mut setup,
+                &m,
+                &field.clone(),
+                Scheme::Bdf2,
+                grid,
+                None,
+                options,
+                &mut chol,
+                &mut |s| {
+                    field.copy_from_slice(s.temperature);
+                    Ok(())
+                },
+            )
+            .unwrap();
+            counts.push(rep.factorizations);
+            start += dt * steps as f64;
+        }
+        (field, counts)
+    };
+    let (kept, kept_counts) = run(u64::MAX);
+    let (fresh, fresh_counts) = run(0);
+    let diff = kept
+        .iter()
+        .zip(&fresh)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!("factorisations per segment: kept {kept_counts:?}, not kept {fresh_counts:?}; max |ΔT| {diff:.1e} K");
+    assert!(diff < 1e-8, "{diff}");
+    assert!(kept_counts[..2].iter().all(|&c| c >= 2), "{kept_counts:?}");
+    assert_eq!(&kept_counts[2..], &[0, 0], "{kept_counts:?}");
+    assert!(fresh_counts.iter().all(|&c| c >= 2), "{fresh_counts:?}");
+}
+
 /// The balance shift makes the ledger independent of the residual tolerance: on the
 /// radiating plate (k = 1e6, where ε|K||T| dwarfs the heat flows), a tolerance of 1e-7
 /// leaves the ledger at round-off with the shift, and 1e-7-sized without it; both runs

@@ -49,6 +49,9 @@ use std::sync::Arc;
 pub struct NonlinearSetup {
     prepared: Option<step::Prepared>,
     lu: SparseLu,
+    /// The face weights of the tangents factorised under each key (see
+    /// [`crate::linsolve::LinearSolver::recall`]), for the next segment.
+    held: Vec<(u64, Vec<Vec<f64>>)>,
 }
 
 /// Stefan–Boltzmann constant σ, W/(m² K⁴) (CODATA 2018, exact in the SI since 2019).

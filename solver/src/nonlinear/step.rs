@@ -83,6 +83,12 @@ struct Newton<'m, 's> {
     /// For the balance shift ([`Newton::balance_shift`]): 1_f (1 at the free dofs, 0 at
     /// the prescribed ones), C 1_f and K 1_f.
     balance: Option<Balance>,
+    /// With `incremental`: the fingerprint of what the tangents share (mesh, properties,
+    /// prescribed dofs, face families), and the face weights of every tangent factorised
+    /// under a key: the solver may keep those factorisations (a duty cycle returns to
+    /// the same step sizes), and a recalled one needs its weights.
+    tangent_base: u64,
+    held: Vec<(u64, Vec<Vec<f64>>)>,
 }
 
 struct Balance {
@@ -226,6 +232,7 @@ impl<'m, 's> Newton<'m, 's> {
         let cells = cell_dofs(model.mesh);
         let prepared = setup.prepare(model, &cells)?;
         let pattern = prepared.pattern.clone();
+        let prepared_key = prepared.key;
         let cshape = cell_shape(model.mesh.kind);
         let fshape = face_shape(model.mesh.face_kind());
         let asm = Assembler {
@@ -271,6 +278,12 @@ impl<'m, 's> Newton<'m, 's> {
         }
         let source_accounts = model.sources.iter().map(|s| account(&s.account)).collect();
         let (bc, bc_source) = dirichlet(n, prescribed);
+        let tangent_base = {
+            let faces =
+                (asm.convection_faces.iter().chain(&asm.radiation_faces)).map(|f| f.count() as u64);
+            let h = crate::linsolve::fingerprint(prepared_key, faces);
+            crate::linsolve::fingerprint(h, bc.dofs.iter().map(|&d| d as u64))
+        };
         let na = accounts.len();
         let symmetric = model.materials().all(|m| m.conductivity.is_constant());
         let incremental = asm.linear.is_some()
@@ -299,6 +312,8 @@ impl<'m, 's> Newton<'m, 's> {
             prev_rates: (vec![0.0; na], 0.0, 0.0),
             delta: vec![0.0; n],
             balance: None,
+            tangent_base,
+            held: std::mem::take(&mut setup.held),
             incremental,
             held_weights: Vec::new(),
             anchor: (Vec::new(), Vec::new()),
@@ -471,11 +486,48 @@ impl<'m, 's> Newton<'m, 's> {
         }
     }
 
+    /// The key of a tangent with capacity coefficient `coef` (see `held`).
+    fn tangent_key(&self, coef: f64) -> u64 {
+        crate::linsolve::fingerprint(self.tangent_base, [coef.to_bits()])
+    }
+
+    /// Make a kept factorisation of a tangent for `coef` the solver's current one, with
+    /// its face weights; false if there is none.
+    fn recall(&mut self, coef: f64) -> bool {
+        if !self.incremental {
+            return false;
+        }
+        let key = self.tangent_key(coef);
+        let Some(pos) = self.held.iter().position(|h| h.0 == key) else {
+            return false;
+        };
+        if !self.solver.recall(key) {
+            return false;
+        }
+        self.held_weights.clone_from(&self.held[pos].1);
+        self.factored = Some(coef);
+        true
+    }
+
     /// Factorise the tangent held in `ev` (prescribed dofs eliminated).
     fn factorize(&mut self, coef: f64) -> Result<(), SolverError> {
         let clock = std::time::Instant::now();
         self.bc.apply_to_matrix(&mut self.ev.tangent);
-        if self.symmetric {
+        if self.incremental {
+            // under its key, so that the solver may keep it; the tangent is handed over
+            // (the next evaluation of a tangent fills a new one)
+            let key = self.tangent_key(coef);
+            let empty = SymMatrix::zeros(self.ev.tangent.pattern.clone());
+            let tangent = std::mem::replace(&mut self.ev.tangent, empty);
+            self.solver.factorize_keyed(key, tangent)?;
+            self.held.retain(|h| h.0 != key);
+            // more than the solver keeps (a cycle of three phases has six step matrices;
+            // step cuts add their own)
+            if self.held.len() >= 16 {
+                self.held.remove(0);
+            }
+            self.held.push((key, self.ev.face_weights.clone()));
+        } else if self.symmetric {
             self.solver.factorize(&self.ev.tangent)?;
         } else {
             self.lu.factorize(&self.ev.tangent)?;
@@ -579,9 +631,10 @@ impl<'m, 's> Newton<'m, 's> {
                 TangentUpdate::Reuse { max_contraction } => {
                     // the coefficient a/Δt of the held factorisation, equal up to round-off
                     // (exactly, when the volume terms are carried by `advance_volume`)
-                    !self.factored.is_some_and(|f| {
+                    let held = self.factored.is_some_and(|f| {
                         (f - coef).abs() <= 1e-12 * coef.abs() && (!self.incremental || f == coef)
-                    }) || prev.is_some_and(|p| r > max_contraction * p)
+                    });
+                    !(held || self.recall(coef)) || prev.is_some_and(|p| r > max_contraction * p)
                 }
             };
             if refactor {
@@ -874,6 +927,7 @@ pub fn solve_nonlinear_transient_with(
     report.factor_seconds = nt.factor_seconds;
     report.step_seconds = clock.elapsed().as_secs_f64();
     setup.lu = nt.lu;
+    setup.held = nt.held;
     Ok(report)
 }
 
