@@ -991,7 +991,9 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
     };
     let (mut chosen, mut linear) =
         choose_solver(s.linear, &pattern, (i.scheme, segments.len())).map_err(analysis)?;
-    drop(pattern);
+    // the Newton setup builds its tangents on this very pattern (the solver's analysis
+    // of it is cached by its `Arc`)
+    let mut setup = solver::nonlinear::NonlinearSetup::with_pattern(pattern);
     let solver_name = chosen.name();
 
     let total_steps: usize = segments.iter().map(|g| g.grid.steps).sum();
@@ -1003,7 +1005,6 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
     let mut runs: Vec<SegmentRun> = Vec::with_capacity(segments.len());
     // the Newton loop's pattern and (constant properties) C and K, built once for all
     // segments
-    let mut setup = solver::nonlinear::NonlinearSetup::default();
     let mut rows: Vec<PhaseRow> = Vec::new();
     for (k, seg) in segments.iter().enumerate() {
         let mut phase_peak = (f64::NEG_INFINITY, seg.grid.start);

@@ -38,6 +38,7 @@ pub use table::PiecewiseLinear;
 
 use crate::heat::{FluxBc, TimeFn};
 use crate::mapping::Geometry;
+use crate::sparse::SparsePattern;
 use mesh::Mesh;
 use std::sync::Arc;
 
@@ -52,6 +53,21 @@ pub struct NonlinearSetup {
     /// The face weights of the tangents factorised under each key (see
     /// [`crate::linsolve::LinearSolver::recall`]), for the next segment.
     held: Vec<(u64, Vec<Vec<f64>>)>,
+    /// A pattern the caller already has (and may have analysed for the solver), used
+    /// when it equals the mesh's ([`NonlinearSetup::with_pattern`]).
+    pattern: Option<Arc<SparsePattern>>,
+}
+
+impl NonlinearSetup {
+    /// A setup that builds its tangents on `pattern` when it equals the pattern of the
+    /// mesh's cells (checked), so that a solver that analysed `pattern` (its symbolic
+    /// Cholesky is cached per pattern `Arc`) does not repeat the fill-reducing ordering.
+    pub fn with_pattern(pattern: Arc<SparsePattern>) -> Self {
+        NonlinearSetup {
+            pattern: Some(pattern),
+            ..Default::default()
+        }
+    }
 }
 
 /// Stefan–Boltzmann constant σ, W/(m² K⁴) (CODATA 2018, exact in the SI since 2019).
