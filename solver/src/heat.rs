@@ -191,6 +191,17 @@ pub fn assemble_heat_cells(
     model: &HeatModel,
     cell_materials: Option<&[ThermalMaterial]>,
 ) -> Result<HeatSystem, SolverError> {
+    assemble_heat_on(model, cell_materials, None)
+}
+
+/// [`assemble_heat_cells`] on `pattern` when it equals the pattern of the mesh's cells
+/// (checked entry by entry; otherwise on the mesh's own): C and K then share the `Arc`
+/// a solver may already have analysed, and its cached symbolic factorisation serves them.
+pub fn assemble_heat_on(
+    model: &HeatModel,
+    cell_materials: Option<&[ThermalMaterial]>,
+    pattern: Option<Arc<SparsePattern>>,
+) -> Result<HeatSystem, SolverError> {
     if let Some(m) = cell_materials {
         if m.len() != model.mesh.num_cells() {
             return Err(SolverError::Input(format!(
@@ -200,7 +211,7 @@ pub fn assemble_heat_cells(
             )));
         }
     }
-    let (capacity, mut stiffness) = assemble_volume(model, cell_materials)?;
+    let (capacity, mut stiffness) = assemble_volume(model, cell_materials, pattern)?;
     let fshape = face_shape(model.mesh.face_kind());
     let faces = FaceMap {
         mesh: model.mesh,
@@ -228,13 +239,14 @@ pub fn assemble_heat_cells(
 fn assemble_volume(
     model: &HeatModel,
     cell_materials: Option<&[ThermalMaterial]>,
+    hint: Option<Arc<SparsePattern>>,
 ) -> Result<(SymMatrix, SymMatrix), SolverError> {
     let mesh = model.mesh;
     let mat = |e: usize| cell_materials.map_or(model.material, |m| m[e]);
     let cshape = cell_shape(mesh.kind);
     let ctable = ShapeTable::new(cshape, Rule::gauss(cshape, model.cell_points));
     let cells = cell_dofs(mesh);
-    let pattern = Arc::new(SparsePattern::from_elements(mesh.num_nodes(), &cells));
+    let pattern = SparsePattern::from_elements(mesh.num_nodes(), &cells).shared_with(hint);
     let geometry = model.geometry;
     let map = |s: &mut Scratch, e: usize| -> Result<(), SolverError> {
         s.gather(mesh, cells.element(e));

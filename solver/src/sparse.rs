@@ -40,6 +40,16 @@ pub struct SparsePattern {
 }
 
 impl SparsePattern {
+    /// This pattern as `hint` (the same `Arc`) when `hint` is equal to it, entry by
+    /// entry; otherwise in a new `Arc`. Solvers cache their symbolic analysis per
+    /// pattern `Arc`, so a pattern already analysed is worth keeping.
+    pub fn shared_with(self, hint: Option<Arc<SparsePattern>>) -> Arc<SparsePattern> {
+        match hint {
+            Some(p) if p.col_ptr() == self.col_ptr() && p.row_idx() == self.row_idx() => p,
+            _ => Arc::new(self),
+        }
+    }
+
     /// The pattern coupling every pair of dofs that share an element (and every
     /// diagonal entry).
     ///
@@ -436,6 +446,26 @@ mod tests {
         })
         .unwrap();
         assert_eq!(f, vec![1.0, 12.0, 10.0]);
+    }
+
+    /// `shared_with` keeps the hint's `Arc` for an equal pattern (so a solver's cached
+    /// analysis of it applies) and never for a different one, even of the same size.
+    #[test]
+    fn shared_with_keeps_an_equal_pattern_only() {
+        let chain = |order: &[usize]| {
+            let dofs: Vec<usize> = order.windows(2).flat_map(|w| [w[0], w[1]]).collect();
+            SparsePattern::from_elements(6, &ElementDofs::new(2, dofs))
+        };
+        let straight = [0, 1, 2, 3, 4, 5];
+        let hint = Arc::new(chain(&straight));
+        let same = chain(&straight).shared_with(Some(hint.clone()));
+        assert!(Arc::ptr_eq(&same, &hint));
+        let other = chain(&[0, 2, 4, 1, 3, 5]);
+        assert_eq!((other.n(), other.nnz()), (hint.n(), hint.nnz()));
+        let other = other.shared_with(Some(hint.clone()));
+        assert!(!Arc::ptr_eq(&other, &hint));
+        assert_ne!(other.row_idx(), hint.row_idx());
+        assert!(!Arc::ptr_eq(&chain(&straight).shared_with(None), &hint));
     }
 
     /// The two-pass pattern equals the direct definition (every pair of dofs sharing an

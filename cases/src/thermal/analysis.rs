@@ -168,10 +168,17 @@ fn assemble_setup(
     s: &ThermalSetup,
     model: &HeatModel,
 ) -> Result<solver::heat::HeatSystem, solver::SolverError> {
-    match &s.cell_materials {
-        Some(cells) => solver::heat::assemble_heat_cells(model, Some(&cells.thermal())),
-        None => assemble_heat(model),
-    }
+    assemble_setup_on(s, model, None)
+}
+
+/// [`assemble_setup`] on `pattern` if it is the mesh's ([`solver::heat::assemble_heat_on`]).
+fn assemble_setup_on(
+    s: &ThermalSetup,
+    model: &HeatModel,
+    pattern: Option<Arc<SparsePattern>>,
+) -> Result<solver::heat::HeatSystem, solver::SolverError> {
+    let cells = s.cell_materials.as_ref().map(|c| c.thermal());
+    solver::heat::assemble_heat_on(model, cells.as_deref(), pattern)
 }
 
 /// How the linear solver of a run was chosen (summary.json `linear_choice`); the rule is
@@ -362,7 +369,11 @@ fn choose_solver(
     choice: LinearChoice,
     pattern: &Arc<SparsePattern>,
     (scheme, segments): (Scheme, usize),
+    analysed: Option<Cholesky>,
 ) -> Result<(Box<dyn LinearSolver>, LinearReport), solver::SolverError> {
+    // a Cholesky that analysed this very pattern `Arc` answers `analyse` from its cache
+    let mut analysed = analysed;
+    let mut cholesky = move || analysed.take().unwrap_or_default();
     let dofs = pattern.n();
     let mut report = LinearReport {
         requested: match choice {
@@ -424,14 +435,14 @@ fn choose_solver(
             pcg(tolerance)
         }
         LinearChoice::CholeskyF32 { tolerance } => {
-            let mut chol = Cholesky::new();
+            let mut chol = cholesky();
             let size = chol.analyse(pattern)?;
             report.set_factor(&size, scheme);
             report.reason = "solver.linear = \"cholesky_f32\"".into();
             f32_cg(tolerance, chol)
         }
         LinearChoice::Cholesky => {
-            let mut chol = Cholesky::new();
+            let mut chol = cholesky();
             let size = chol.analyse(pattern)?;
             report.set_factor(&size, scheme);
             report.reason = "solver.linear = \"cholesky\"".into();
@@ -443,7 +454,7 @@ fn choose_solver(
             memory_limit,
             ..
         } => {
-            let mut chol = Cholesky::new();
+            let mut chol = cholesky();
             let size = chol.analyse(pattern)?;
             report.set_factor(&size, scheme);
             let (method, reason) = auto_method(&size, scheme, memory_limit);
@@ -898,6 +909,20 @@ struct SegmentRun {
 /// phase (one uniform segment each, restarting the scheme), the recorder seeing one
 /// continuous run.
 pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult, CaseError> {
+    run_thermal_analysed(ctx, s, None)
+}
+
+/// [`run_thermal`] starting from the estimate's pattern and symbolic analysis (the same
+/// mesh's; not repeated).
+pub fn run_thermal_analysed(
+    ctx: &CaseContext,
+    s: &ThermalSetup,
+    analysed: Option<super::estimate::Analysis>,
+) -> Result<ThermalResult, CaseError> {
+    let (hint, analysed) = match analysed {
+        Some(a) => (Some(a.pattern), Some(a.cholesky)),
+        None => (None, None),
+    };
     let analysis = |e: solver::SolverError| super::model::solver_error(ctx, &s.model, e);
     let i = &s.inputs;
     let clock = Instant::now();
@@ -938,11 +963,12 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
     if s.steady {
         // K T = f̄: the steady model carries the load's mean over [0, end]
         let mean = i.load.time.integral_to(i.end_time) / i.end_time;
-        let system =
-            assemble_setup(s, &heat_model(s, Arc::new(move |_| mean))).map_err(analysis)?;
+        let model = heat_model(s, Arc::new(move |_| mean));
+        let system = assemble_setup_on(s, &model, hint).map_err(analysis)?;
         assemble = clock.elapsed().as_secs_f64();
         let (mut chosen, linear) =
-            choose_solver(s.linear, &system.capacity.pattern, (i.scheme, 1)).map_err(analysis)?;
+            choose_solver(s.linear, &system.capacity.pattern, (i.scheme, 1), analysed)
+                .map_err(analysis)?;
         let t0 = Instant::now();
         let field =
             solver::transient::solve_steady(&system, 0.0, s.prescribed.as_ref(), chosen.as_mut())
@@ -978,19 +1004,20 @@ pub fn run_thermal(ctx: &CaseContext, s: &ThermalSetup) -> Result<ThermalResult,
     // the Newton loop builds its tangent on the mesh's pattern; the same pattern gives
     // the solver choice and the factor estimate of the linear path
     let (mut system, pattern) = if nonlinear {
-        let pattern = Arc::new(SparsePattern::from_elements(
-            s.mesh.num_nodes(),
-            &solver::heat::cell_dofs(&s.mesh),
-        ));
+        let pattern =
+            SparsePattern::from_elements(s.mesh.num_nodes(), &solver::heat::cell_dofs(&s.mesh))
+                .shared_with(hint);
         (None, pattern)
     } else {
-        let sys = assemble_setup(s, &heat_model(s, i.load.time.to_fn())).map_err(analysis)?;
+        let model = heat_model(s, i.load.time.to_fn());
+        let sys = assemble_setup_on(s, &model, hint).map_err(analysis)?;
         assemble = clock.elapsed().as_secs_f64();
         let pattern = sys.capacity.pattern.clone();
         (Some(sys), pattern)
     };
     let (mut chosen, mut linear) =
-        choose_solver(s.linear, &pattern, (i.scheme, segments.len())).map_err(analysis)?;
+        choose_solver(s.linear, &pattern, (i.scheme, segments.len()), analysed)
+            .map_err(analysis)?;
     // the Newton setup builds its tangents on this very pattern (the solver's analysis
     // of it is cached by its `Arc`)
     let mut setup = solver::nonlinear::NonlinearSetup::with_pattern(pattern);

@@ -134,6 +134,23 @@ pub fn estimate(ctx: &CaseContext, s: &ThermalSetup) -> Result<Estimate, CaseErr
     estimate_within(ctx, s, limits())
 }
 
+/// The pattern of the conduction matrix and its symbolic Cholesky analysis, as the
+/// estimate made them: the run builds its matrices on this pattern and its solver
+/// starts from this analysis ([`super::analysis::run_thermal_analysed`]), so the
+/// fill-reducing ordering is computed once per run.
+pub struct Analysis {
+    pub pattern: Arc<solver::sparse::SparsePattern>,
+    pub cholesky: Cholesky,
+}
+
+/// [`estimate`], handing over the pattern and its analysis.
+pub fn estimate_and_analysis(
+    ctx: &CaseContext,
+    s: &ThermalSetup,
+) -> Result<(Estimate, Analysis), CaseError> {
+    estimate_analysed(ctx, s, limits())
+}
+
 /// The estimate of a meshed case, and an error naming the keys that drive it when it is
 /// over a limit (or when the field files would pass [`MAX_OUTPUT_BYTES`]).
 pub fn estimate_within(
@@ -141,14 +158,23 @@ pub fn estimate_within(
     s: &ThermalSetup,
     limits: Limits,
 ) -> Result<Estimate, CaseError> {
+    estimate_analysed(ctx, s, limits).map(|(e, _)| e)
+}
+
+fn estimate_analysed(
+    ctx: &CaseContext,
+    s: &ThermalSetup,
+    limits: Limits,
+) -> Result<(Estimate, Analysis), CaseError> {
     let n = s.mesh.num_nodes();
     let cells = solver::heat::cell_dofs(&s.mesh);
     let pattern = Arc::new(solver::sparse::SparsePattern::from_elements(n, &cells));
     drop(cells);
-    let f = Cholesky::new()
+    let mut cholesky = Cholesky::new();
+    let f = cholesky
         .analyse(&pattern)
         .map_err(|e| super::model::solver_error(ctx, &s.model, e))?;
-    drop(pattern);
+    let analysis = Analysis { pattern, cholesky };
     let e = work(s, &f, COSTS);
     let (mesh_key, mesh_keys) = match s.model {
         super::Model::Sector(_) => (
@@ -210,14 +236,15 @@ pub fn estimate_within(
             ),
         ));
     }
-    Ok(Estimate {
+    let estimate = Estimate {
         seconds: e.seconds,
         memory_bytes: e.memory_bytes,
         output_bytes: e.output_bytes,
         factor_values: f.values,
         factor_work: f.flops,
         matrix_values: f.matrix_values,
-    })
+    };
+    Ok((estimate, analysis))
 }
 
 /// "3.2 s", "4.1 h".

@@ -94,9 +94,9 @@ pub fn run(
 ) -> Result<CaseOutcome, CaseError> {
     let case = ThermalCase::parse(ctx, kind, doc)?;
     let setup = setup_case(ctx, &case)?;
-    let estimate = estimate::estimate(ctx, &setup)?;
+    let (estimate, analysis) = estimate::estimate_and_analysis(ctx, &setup)?;
     let mut plan = stress::prepare(ctx, &setup)?;
-    let mut result = run_thermal(ctx, &setup)?;
+    let mut result = analysis::run_thermal_analysed(ctx, &setup, Some(analysis))?;
     let mut warnings = sanity::check(ctx, &setup, &result)?;
     let stress = match plan.as_mut() {
         Some(p) => Some(stress::stress_pass(ctx, &setup, &mut result, p)?),

@@ -157,11 +157,8 @@ impl NonlinearSetup {
             return Ok(self.prepared.as_ref().expect("checked"));
         }
         self.prepared = None;
-        let built = SparsePattern::from_elements(model.mesh.num_nodes(), cells);
-        let pattern = match self.pattern.take() {
-            Some(p) if p.col_ptr() == built.col_ptr() && p.row_idx() == built.row_idx() => p,
-            _ => Arc::new(built),
-        };
+        let pattern = SparsePattern::from_elements(model.mesh.num_nodes(), cells)
+            .shared_with(self.pattern.take());
         let linear = if constant {
             let cshape = cell_shape(model.mesh.kind);
             let table = ShapeTable::new(cshape, Rule::gauss(cshape, model.cell_points));
