@@ -318,6 +318,17 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
         ),
         Method::Pcg => (0.0, c.pcg * nnz * n.sqrt(), 0.0),
     };
+    // the earlier factorisations a duty cycle keeps (analysis.rs kept_factor_budget)
+    let kept = match (&method, s.steady) {
+        (Method::Cholesky, false) => {
+            let memory_limit = match s.linear {
+                LinearChoice::Auto { memory_limit, .. } => memory_limit,
+                _ => None,
+            };
+            super::analysis::kept_factor_budget(f, i.segments().len(), memory_limit) as f64
+        }
+        _ => 0.0,
+    };
     if s.nonlinear() {
         // modified Newton, about two iterations per step (a solve and a residual each);
         // with temperature tables each iteration also assembles the cells, and the
@@ -366,6 +377,7 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
         step_seconds: steps * step,
         memory_bytes: 1.3
             * (8.0 * lv_mem
+                + kept
                 + f.workspace_bytes as f64
                 + 32.0 * nnz
                 + 8.0 * n * (fields as f64 + 4.0)
