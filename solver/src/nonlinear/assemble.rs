@@ -286,13 +286,15 @@ fn cell_terms(
 }
 
 /// A boundary term σ(T) N_i with derivative σ'(T) N_i N_j on one face (weighted measures
-/// `dmeasure`, one per point); totals[0] += ∫σ. `sigma(T)` returns (σ, σ', the magnitude
-/// of the terms that cancel in σ).
+/// `dmeasure`, one per point). `sigma(T)` returns the two parts of σ (convection and
+/// radiation on the same faces, evaluated in one pass; one of them 0 on a face set
+/// with only one of the two), σ′ and the magnitude of the terms that cancel in σ;
+/// totals[0] += ∫σ₁, totals[2] += ∫σ₂, and the flow counts the parts apart.
 ///
 /// With `free` (the face nodes' entries of 1_f, one at free dofs), totals[1] +=
 /// ∫ σ′(T) (Σ_i N_i 1_f,i)² dΓ: the derivative of Σ_free of this term's residual rows
 /// under a uniform shift of the free temperatures.
-fn face_terms<S: Fn(f64) -> (f64, f64, f64)>(
+fn face_terms<S: Fn(f64) -> ([f64; 2], f64, f64)>(
     table: &ShapeTable,
     dmeasure: &[f64],
     (te, free): (&[f64], Option<&[f64]>),
@@ -304,16 +306,17 @@ fn face_terms<S: Fn(f64) -> (f64, f64, f64)>(
         let n = table.values(q);
         let w = dmeasure[q];
         let t = n.iter().zip(te).map(|(a, b)| a * b).sum();
-        let (v, dv, mag) = sigma(t);
-        out.totals[0] += w * v;
+        let ([v1, v2], dv, mag) = sigma(t);
+        out.totals[0] += w * v1;
+        out.totals[2] += w * v2;
         if let Some(f) = free {
             let nf: f64 = n.iter().zip(f).map(|(a, b)| a * b).sum();
             out.totals[1] += w * dv * nf * nf;
         }
         for i in 0..nn {
-            out.fe[i] += w * v * n[i];
+            out.fe[i] += w * (v1 + v2) * n[i];
             out.fref[i] += w * mag * n[i].abs();
-            out.fflow[i] += (w * v * n[i]).abs();
+            out.fflow[i] += (w * v1 * n[i]).abs() + (w * v2 * n[i]).abs();
         }
         if let Some(ae) = out.ae.as_deref_mut() {
             for i in 0..nn {
@@ -338,6 +341,9 @@ pub(super) struct Assembler<'m> {
     /// move, so they are mapped once ([`Assembler::map_faces`]), not every iteration.
     pub convection_measures: Vec<Vec<f64>>,
     pub radiation_measures: Vec<Vec<f64>>,
+    /// For each convection entry, the radiation entry on the same face set, evaluated
+    /// with it in one pass ([`Assembler::pair_families`]).
+    pub paired: Vec<Option<usize>>,
     /// Constant k and ρc: the volume terms from C and K assembled once.
     pub linear: Option<std::sync::Arc<super::linear_volume::LinearVolume>>,
     /// 1_f (one at the free dofs, zero at the prescribed ones), when the faces'
@@ -417,48 +423,105 @@ impl Assembler<'_> {
         }
         ev.face_slope = 0.0;
         ev.convection = 0.0;
-        for (c, (bc, faces)) in model
-            .convection
-            .iter()
-            .zip(&self.convection_faces)
-            .enumerate()
-        {
-            let (h, ta) = ((bc.film)(time), bc.ambient);
-            let sigma = move |t: f64| (h * (t - ta), h, h * (t.abs() + ta.abs()));
-            let measures = &self.convection_measures[c];
-            ev.convection += self.faces(faces, measures, x, tangent, ev, &sigma)?;
-            if tangent {
-                let w = self.weights(faces, measures, x, &sigma);
-                ev.face_weights.push(w);
-            }
-        }
         ev.radiation = 0.0;
-        for (r, (bc, faces)) in model
-            .radiation
-            .iter()
-            .zip(&self.radiation_faces)
-            .enumerate()
-        {
+        // σ, σ′ and the magnitude of each term
+        let film = |c: usize| {
+            let bc = &model.convection[c];
+            let (h, ta) = ((bc.film)(time), bc.ambient);
+            move |t: f64| (h * (t - ta), h, h * (t.abs() + ta.abs()))
+        };
+        let radiative = |r: usize| {
+            let bc = &model.radiation[r];
             let (es, ts4) = (bc.emissivity * STEFAN_BOLTZMANN, bc.surroundings.powi(4));
-            let sigma = move |t: f64| {
-                (
-                    es * (t.powi(4) - ts4),
-                    4.0 * es * t.powi(3),
-                    es * (t.powi(4) + ts4),
-                )
-            };
-            let measures = &self.radiation_measures[r];
-            ev.radiation += self.faces(faces, measures, x, tangent, ev, &sigma)?;
-            if tangent {
-                let w = self.weights(faces, measures, x, &sigma);
-                ev.face_weights.push(w);
+            move |t: f64| {
+                let t3 = t.powi(3);
+                (es * (t * t3 - ts4), 4.0 * es * t3, es * (t * t3 + ts4))
             }
+        };
+        for c in 0..model.convection.len() {
+            let (faces, measures) = (&self.convection_faces[c], &self.convection_measures[c]);
+            let conv = film(c);
+            let [qc, qr] = match self.paired[c] {
+                Some(r) => {
+                    let rad = radiative(r);
+                    let sigma = move |t: f64| {
+                        let ((a, da, ma), (b, db, mb)) = (conv(t), rad(t));
+                        ([a, b], da + db, ma + mb)
+                    };
+                    self.family(faces, measures, x, tangent, ev, &sigma)?
+                }
+                None => {
+                    let sigma = move |t: f64| {
+                        let (a, da, ma) = conv(t);
+                        ([a, 0.0], da, ma)
+                    };
+                    self.family(faces, measures, x, tangent, ev, &sigma)?
+                }
+            };
+            ev.convection += qc;
+            ev.radiation += qr;
+        }
+        for r in 0..model.radiation.len() {
+            if self.paired.contains(&Some(r)) {
+                continue;
+            }
+            let rad = radiative(r);
+            let sigma = move |t: f64| {
+                let (b, db, mb) = rad(t);
+                ([0.0, b], db, mb)
+            };
+            let (faces, measures) = (&self.radiation_faces[r], &self.radiation_measures[r]);
+            ev.radiation += self.family(faces, measures, x, tangent, ev, &sigma)?[1];
         }
         Ok(())
     }
 
+    /// One face family's terms ([`Assembler::faces`]) and, with `tangent`, its weights;
+    /// returns the integrals of the two parts of σ.
+    fn family<S: Fn(f64) -> ([f64; 2], f64, f64) + Sync>(
+        &self,
+        faces: &ElementDofs,
+        measures: &[f64],
+        x: &[f64],
+        tangent: bool,
+        ev: &mut Evaluation,
+        sigma: &S,
+    ) -> Result<[f64; 2], SolverError> {
+        let q = self.faces(faces, measures, x, tangent, ev, sigma)?;
+        if tangent {
+            let w = self.weights(faces, measures, x, sigma);
+            ev.face_weights.push(w);
+        }
+        Ok(q)
+    }
+
+    /// Pair each convection entry with the radiation entry on the same face set (the
+    /// default sets carry both), so that the two are integrated in one pass.
+    pub fn pair_families(&mut self) {
+        let model = self.model;
+        self.paired = (model.convection.iter())
+            .map(|c| model.radiation.iter().position(|r| r.set == c.set))
+            .collect();
+        // a radiation entry pairs with one convection entry at most
+        for c in 0..self.paired.len() {
+            if self.paired[..c].contains(&self.paired[c]) {
+                self.paired[c] = None;
+            }
+        }
+    }
+
+    /// The face families in the order [`Assembler::boundary`] evaluates them (and
+    /// [`Evaluation::face_weights`] lists them): the convection entries (with their
+    /// paired radiation), then the unpaired radiation entries.
+    fn families(&self) -> impl Iterator<Item = &ElementDofs> {
+        let unpaired = (0..self.radiation_faces.len()).filter(|r| !self.paired.contains(&Some(*r)));
+        self.convection_faces
+            .iter()
+            .chain(unpaired.map(|r| &self.radiation_faces[r]))
+    }
+
     /// dΓ_q σ′(T_q) at every point of `faces` (as `measures`).
-    fn weights<S: Fn(f64) -> (f64, f64, f64)>(
+    fn weights<S: Fn(f64) -> ([f64; 2], f64, f64)>(
         &self,
         faces: &ElementDofs,
         measures: &[f64],
@@ -484,8 +547,7 @@ impl Assembler<'_> {
     pub fn face_tangent_mul(&self, weights: &[Vec<f64>], v: &[f64], out: &mut [f64]) {
         let ft = &self.face_table;
         let np = ft.npoints();
-        let families = self.convection_faces.iter().chain(&self.radiation_faces);
-        for (faces, w) in families.zip(weights) {
+        for (faces, w) in self.families().zip(weights) {
             for f in 0..faces.count() {
                 let ids = faces.element(f);
                 for q in 0..np {
@@ -523,7 +585,7 @@ impl Assembler<'_> {
 
     /// One boundary term over a face family (weighted measures `measures` from
     /// [`Assembler::map_faces`]) at temperature `x`; returns its integral.
-    fn faces<S: Fn(f64) -> (f64, f64, f64) + Sync>(
+    fn faces<S: Fn(f64) -> ([f64; 2], f64, f64) + Sync>(
         &self,
         faces: &ElementDofs,
         measures: &[f64],
@@ -531,7 +593,7 @@ impl Assembler<'_> {
         tangent: bool,
         ev: &mut Evaluation,
         sigma: &S,
-    ) -> Result<f64, SolverError> {
+    ) -> Result<[f64; 2], SolverError> {
         let ft = &self.face_table;
         let np = ft.npoints();
         let free = self.free.as_deref();
@@ -548,6 +610,6 @@ impl Assembler<'_> {
             Ok(())
         })?;
         ev.face_slope += tot[1];
-        Ok(tot[0])
+        Ok([tot[0], tot[2]])
     }
 }

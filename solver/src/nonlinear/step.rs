@@ -253,6 +253,7 @@ impl<'m, 's> Newton<'m, 's> {
                 .collect::<Result<_, _>>()?,
             convection_measures: Vec::new(),
             radiation_measures: Vec::new(),
+            paired: Vec::new(),
             linear: None,
             free: None,
         };
@@ -264,6 +265,7 @@ impl<'m, 's> Newton<'m, 's> {
             .map(|(r, f)| asm.map_faces(f, &r.set))
             .collect::<Result<_, _>>()?;
         asm.linear = prepared.linear.clone();
+        asm.pair_families();
         let mut accounts: Vec<String> = Vec::new();
         let mut account = |name: &str| match accounts.iter().position(|a| a == name) {
             Some(i) => i,
