@@ -87,6 +87,33 @@ fn model(mesh: &Mesh, material: NonlinearMaterial) -> NonlinearModel<'_> {
     }
 }
 
+/// `mesh` heated on its friction face by 2e5 (1 − t)⁺ W/m², radiating there (ε = 0.7
+/// into 300 K) and convecting on `film_set` with h(t) = 20 + 10 t into 320 K.
+fn heated_plate<'a>(
+    mesh: &'a Mesh,
+    material: NonlinearMaterial,
+    film_set: &str,
+) -> NonlinearModel<'a> {
+    let mut m = model(mesh, material);
+    m.radiation.push(RadiationBc {
+        set: "friction_face".into(),
+        emissivity: 0.7,
+        surroundings: 300.0,
+    });
+    m.convection.push(FilmBc {
+        set: film_set.into(),
+        film: Arc::new(|t| 20.0 + 10.0 * t),
+        ambient: 320.0,
+    });
+    m.fluxes.push(FluxBc {
+        set: "friction_face".into(),
+        account: "heat_in".into(),
+        spatial: Arc::new(|_| 2e5),
+        time: Arc::new(|t| (1.0 - t).max(0.0)),
+    });
+    m
+}
+
 fn fixed(mesh: &Mesh, set: &str, value: f64) -> Prescribed {
     let dofs = mesh.node_sets[set].clone();
     let values = vec![value; dofs.len()];
@@ -309,23 +336,7 @@ fn tangent_reuse_agrees_with_full_newton() {
 #[test]
 fn volume_terms_from_the_update_match_full_newton() {
     let mesh = bar(0.004, 0.01, 6);
-    let mut m = model(&mesh, constant(40.0, 3.6e6));
-    m.radiation.push(RadiationBc {
-        set: "friction_face".into(),
-        emissivity: 0.7,
-        surroundings: 300.0,
-    });
-    m.convection.push(FilmBc {
-        set: "outer_rim".into(),
-        film: Arc::new(|t| 20.0 + 10.0 * t),
-        ambient: 320.0,
-    });
-    m.fluxes.push(FluxBc {
-        set: "friction_face".into(),
-        account: "heat_in".into(),
-        spatial: Arc::new(|_| 2e5),
-        time: Arc::new(|t| (1.0 - t).max(0.0)),
-    });
+    let m = heated_plate(&mesh, constant(40.0, 3.6e6), "outer_rim");
     let held = fixed(&mesh, "mid_plane", 650.0);
     let grid = TimeGrid {
         start: 0.0,
@@ -505,23 +516,7 @@ fn balance_shift_closes_the_ledger_at_a_loose_tolerance() {
 fn linear_volume_path_matches_the_gauss_point_path() {
     let mesh = bar(0.004, 0.01, 3);
     let run = |material: NonlinearMaterial| {
-        let mut m = model(&mesh, material);
-        m.radiation.push(RadiationBc {
-            set: "friction_face".into(),
-            emissivity: 0.7,
-            surroundings: 300.0,
-        });
-        m.convection.push(FilmBc {
-            set: "mid_plane".into(),
-            film: Arc::new(|t| 20.0 + 10.0 * t),
-            ambient: 320.0,
-        });
-        m.fluxes.push(FluxBc {
-            set: "friction_face".into(),
-            account: "heat_in".into(),
-            spatial: Arc::new(|_| 2e5),
-            time: Arc::new(|t| (1.0 - t).max(0.0)),
-        });
+        let m = heated_plate(&mesh, material, "mid_plane");
         let grid = TimeGrid {
             start: 0.0,
             dt: 0.05,
