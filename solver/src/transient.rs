@@ -383,9 +383,11 @@ impl<'s> StepMatrices<'s> {
         let clock = std::time::Instant::now();
         let base = *self.fingerprint.get_or_insert_with(|| {
             let (c, k) = (&self.sys.capacity, &self.sys.stiffness);
-            let words = |v: &[usize]| v.iter().map(|&i| i as u64).collect::<Vec<_>>();
+            fn words(v: &[usize]) -> impl Iterator<Item = u64> + '_ {
+                v.iter().map(|&i| i as u64)
+            }
             let h = fingerprint(c.n() as u64, words(c.pattern.col_ptr()));
-            let h = fingerprint(h, c.pattern.row_idx().iter().map(|&i| i as u64));
+            let h = fingerprint(h, words(c.pattern.row_idx()));
             let h = fingerprint(h, c.values.iter().map(|v| v.to_bits()));
             let h = fingerprint(h, k.values.iter().map(|v| v.to_bits()));
             fingerprint(h, words(&self.bc.dofs))

@@ -114,6 +114,37 @@ fn heated_plate<'a>(
     m
 }
 
+/// 40 BDF2 steps of 0.05 s of `m` from 600 K with Cholesky: every step's temperatures,
+/// one after the other, and the report.
+fn plate_history(
+    m: &NonlinearModel,
+    held: Option<&Prescribed>,
+    options: NewtonOptions,
+) -> (Vec<f64>, NonlinearReport) {
+    let grid = TimeGrid {
+        start: 0.0,
+        dt: 0.05,
+        steps: 40,
+    };
+    let mut out = Vec::new();
+    let init = vec![600.0; m.mesh.num_nodes()];
+    let rep = solve_nonlinear_transient(
+        m,
+        &init,
+        Scheme::Bdf2,
+        grid,
+        held,
+        options,
+        &mut Cholesky::new(),
+        &mut |s| {
+            out.extend_from_slice(s.temperature);
+            Ok(())
+        },
+    )
+    .unwrap();
+    (out, rep)
+}
+
 fn fixed(mesh: &Mesh, set: &str, value: f64) -> Prescribed {
     let dofs = mesh.node_sets[set].clone();
     let values = vec![value; dofs.len()];
@@ -338,30 +369,7 @@ fn volume_terms_from_the_update_match_full_newton() {
     let mesh = bar(0.004, 0.01, 6);
     let m = heated_plate(&mesh, constant(40.0, 3.6e6), "outer_rim");
     let held = fixed(&mesh, "mid_plane", 650.0);
-    let grid = TimeGrid {
-        start: 0.0,
-        dt: 0.05,
-        steps: 40,
-    };
-    let run = |options: NewtonOptions| {
-        let mut out = Vec::new();
-        let init = vec![600.0; mesh.num_nodes()];
-        let rep = solve_nonlinear_transient(
-            &m,
-            &init,
-            Scheme::Bdf2,
-            grid,
-            Some(&held),
-            options,
-            &mut Cholesky::new(),
-            &mut |s| {
-                out.extend_from_slice(s.temperature);
-                Ok(())
-            },
-        )
-        .unwrap();
-        (out, rep)
-    };
+    let run = |options: NewtonOptions| plate_history(&m, Some(&held), options);
     let (full, rf) = run(NewtonOptions {
         residual_tolerance: 1e-12,
         update_tolerance: 1e-10,
@@ -517,27 +525,7 @@ fn linear_volume_path_matches_the_gauss_point_path() {
     let mesh = bar(0.004, 0.01, 3);
     let run = |material: NonlinearMaterial| {
         let m = heated_plate(&mesh, material, "mid_plane");
-        let grid = TimeGrid {
-            start: 0.0,
-            dt: 0.05,
-            steps: 40,
-        };
-        let mut out = Vec::new();
-        let init = vec![600.0; mesh.num_nodes()];
-        let rep = solve_nonlinear_transient(
-            &m,
-            &init,
-            Scheme::Bdf2,
-            grid,
-            None,
-            NewtonOptions::default(),
-            &mut Cholesky::new(),
-            &mut |s| {
-                out.extend_from_slice(s.temperature);
-                Ok(())
-            },
-        )
-        .unwrap();
+        let (out, rep) = plate_history(&m, None, NewtonOptions::default());
         assert!(rep.max_residual < 1e-9, "{}", rep.max_residual);
         (out, rep)
     };

@@ -448,14 +448,14 @@ impl Assembler<'_> {
                         let ((a, da, ma), (b, db, mb)) = (conv(t), rad(t));
                         ([a, b], da + db, ma + mb)
                     };
-                    self.family(faces, measures, x, tangent, ev, &sigma)?
+                    self.faces(faces, measures, x, tangent, ev, &sigma)?
                 }
                 None => {
                     let sigma = move |t: f64| {
                         let (a, da, ma) = conv(t);
                         ([a, 0.0], da, ma)
                     };
-                    self.family(faces, measures, x, tangent, ev, &sigma)?
+                    self.faces(faces, measures, x, tangent, ev, &sigma)?
                 }
             };
             ev.convection += qc;
@@ -471,28 +471,9 @@ impl Assembler<'_> {
                 ([0.0, b], db, mb)
             };
             let (faces, measures) = (&self.radiation_faces[r], &self.radiation_measures[r]);
-            ev.radiation += self.family(faces, measures, x, tangent, ev, &sigma)?[1];
+            ev.radiation += self.faces(faces, measures, x, tangent, ev, &sigma)?[1];
         }
         Ok(())
-    }
-
-    /// One face family's terms ([`Assembler::faces`]) and, with `tangent`, its weights;
-    /// returns the integrals of the two parts of σ.
-    fn family<S: Fn(f64) -> ([f64; 2], f64, f64) + Sync>(
-        &self,
-        faces: &ElementDofs,
-        measures: &[f64],
-        x: &[f64],
-        tangent: bool,
-        ev: &mut Evaluation,
-        sigma: &S,
-    ) -> Result<[f64; 2], SolverError> {
-        let q = self.faces(faces, measures, x, tangent, ev, sigma)?;
-        if tangent {
-            let w = self.weights(faces, measures, x, sigma);
-            ev.face_weights.push(w);
-        }
-        Ok(q)
     }
 
     /// Pair each convection entry with the radiation entry on the same face set (the
@@ -584,7 +565,8 @@ impl Assembler<'_> {
     }
 
     /// One boundary term over a face family (weighted measures `measures` from
-    /// [`Assembler::map_faces`]) at temperature `x`; returns its integral.
+    /// [`Assembler::map_faces`]) at temperature `x`, and with `tangent` its face weights
+    /// ([`Evaluation::face_weights`]); returns the integrals of the two parts of σ.
     fn faces<S: Fn(f64) -> ([f64; 2], f64, f64) + Sync>(
         &self,
         faces: &ElementDofs,
@@ -610,6 +592,10 @@ impl Assembler<'_> {
             Ok(())
         })?;
         ev.face_slope += tot[1];
+        if tangent {
+            let w = self.weights(faces, measures, x, sigma);
+            ev.face_weights.push(w);
+        }
         Ok([tot[0], tot[2]])
     }
 }

@@ -80,8 +80,8 @@ struct Newton<'m, 's> {
     anchor: (Vec<f64>, Vec<f64>),
     /// B δ, the faces' part of the held tangent times the update.
     face_delta: Vec<f64>,
-    /// For the balance shift ([`Newton::balance_shift`]): 1_f (1 at the free dofs, 0 at
-    /// the prescribed ones), C 1_f and K 1_f.
+    /// For the balance shift ([`Newton::balance_shift`]): C 1_f and K 1_f, with 1_f
+    /// (1 at the free dofs, 0 at the prescribed ones) in [`Assembler::free`].
     balance: Option<Balance>,
     /// With `incremental`: the fingerprint of what the tangents share (mesh, properties,
     /// prescribed dofs, face families), and the face weights of every tangent factorised
@@ -92,7 +92,6 @@ struct Newton<'m, 's> {
 }
 
 struct Balance {
-    ones: Vec<f64>,
     c1: Vec<f64>,
     k1: Vec<f64>,
 }
@@ -334,8 +333,8 @@ impl<'m, 's> Newton<'m, 's> {
                 .map(|i| if self.bc.is_constrained(i) { 0.0 } else { 1.0 })
                 .collect();
             let (c1, k1) = lv.products(&ones);
-            self.asm.free = Some(ones.clone());
-            self.balance = Some(Balance { ones, c1, k1 });
+            self.asm.free = Some(ones);
+            self.balance = Some(Balance { c1, k1 });
         }
         self
     }
@@ -361,11 +360,13 @@ impl<'m, 's> Newton<'m, 's> {
     /// imbalance over the total heat capacity per Δt: ~1e-10 K for a converged step).
     fn balance_shift(&mut self, x: &mut [f64], coef: f64) {
         let sum = self.imbalance();
-        let Some(b) = &self.balance else { return };
+        let (Some(b), Some(ones)) = (&self.balance, &self.asm.free) else {
+            return;
+        };
         let ev = &mut self.ev;
         let mut denominator = ev.face_slope;
         for i in 0..x.len() {
-            if b.ones[i] != 0.0 {
+            if ones[i] != 0.0 {
                 denominator += coef * b.c1[i] + b.k1[i];
             }
         }
@@ -374,7 +375,7 @@ impl<'m, 's> Newton<'m, 's> {
         }
         let c = -sum / denominator;
         for i in 0..x.len() {
-            x[i] += c * b.ones[i];
+            x[i] += c * ones[i];
             ev.volume[i] += c * (coef * b.c1[i] + b.k1[i]);
         }
     }
