@@ -56,6 +56,15 @@ impl CellKind {
             CellKind::Tet10 => 10,
         }
     }
+    /// Corner nodes, the first local nodes of a cell (the linear cell's nodes).
+    pub const fn corners(self) -> usize {
+        match self {
+            CellKind::Quad8 => 4,
+            CellKind::Hex20 => 8,
+            CellKind::Tri6 => 3,
+            CellKind::Tet10 => 4,
+        }
+    }
     pub const fn dim(self) -> usize {
         match self {
             CellKind::Quad8 | CellKind::Tri6 => 2,

@@ -41,6 +41,23 @@ pub const QUAD8_NODES: [[f64; 2]; 8] = [
 /// Local node ids of the four Quad8 edges as Line3 (end, end, middle), counter-clockwise.
 pub const QUAD8_EDGES: [[usize; 3]; 4] = [[0, 1, 4], [1, 2, 5], [2, 3, 6], [3, 0, 7]];
 
+/// Local node ids of the twelve Hex20 edges as (end, end, middle): the bottom edges, the
+/// top edges, then the vertical ones (the mid-side nodes 8..19 in order).
+pub const HEX20_EDGES: [[usize; 3]; 12] = [
+    [0, 1, 8],
+    [1, 2, 9],
+    [2, 3, 10],
+    [3, 0, 11],
+    [4, 5, 12],
+    [5, 6, 13],
+    [6, 7, 14],
+    [7, 4, 15],
+    [0, 4, 16],
+    [1, 5, 17],
+    [2, 6, 18],
+    [3, 7, 19],
+];
+
 /// Reference coordinates of the Hex20 nodes.
 pub const HEX20_NODES: [[f64; 3]; 20] = [
     [-1.0, -1.0, -1.0],
@@ -355,6 +372,17 @@ pub fn face_shape(kind: crate::FaceKind) -> Shape {
     }
 }
 
+/// The local edges of a cell kind as (end, end, middle): every mid-side node once, with
+/// the two corners it lies between. Corners are the local nodes `0..kind.corners()`.
+pub fn cell_edges(kind: crate::CellKind) -> &'static [[usize; 3]] {
+    match kind {
+        crate::CellKind::Quad8 => &QUAD8_EDGES,
+        crate::CellKind::Hex20 => &HEX20_EDGES,
+        crate::CellKind::Tri6 => &TRI6_EDGES,
+        crate::CellKind::Tet10 => &TET10_EDGES,
+    }
+}
+
 /// The local faces of a cell kind (Line3 edges in 2D, Quad8 or Tri6 faces in 3D), each
 /// in the order of its face kind with the outward normal by the right-hand rule (2D:
 /// edges run counter-clockwise, so the outward normal is the tangent turned clockwise).
@@ -370,6 +398,26 @@ pub fn cell_faces(kind: crate::CellKind) -> Vec<&'static [usize]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every mid-side node is on exactly one edge, halfway between the edge's two corners.
+    #[test]
+    fn cell_edges_pair_each_midside_node_with_its_corners() {
+        use crate::CellKind::*;
+        for kind in [Quad8, Hex20, Tri6, Tet10] {
+            let (shape, edges) = (cell_shape(kind), cell_edges(kind));
+            let mut middles: Vec<usize> = edges.iter().map(|e| e[2]).collect();
+            middles.sort_unstable();
+            let expected: Vec<usize> = (kind.corners()..kind.nodes()).collect();
+            assert_eq!(middles, expected, "{kind:?}");
+            for &[a, b, m] in edges {
+                assert!(a < kind.corners() && b < kind.corners(), "{kind:?}");
+                let (pa, pb, pm) = (shape.node(a), shape.node(b), shape.node(m));
+                for d in 0..3 {
+                    assert_eq!(0.5 * (pa[d] + pb[d]), pm[d], "{kind:?} edge {a}-{b}");
+                }
+            }
+        }
+    }
 
     const SHAPES: [Shape; 5] = [
         Shape::Line3,
