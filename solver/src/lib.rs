@@ -21,6 +21,7 @@ pub mod linsolve;
 pub mod mapping;
 pub mod nonlinear;
 pub mod pcg;
+pub mod pmg;
 pub mod quadrature;
 pub mod recovery;
 pub mod sparse;

@@ -37,6 +37,7 @@
 //! the previous solution Tⁿ is the initial guess for Tⁿ⁺¹ (close, since Δt is small).
 
 use crate::linsolve::{CholeskyF32, LinearSolver};
+use crate::pmg::TwoLevel;
 use crate::sparse::{SymMatrix, UpperTriangle};
 use crate::SolverError;
 
@@ -51,6 +52,9 @@ pub enum Preconditioner {
     /// M = L̃L̃ᵀ, the Cholesky factor of A computed in single precision
     /// ([`CholeskyF32`]): half the bytes of the f64 factor, a few iterations per solve.
     CholeskyF32,
+    /// The two-level p-multigrid V-cycle of [`crate::pmg`]: Chebyshev smoothing on the
+    /// quadratic cells' nodes, a Cholesky-factorised linear field on their corners.
+    TwoLevel,
 }
 
 /// Jacobi-, SGS- or f32-Cholesky-preconditioned CG with warm start; see the module docs.
@@ -67,6 +71,7 @@ pub struct Pcg {
     pub extrapolate: bool,
     matrix: Option<Held>,
     factor32: Option<CholeskyF32>,
+    two_level: Option<TwoLevel>,
     /// The solution before `guess`, for `extrapolate`.
     previous: Option<Vec<f64>>,
     /// Position of each diagonal entry in the value array, and its inverse.
@@ -95,6 +100,7 @@ impl Default for Pcg {
             extrapolate: false,
             matrix: None,
             factor32: None,
+            two_level: None,
             previous: None,
             diag_pos: Vec::new(),
             inv_diag: Vec::new(),
@@ -191,6 +197,18 @@ impl Pcg {
             ..Self::default()
         }
     }
+    /// CG preconditioned by the two-level V-cycle `two_level` ([`crate::pmg`]).
+    pub fn with_two_level(two_level: TwoLevel) -> Self {
+        Pcg {
+            preconditioner: Preconditioner::TwoLevel,
+            two_level: Some(two_level),
+            ..Self::default()
+        }
+    }
+    /// The two-level preconditioner, if that is the one used.
+    pub fn two_level(&self) -> Option<&TwoLevel> {
+        self.two_level.as_ref()
+    }
     /// Iterations of the last solve (0: the initial guess already met the tolerance).
     pub fn last_iterations(&self) -> usize {
         self.last_iterations
@@ -214,8 +232,14 @@ impl Pcg {
     }
 
     /// z = M⁻¹ r.
-    fn precondition(&self, a: &Held, r: &[f64], z: &mut [f64]) -> Result<(), SolverError> {
+    fn precondition(&mut self, a: &Held, r: &[f64], z: &mut [f64]) -> Result<(), SolverError> {
         match self.preconditioner {
+            Preconditioner::TwoLevel => {
+                let t = self.two_level.as_mut().ok_or_else(|| {
+                    SolverError::Input("two-level preconditioner used before factorize".into())
+                })?;
+                t.apply(&|x, y| a.mul_vec(x, y), r, z)?;
+            }
             Preconditioner::CholeskyF32 => {
                 let f = self.factor32.as_ref().ok_or_else(|| {
                     SolverError::Input("f32 preconditioner used before factorize".into())
@@ -293,6 +317,14 @@ impl Pcg {
                 self.tolerance
             )));
         }
+        if self.preconditioner == Preconditioner::TwoLevel {
+            self.two_level
+                .as_mut()
+                .ok_or_else(|| {
+                    SolverError::Input("the two-level preconditioner needs its coarse map".into())
+                })?
+                .prepare(a, &inv_diag)?;
+        }
         self.diag_pos = diag_pos;
         self.inv_diag = inv_diag;
         if self.preconditioner == Preconditioner::CholeskyF32 {
@@ -348,6 +380,7 @@ impl LinearSolver for Pcg {
             Preconditioner::Jacobi => "pcg-jacobi",
             Preconditioner::SymmetricGaussSeidel => "pcg-sgs",
             Preconditioner::CholeskyF32 => "pcg-cholesky-f32",
+            Preconditioner::TwoLevel => "pcg-two-level",
         }
     }
 
@@ -435,7 +468,7 @@ impl Pcg {
     /// until the recursive residual meets `target` or the iteration budget is spent.
     /// A non-positive pᵀAp or rᵀz is a breakdown (A or M not positive definite).
     fn cg_cycle(
-        &self,
+        &mut self,
         a: &Held,
         v: &mut CgVectors,
         target: f64,
@@ -514,6 +547,12 @@ mod tests {
     }
 
     fn heat_system() -> (crate::heat::HeatSystem, usize) {
+        let (sys, n, _) = heat_system_and_mesh();
+        (sys, n)
+    }
+
+    /// [`heat_system`] and its mesh.
+    fn heat_system_and_mesh() -> (crate::heat::HeatSystem, usize, mesh::Mesh) {
         let mut spec = mesh::sector::SectorSpec::seed_default();
         spec.size = 0.008;
         spec.hole_size_ratio = 0.5;
@@ -546,7 +585,8 @@ mod tests {
             face_points: 3,
         };
         let n = mesh.num_nodes();
-        (assemble_heat(&model).unwrap(), n)
+        let sys = assemble_heat(&model).unwrap();
+        (sys, n, mesh)
     }
 
     /// Backward-Euler step matrix C/Δt + K and right-hand side C Tⁿ/Δt + f(t + Δt).
@@ -729,6 +769,78 @@ mod tests {
         let x1 = run();
         let x2 = std::thread::scope(|sc| sc.spawn(run).join().unwrap());
         assert_eq!(x1, x2);
+    }
+
+    /// Two-level (p-multigrid) CG, warm-started from the extrapolated previous step,
+    /// reproduces the Cholesky history of a BDF2 run to 1e-9 relative, with and without
+    /// prescribed dofs, keeps the energy ledger at round-off (≤ 1e-10), needs at most a
+    /// quarter of Jacobi-CG's iterations, and gives the same bits on one thread.
+    #[test]
+    fn two_level_cg_reproduces_the_direct_solution() {
+        use crate::pmg::{CoarseMap, TwoLevel};
+        use crate::transient::{Prescribed, TimeGrid};
+        let (sys, n, mesh) = heat_system_and_mesh();
+        let grid = TimeGrid {
+            start: 0.0,
+            dt: 3.0 / 40.0,
+            steps: 40,
+        };
+        let fixed: Vec<usize> = (0..n).step_by(97).collect();
+        let held = Prescribed::constant(fixed.clone(), vec![310.0; fixed.len()]);
+        let two_level = || {
+            let mut p = Pcg::with_two_level(TwoLevel::new(CoarseMap::from_mesh(&mesh).unwrap()));
+            p.tolerance = 1e-12;
+            p.extrapolate = true;
+            p
+        };
+        for prescribed in [None, Some(&held)] {
+            let run = |solver: &mut dyn LinearSolver| bdf2_from_300(&sys, grid, prescribed, solver);
+            let (rc, tc) = run(&mut Cholesky::new());
+            let mut mg = two_level();
+            let (rm, tm) = run(&mut mg);
+            let mut jacobi = Pcg::new();
+            jacobi.tolerance = 1e-12;
+            jacobi.extrapolate = true;
+            run(&mut jacobi);
+            let scale = tc.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let diff = tc
+                .iter()
+                .zip(&tm)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            let (im, ij) = (
+                mg.iteration_count().unwrap(),
+                jacobi.iteration_count().unwrap(),
+            );
+            let mean = |c: (usize, usize)| c.1 as f64 / c.0 as f64;
+            println!(
+                "two-level CG, 40 BDF2 steps, n = {n}, coarse {}, prescribed {}: max |T − \
+                 T_chol| / max T = {:.2e}, ledger {:.2e} (cholesky {:.2e}), iterations per \
+                 solve {:.2} (Jacobi {:.2})",
+                mg.two_level().unwrap().map().n_coarse(),
+                prescribed.is_some(),
+                diff / scale,
+                rm.energy.residual(),
+                rc.energy.residual(),
+                mean(im),
+                mean(ij)
+            );
+            assert!(diff / scale < 1e-9, "{}", diff / scale);
+            assert!(rm.energy.residual() <= 1e-10, "{}", rm.energy.residual());
+            assert!(mean(im) * 4.0 <= mean(ij), "{} vs {}", mean(im), mean(ij));
+            let again = std::thread::scope(|sc| {
+                sc.spawn(|| {
+                    rayon::ThreadPoolBuilder::new()
+                        .num_threads(1)
+                        .build()
+                        .unwrap()
+                        .install(|| run(&mut two_level()).1)
+                })
+                .join()
+                .unwrap()
+            });
+            assert_eq!(tm, again);
+        }
     }
 
     /// The f32-Cholesky-preconditioned CG, warm-started from the extrapolated previous
