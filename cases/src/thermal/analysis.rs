@@ -19,6 +19,7 @@ use solver::nonlinear::{
     solve_nonlinear_transient_with, FilmBc, NewtonOptions, NonlinearMaterial, NonlinearModel,
     NonlinearReport, NonlinearStepState, PiecewiseLinear, RadiationBc, TangentUpdate,
 };
+use solver::pmg::{CoarseMap, TwoLevel};
 use solver::sparse::SparsePattern;
 use solver::transient::Scheme;
 use solver::transient::{solve_transient, StepState, TransientReport};
@@ -222,6 +223,14 @@ pub struct LinearReport {
     /// Bytes of earlier Cholesky factorisations the run may keep for reuse (a duty
     /// cycle's segments return to the same step sizes; [`kept_factor_budget`]).
     pub kept_factor_bytes: Option<u64>,
+    /// Multigrid CG: the coarse dofs (the cells' corner nodes) and the values of their
+    /// Cholesky factor.
+    pub coarse_dofs: Option<usize>,
+    pub coarse_factor_values: Option<usize>,
+    /// Multigrid CG: the estimated peak memory of the run and bytes read per step
+    /// ([`multigrid_peak_bytes`], [`multigrid_bytes_per_step`]).
+    pub multigrid_peak_bytes: Option<u64>,
+    pub multigrid_bytes_per_step: Option<u64>,
 }
 
 /// Most bytes of earlier factorisations a duty cycle keeps: 1 GB.
@@ -255,6 +264,62 @@ impl LinearReport {
         self.cholesky_peak_bytes = Some(size.peak_bytes(false));
         self.f32_peak_bytes = Some(size.peak_bytes(true));
     }
+}
+
+impl LinearReport {
+    fn set_multigrid(&mut self, coarse: &FactorSize, scheme: Scheme) {
+        self.coarse_dofs = Some(coarse.dofs);
+        self.coarse_factor_values = Some(coarse.values);
+        self.multigrid_peak_bytes = Some(multigrid_peak_bytes(self.dofs, self.matrix_nnz, coarse));
+        self.multigrid_bytes_per_step = Some(multigrid_bytes_per_step(
+            self.dofs,
+            self.matrix_nnz,
+            coarse,
+            scheme,
+        ));
+    }
+}
+
+/// Estimated CG iterations per step of multigrid CG on `dofs` dofs, to the default
+/// tolerance 1e-12, warm-started from the extrapolated previous steps: 10.4 (n / 36 916)^⅓,
+/// through the 10.4 and 32.6 iterations measured on the vented sector at 36 916 and
+/// 1 082 603 dofs (14.4 at 222 584; README "Large models"). They grow with n because the
+/// sector's bricks flatten as the mesh is refined at a fixed two layers, and the modes
+/// that vary across a layer are neither smooth for the corner field nor stiff for the
+/// smoother (docs/physics.md#linear-solver-choice).
+pub fn multigrid_iterations(dofs: usize) -> u64 {
+    (10.4 * (dofs as f64 / 36_916.0).cbrt()).ceil().max(1.0) as u64
+}
+
+/// Estimated peak bytes of a linear transient with multigrid CG, at the preconditioner's
+/// setup: the pattern, C, K and A of [`FactorSize::peak_bytes`] and A's upper triangle
+/// with 32-bit rows (12 B per entry), the coarse pattern, matrix and factor, the
+/// prolongation and its transpose (16 B per fine dof) and 28 n-vectors.
+pub fn multigrid_peak_bytes(dofs: usize, matrix_nnz: usize, coarse: &FactorSize) -> u64 {
+    let (n, nnz) = (dofs as u64, matrix_nnz as u64);
+    32 * nnz
+        + 6 * (nnz + n)
+        + 16 * coarse.matrix_values as u64
+        + coarse.bytes()
+        + 16 * n
+        + 28 * 8 * n
+}
+
+/// Bytes one step of multigrid CG reads: per iteration the CG mat-vec and the 2 · degree
+/// mat-vecs of the cycle with A's upper triangle (12 B per entry), one coarse solve and
+/// ~30 vector passes; the right-hand side's mat-vecs as with Cholesky.
+pub fn multigrid_bytes_per_step(
+    dofs: usize,
+    matrix_nnz: usize,
+    coarse: &FactorSize,
+    scheme: Scheme,
+) -> u64 {
+    let (n, nnz) = (dofs as u64, matrix_nnz as u64);
+    let matvecs = 1 + 2 * solver::pmg::DEFAULT_DEGREE as u64;
+    let upper = (nnz + n) / 2;
+    multigrid_iterations(dofs) * (matvecs * 12 * upper + coarse.solve_bytes() + 30 * 8 * n)
+        + 2 * 12 * upper
+        + rhs_matvecs(scheme) * 16 * nnz
 }
 
 fn rhs_matvecs(scheme: Scheme) -> u64 {
@@ -298,14 +363,14 @@ pub fn f32_bytes_per_step(factor: &FactorSize, scheme: Scheme) -> u64 {
 pub enum AutoMethod {
     Cholesky,
     CholeskyF32,
-    Pcg,
+    Multigrid,
 }
 
 /// The rule of `solver.linear = "auto"` (docs/physics.md#linear-solver-choice): of the
 /// f64 and the f32 factor, those whose factorisation fits [`FACTOR_MEMORY_LIMIT`] and
 /// whose estimated peak fits `memory_limit` (if given) qualify; the one with fewer
-/// estimated bytes per step is taken (the f64 factor on a tie), Jacobi-PCG when neither
-/// qualifies. Also the reason, for `linear_choice.reason`.
+/// estimated bytes per step is taken (the f64 factor on a tie), multigrid-preconditioned
+/// CG when neither qualifies. Also the reason, for `linear_choice.reason`.
 pub fn auto_method(
     size: &FactorSize,
     scheme: Scheme,
@@ -355,19 +420,23 @@ pub fn auto_method(
             ),
         ),
         _ => (
-            AutoMethod::Pcg,
-            format!("neither factor fits {limit}; PCG needs only the matrix ({costs})"),
+            AutoMethod::Multigrid,
+            format!(
+                "neither factor fits {limit}; multigrid CG needs the matrix and the factor \
+                 of the corner field only ({costs})"
+            ),
         ),
     }
 }
 
-/// The solver for `choice` on the matrices of `pattern`, and why. "auto" follows
-/// [`auto_method`]; an explicit `auto_cholesky_limit` below the dofs sends it to PCG
-/// without analysis. The symbolic analysis done here is kept by the Cholesky solver for
+/// The solver for `choice` on the matrices of `pattern` (of `mesh`'s nodes), and why.
+/// "auto" follows [`auto_method`]; an explicit `auto_cholesky_limit` below the dofs sends
+/// it to multigrid CG without the fine analysis. The symbolic analysis done here is kept by the Cholesky solver for
 /// its factorisations.
 fn choose_solver(
     choice: LinearChoice,
     pattern: &Arc<SparsePattern>,
+    mesh: &mesh::Mesh,
     (scheme, segments): (Scheme, usize),
     analysed: Option<Cholesky>,
 ) -> Result<(Box<dyn LinearSolver>, LinearReport), solver::SolverError> {
@@ -379,6 +448,7 @@ fn choose_solver(
         requested: match choice {
             LinearChoice::Cholesky => "cholesky",
             LinearChoice::CholeskyF32 { .. } => "cholesky_f32",
+            LinearChoice::Multigrid { .. } => "multigrid",
             LinearChoice::Pcg { .. } => "pcg",
             LinearChoice::Auto { .. } => "auto",
         },
@@ -401,6 +471,10 @@ fn choose_solver(
         },
         iterations_per_solve: None,
         kept_factor_bytes: None,
+        coarse_dofs: None,
+        coarse_factor_values: None,
+        multigrid_peak_bytes: None,
+        multigrid_bytes_per_step: None,
     };
     let keep = |chol: &mut Cholesky, size: &FactorSize, report: &mut LinearReport| {
         let bytes = kept_factor_budget(size, segments, report.memory_limit);
@@ -421,10 +495,26 @@ fn choose_solver(
         pcg.extrapolate = true;
         Box::new(pcg)
     };
+    // CG preconditioned by the two-level cycle on the corner field of `mesh`
+    let multigrid = |tolerance: f64,
+                     report: &mut LinearReport|
+     -> Result<Box<dyn LinearSolver>, solver::SolverError> {
+        let mut two_level = TwoLevel::new(CoarseMap::from_mesh(mesh)?);
+        let coarse = two_level.analyse()?;
+        report.set_multigrid(&coarse, scheme);
+        let mut pcg = solver::pcg::Pcg::with_two_level(two_level);
+        pcg.tolerance = tolerance;
+        pcg.extrapolate = true;
+        Ok(Box::new(pcg))
+    };
     let solver: Box<dyn LinearSolver> = match choice {
         LinearChoice::Pcg { tolerance } => {
             report.reason = "solver.linear = \"pcg\"".into();
             pcg(tolerance)
+        }
+        LinearChoice::Multigrid { tolerance } => {
+            report.reason = "solver.linear = \"multigrid\"".into();
+            multigrid(tolerance, &mut report)?
         }
         LinearChoice::Auto {
             tolerance,
@@ -432,7 +522,7 @@ fn choose_solver(
             ..
         } if dofs > cap => {
             report.reason = format!("{dofs} dofs > solver.auto_cholesky_limit = {cap}");
-            pcg(tolerance)
+            multigrid(tolerance, &mut report)?
         }
         LinearChoice::CholeskyF32 { tolerance } => {
             let mut chol = cholesky();
@@ -465,7 +555,11 @@ fn choose_solver(
                     Box::new(chol)
                 }
                 AutoMethod::CholeskyF32 => f32_cg(tolerance, chol),
-                AutoMethod::Pcg => pcg(tolerance),
+                AutoMethod::Multigrid => {
+                    // the fine analysis is not needed any more
+                    drop(chol);
+                    multigrid(tolerance, &mut report)?
+                }
             }
         }
     };
@@ -966,9 +1060,14 @@ pub fn run_thermal_analysed(
         let model = heat_model(s, Arc::new(move |_| mean));
         let system = assemble_setup_on(s, &model, hint).map_err(analysis)?;
         assemble = clock.elapsed().as_secs_f64();
-        let (mut chosen, linear) =
-            choose_solver(s.linear, &system.capacity.pattern, (i.scheme, 1), analysed)
-                .map_err(analysis)?;
+        let (mut chosen, linear) = choose_solver(
+            s.linear,
+            &system.capacity.pattern,
+            &s.mesh,
+            (i.scheme, 1),
+            analysed,
+        )
+        .map_err(analysis)?;
         let t0 = Instant::now();
         let field =
             solver::transient::solve_steady(&system, 0.0, s.prescribed.as_ref(), chosen.as_mut())
@@ -1015,9 +1114,14 @@ pub fn run_thermal_analysed(
         let pattern = sys.capacity.pattern.clone();
         (Some(sys), pattern)
     };
-    let (mut chosen, mut linear) =
-        choose_solver(s.linear, &pattern, (i.scheme, segments.len()), analysed)
-            .map_err(analysis)?;
+    let (mut chosen, mut linear) = choose_solver(
+        s.linear,
+        &pattern,
+        &s.mesh,
+        (i.scheme, segments.len()),
+        analysed,
+    )
+    .map_err(analysis)?;
     // the Newton setup builds its tangents on this very pattern (the solver's analysis
     // of it is cached by its `Arc`)
     let mut setup = solver::nonlinear::NonlinearSetup::with_pattern(pattern);

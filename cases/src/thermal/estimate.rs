@@ -16,8 +16,10 @@
 //! ```
 //!
 //! The elastic factor is estimated from the conduction one: the same pattern with d × d
-//! blocks has d² times the values and d³ times the work. With PCG (above the Cholesky
-//! limit) a step costs c_p nnz(A) √n instead. The constants were measured on the 2-core
+//! blocks has d² times the values and d³ times the work. With Jacobi-PCG a step costs
+//! c_p nnz(A) √n instead; with multigrid CG c_s / 16 per byte it reads
+//! (`analysis::multigrid_bytes_per_step`; a Cholesky step reads ~16 B per unit of c_s).
+//! The constants were measured on the 2-core
 //! build machine (see [`COSTS`]); the estimate is meant to be right within a few times,
 //! enough to refuse a typo that would run for days.
 
@@ -206,6 +208,19 @@ fn estimate_analysed(
             ),
         ));
     }
+    if let Some((peak, limit)) = e.fallback_over_limit {
+        return Err(ctx.input_error(
+            "solver.memory_limit_gb",
+            format!(
+                "no linear solver fits {:.2} GB on {n} dofs: neither Cholesky factor does, and \
+                 multigrid CG, the solver with the least memory, is estimated at {:.2} GB; \
+                 raise solver.memory_limit_gb to at least {:.2} or coarsen {mesh_keys}",
+                limit as f64 / 1e9,
+                peak as f64 / 1e9,
+                peak as f64 / 1e9
+            ),
+        ));
+    }
     let mem_limit = limits.memory_bytes;
     if e.memory_bytes > mem_limit {
         return Err(ctx.input_error(
@@ -263,6 +278,9 @@ struct Work {
     memory_bytes: f64,
     output_bytes: f64,
     fields: usize,
+    /// "auto" falling back to multigrid CG under `solver.memory_limit_gb`: its estimated
+    /// peak and the limit, bytes
+    fallback_over_limit: Option<(u64, u64)>,
 }
 
 /// The cost model of the module documentation.
@@ -270,7 +288,16 @@ struct Work {
 enum Method {
     Cholesky,
     CholeskyF32,
+    /// with the size of the coarse factor (None: the coarse map could not be built, and
+    /// the run will say why)
+    Multigrid(Option<FactorSize>),
     Pcg,
+}
+
+/// The coarse factor of multigrid CG on the setup's mesh (its symbolic analysis).
+fn coarse_size(s: &ThermalSetup) -> Option<FactorSize> {
+    let map = solver::pmg::CoarseMap::from_mesh(&s.mesh).ok()?;
+    solver::pmg::TwoLevel::new(map).analyse().ok()
 }
 
 fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
@@ -295,28 +322,64 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
     let method = match s.linear {
         LinearChoice::Auto {
             dof_cap: Some(cap), ..
-        } if f.dofs > cap => Method::Pcg,
+        } if f.dofs > cap => Method::Multigrid(coarse_size(s)),
         LinearChoice::Auto { memory_limit, .. } => {
             match super::analysis::auto_method(f, i.scheme, memory_limit).0 {
                 AutoMethod::Cholesky => Method::Cholesky,
                 AutoMethod::CholeskyF32 => Method::CholeskyF32,
-                AutoMethod::Pcg => Method::Pcg,
+                AutoMethod::Multigrid => Method::Multigrid(coarse_size(s)),
             }
         }
+        LinearChoice::Multigrid { .. } => Method::Multigrid(coarse_size(s)),
         LinearChoice::Pcg { .. } => Method::Pcg,
         LinearChoice::Cholesky => Method::Cholesky,
         LinearChoice::CholeskyF32 { .. } => Method::CholeskyF32,
     };
-    let (mut factor, mut step, lv_mem) = match method {
-        Method::Cholesky => (c.factor * f.flops * factorisations, c.step * (lv + nnz), lv),
+    // the solver's own bytes: the factor and its workspace, or the preconditioner
+    let (mut factor, mut step, solver_mem) = match &method {
+        Method::Cholesky => (
+            c.factor * f.flops * factorisations,
+            c.step * (lv + nnz),
+            8.0 * lv + f.workspace_bytes as f64,
+        ),
         // half the bytes per value, two CG iterations per step; measured 2.0–2.4× the f64
         // step (README "Large models")
         Method::CholeskyF32 => (
             c.factor * f.flops * factorisations,
             3.0 * c.step * (lv + nnz),
-            lv / 2.0,
+            4.0 * lv + f.workspace_bytes as f64,
         ),
-        Method::Pcg => (0.0, c.pcg * nnz * n.sqrt(), 0.0),
+        // a Cholesky step reads ~16 B per unit of `c.step`; the coarse factorisations
+        // and the preconditioner's bytes beside the matrices (analysis.rs)
+        Method::Multigrid(Some(coarse)) => (
+            c.factor * coarse.flops * factorisations,
+            c.step / 16.0
+                * super::analysis::multigrid_bytes_per_step(
+                    f.dofs,
+                    f.matrix_values,
+                    coarse,
+                    i.scheme,
+                ) as f64,
+            super::analysis::multigrid_peak_bytes(f.dofs, f.matrix_values, coarse) as f64
+                - 32.0 * nnz,
+        ),
+        Method::Multigrid(None) | Method::Pcg => {
+            (0.0, c.pcg * nnz * n.sqrt(), 6.0 * (nnz + n) + 40.0 * n)
+        }
+    };
+    // "auto" under a memory limit that not even the fallback fits
+    let fallback_over_limit = match (&method, s.linear) {
+        (
+            Method::Multigrid(Some(coarse)),
+            LinearChoice::Auto {
+                memory_limit: Some(limit),
+                ..
+            },
+        ) => {
+            let peak = super::analysis::multigrid_peak_bytes(f.dofs, f.matrix_values, coarse);
+            (peak > limit).then_some((peak, limit))
+        }
+        _ => None,
     };
     // the earlier factorisations a duty cycle keeps (analysis.rs kept_factor_budget)
     let kept = match (&method, s.steady) {
@@ -376,15 +439,11 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
         seconds: assemble + factor + steps * step + stress_s,
         step_seconds: steps * step,
         memory_bytes: 1.3
-            * (8.0 * lv_mem
-                + kept
-                + f.workspace_bytes as f64
-                + 32.0 * nnz
-                + 8.0 * n * (fields as f64 + 4.0)
-                + stress_mem)
+            * (solver_mem + kept + 32.0 * nnz + 8.0 * n * (fields as f64 + 4.0) + stress_mem)
             + BASE_MEMORY,
         output_bytes: (fields + stress_times) as f64 * n * (3.0 + arrays) * 16.0,
         fields,
+        fallback_over_limit,
     }
 }
 

@@ -876,13 +876,18 @@ pub enum LinearChoice {
     CholeskyF32 {
         tolerance: f64,
     },
+    /// CG preconditioned by the two-level p-multigrid cycle, to `tolerance`.
+    Multigrid {
+        tolerance: f64,
+    },
+    /// Jacobi-preconditioned CG, to `tolerance`.
     Pcg {
         tolerance: f64,
     },
     /// Decided after assembly, from the size of the Cholesky factor
-    /// (docs/physics.md#linear-solver-choice): Cholesky when it fits the factor memory
-    /// limit and `dof_cap` (if any) is not exceeded, else the f32-factor CG when that
-    /// factor fits, else Jacobi-PCG, with `tolerance`.
+    /// (docs/physics.md#linear-solver-choice): of the f64 and the f32 factor, those that
+    /// fit the memory limits qualify and the one reading fewer bytes per step is taken,
+    /// unless `dof_cap` is exceeded; else multigrid CG, with `tolerance`.
     Auto {
         tolerance: f64,
         dof_cap: Option<usize>,
@@ -897,6 +902,9 @@ impl LinearChoice {
         match spec.linear {
             LinearName::Cholesky => LinearChoice::Cholesky,
             LinearName::CholeskyF32 => LinearChoice::CholeskyF32 {
+                tolerance: spec.pcg_tolerance,
+            },
+            LinearName::Multigrid => LinearChoice::Multigrid {
                 tolerance: spec.pcg_tolerance,
             },
             LinearName::Pcg => LinearChoice::Pcg {

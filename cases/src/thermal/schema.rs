@@ -524,13 +524,18 @@ impl Default for SeedCheck {
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
 #[serde(rename_all = "snake_case")]
 pub enum LinearName {
-    /// Cholesky whenever its factor (from the symbolic analysis) fits the factor memory
-    /// limit, else PCG (default); see docs/physics.md#linear-solver-choice
+    /// the f64 or the f32 Cholesky factor, whichever fits and reads fewer bytes per
+    /// step, else multigrid-preconditioned CG (default); see
+    /// docs/physics.md#linear-solver-choice
     #[default]
     Auto,
     Cholesky,
     /// f64 conjugate gradients preconditioned by a single-precision Cholesky factor
     CholeskyF32,
+    /// f64 conjugate gradients preconditioned by the two-level p-multigrid cycle (the
+    /// linear field on the cells' corners as the coarse level)
+    Multigrid,
+    /// Jacobi-preconditioned conjugate gradients
     Pcg,
 }
 
@@ -543,12 +548,13 @@ pub struct SolverSpec {
     /// relative residual of PCG, default 1e-12
     #[serde(default = "d_pcg_tol")]
     pub pcg_tolerance: f64,
-    /// "auto": PCG above this many dofs even when the factor fits (an explicit cap;
-    /// default none).
+    /// "auto": multigrid-preconditioned CG above this many dofs even when a factor
+    /// fits (an explicit cap; default none).
     #[serde(default)]
     pub auto_cholesky_limit: Option<usize>,
     /// "auto": the estimated peak memory of the run may not exceed this many GB (the
-    /// f64 factor, else the f32 factor, else PCG; default none, only the factor limit).
+    /// f64 factor, else the f32 factor, else multigrid CG; default none, only the
+    /// factor limit).
     #[serde(default)]
     pub memory_limit_gb: Option<f64>,
 }

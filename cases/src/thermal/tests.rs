@@ -471,7 +471,8 @@ fn bad_names_are_refused() {
 
 /// `solver.linear = "auto"` takes Cholesky when its factor fits the limit and reports the
 /// factor from the symbolic analysis; an explicit `auto_cholesky_limit` below the dofs
-/// sends the run to PCG, which gives the Cholesky temperatures to the PCG tolerance.
+/// sends the run to multigrid CG, reported with its coarse level; it and Jacobi-PCG give
+/// the Cholesky temperatures to the CG tolerance.
 #[test]
 fn auto_choice_is_reported_with_the_factor_size() {
     let tmp = tempfile::tempdir().unwrap();
@@ -513,7 +514,7 @@ fn auto_choice_is_reported_with_the_factor_size() {
 
     let capped = run("[solver]\nauto_cholesky_limit = 10\n", "capped");
     let c = &capped["linear_choice"];
-    assert_eq!(c["method"], "pcg-jacobi", "{c}");
+    assert_eq!(c["method"], "pcg-two-level", "{c}");
     assert!(
         c["reason"]
             .as_str()
@@ -522,16 +523,25 @@ fn auto_choice_is_reported_with_the_factor_size() {
         "{c}"
     );
     assert!(c["factor_values"].is_null(), "{c}");
-    let (a, p) = (
-        auto["max_temperature"]["value"].as_f64().unwrap(),
-        capped["max_temperature"]["value"].as_f64().unwrap(),
-    );
-    assert!(((a - p) / a).abs() < 1e-9, "{a} vs {p}");
+    // the coarse level is the Quad8 cells' corner field: fewer dofs, a factor of its own
+    let coarse = c["coarse_dofs"].as_u64().unwrap();
+    assert!(coarse > 0 && 2 * coarse < dofs, "{c}");
+    assert!(c["coarse_factor_values"].as_u64().unwrap() > 0, "{c}");
+    assert!(c["multigrid_peak_bytes"].as_u64().unwrap() > 0, "{c}");
+    assert!(c["iterations_per_solve"].as_f64().unwrap() >= 1.0, "{c}");
+    let jacobi = run("[solver]\nlinear = \"pcg\"\n", "jacobi");
+    assert_eq!(jacobi["linear_choice"]["method"], "pcg-jacobi");
+    assert!(jacobi["linear_choice"]["coarse_dofs"].is_null());
+    let a = auto["max_temperature"]["value"].as_f64().unwrap();
+    for other in [&capped, &jacobi] {
+        let p = other["max_temperature"]["value"].as_f64().unwrap();
+        assert!(((a - p) / a).abs() < 1e-9, "{a} vs {p}");
+    }
 }
 
 /// The "auto" rule on the factor of the 1.08 M-dof vented sector (sizes from its
 /// symbolic analysis): without a memory limit the f64 factor (fewer bytes per step);
-/// with a limit between the two estimated peaks the f32 factor; below both, PCG. The
+/// with a limit between the two estimated peaks the f32 factor; below both, multigrid CG. The
 /// peaks are the sums of docs/physics.md#linear-solver-choice, checked here by hand.
 #[test]
 fn auto_rule_weighs_memory_and_time() {
@@ -557,8 +567,47 @@ fn auto_rule_weighs_memory_and_time() {
     assert_eq!(m, AutoMethod::CholeskyF32, "{reason}");
     assert!(reason.contains("where the f64 factor does not"), "{reason}");
     let (m, reason) = auto_method(&size, scheme, Some((peak32 * 0.9) as u64));
-    assert_eq!(m, AutoMethod::Pcg, "{reason}");
+    assert_eq!(m, AutoMethod::Multigrid, "{reason}");
     assert!(reason.contains("neither factor fits"), "{reason}");
+}
+
+/// "auto" under a memory limit between multigrid CG's estimated peak and the f32
+/// factor's takes multigrid CG; under one below multigrid CG's peak the estimate
+/// refuses the run before anything is assembled, naming `solver.memory_limit_gb` and
+/// the smallest estimate.
+#[test]
+fn memory_limit_below_every_solver_is_refused() {
+    use super::analysis::{auto_method, multigrid_peak_bytes, AutoMethod};
+    use super::resolve::LinearChoice;
+    let text = vehicle("sector3d", "", "[sector]\nholes = []\n");
+    let mut setup = super::setup(&ctx(), &text).unwrap();
+    let (_, mut analysis) = super::estimate::estimate_and_analysis(&ctx(), &setup).unwrap();
+    let size = analysis.cholesky.analyse(&analysis.pattern).unwrap();
+    let map = solver::pmg::CoarseMap::from_mesh(&setup.mesh).unwrap();
+    let coarse = solver::pmg::TwoLevel::new(map).analyse().unwrap();
+    let mg = multigrid_peak_bytes(size.dofs, size.matrix_values, &coarse);
+    let f32 = size.peak_bytes(true);
+    assert!(mg < f32 && f32 < size.peak_bytes(false), "{mg} {f32}");
+    let scheme = setup.inputs.scheme;
+    let mut limit = |bytes: u64| {
+        setup.linear = LinearChoice::Auto {
+            tolerance: 1e-12,
+            dof_cap: None,
+            memory_limit: Some(bytes),
+        };
+        super::estimate::estimate(&ctx(), &setup)
+    };
+    let between = (mg + f32) / 2;
+    limit(between).unwrap();
+    let (m, reason) = auto_method(&size, scheme, Some(between));
+    assert_eq!(m, AutoMethod::Multigrid, "{reason}");
+    match limit(mg / 2) {
+        Err(CaseError::Input { key, reason, .. }) => {
+            assert_eq!(key, "solver.memory_limit_gb", "{reason}");
+            assert!(reason.contains("multigrid CG"), "{reason}");
+        }
+        other => panic!("expected the memory limit refused, got {other:?}"),
+    }
 }
 
 /// `solver.memory_limit_gb` outside [0.01, 1e4] GB is refused naming the key.
