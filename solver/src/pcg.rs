@@ -21,8 +21,10 @@
 //! Why a hand-written loop: faer's `conjugate_gradient` with `InitialGuessStatus::Zero`
 //! never loads b into the residual and can report convergence after one iteration
 //! (found with faer 0.24.4); a loop on [`SymMatrix::mul_vec`] is short and lets us control
-//! the summation order. Every dot product and sweep is sequential in index order, so the
-//! result is bit-identical for any thread count.
+//! the summation order. Every dot product and sweep is sequential in index order, and the
+//! mat-vecs split their work into blocks fixed by the matrix alone
+//! ([`UpperTriangle::mul_vec`], [`SymMatrix::mul_vec`]), so the result is bit-identical
+//! for any thread count.
 //!
 //! Preconditioners ([`Preconditioner`]):
 //! - `Jacobi` (default): M = diag(A); one multiply per iteration.

@@ -168,18 +168,29 @@ impl SymMatrix {
     pub fn n(&self) -> usize {
         self.pattern.n()
     }
-    /// `y = A x`.
+    /// `y = A x`; rows in parallel above [`PARALLEL_MATVEC_ENTRIES`] entries, each row's
+    /// sum in column order (the same bits for any thread count).
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
         let cp = self.pattern.col_ptr();
         let ri = self.pattern.row_idx();
-        y.iter_mut().for_each(|v| *v = 0.0);
         // Symmetric: row j of A equals column j, so y_j = Σ_k A_{r_k j} x_{r_k}.
-        for (j, yj) in y.iter_mut().enumerate() {
-            let mut s = 0.0;
-            for k in cp[j]..cp[j + 1] {
-                s += self.values[k] * x[ri[k]];
+        let rows = |start: usize, out: &mut [f64]| {
+            for (k, yj) in out.iter_mut().enumerate() {
+                let j = start + k;
+                let mut s = 0.0;
+                for k in cp[j]..cp[j + 1] {
+                    s += self.values[k] * x[ri[k]];
+                }
+                *yj = s;
             }
-            *yj = s;
+        };
+        const CHUNK: usize = 4096;
+        if self.values.len() >= PARALLEL_MATVEC_ENTRIES {
+            y.par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, out)| rows(c * CHUNK, out));
+        } else {
+            rows(0, y);
         }
     }
     /// `A 1`, the row sums.
@@ -235,14 +246,39 @@ impl SymMatrix {
 ///
 /// Hand-written because faer's sparse product takes both triangles or a triangle with
 /// `usize`/`u32` index arrays of the pattern's type, not a triangle beside a `usize`
-/// pattern; the product here is sequential in column order, so its sums do not depend on
-/// the thread count.
-#[derive(Clone, Debug)]
+/// pattern. The product splits the columns into [`MATVEC_BLOCKS`] fixed blocks of about
+/// equal entries, run in parallel, each in column order into its own vector, and sums
+/// the blocks' vectors in block order: the sums are the same for any thread count.
+#[derive(Debug)]
 pub struct UpperTriangle {
     col_ptr: Vec<usize>,
     /// Rows of each column, ascending, the diagonal last.
     row_idx: Vec<u32>,
     values: Vec<f64>,
+    /// First column of each block, and n.
+    blocks: Vec<usize>,
+    /// The partial products of blocks 1.. (block 0 writes into y), sized once.
+    partial: std::sync::Mutex<Vec<Vec<f64>>>,
+}
+
+/// Column blocks of [`UpperTriangle::mul_vec`]: fixed, so that its sums do not depend on
+/// the thread count.
+pub const MATVEC_BLOCKS: usize = 4;
+
+/// Below this many stored entries the blocks of a mat-vec run on the calling thread (the
+/// same sums, without the cost of scheduling).
+const PARALLEL_MATVEC_ENTRIES: usize = 200_000;
+
+impl Clone for UpperTriangle {
+    fn clone(&self) -> Self {
+        UpperTriangle {
+            col_ptr: self.col_ptr.clone(),
+            row_idx: self.row_idx.clone(),
+            values: self.values.clone(),
+            blocks: self.blocks.clone(),
+            partial: std::sync::Mutex::new(Vec::new()),
+        }
+    }
 }
 
 impl UpperTriangle {
@@ -267,10 +303,25 @@ impl UpperTriangle {
             values.extend_from_slice(&a.values[r]);
             col_ptr.push(row_idx.len());
         }
+        // block b starts at the first column whose entries reach b/B of the total
+        let mut blocks: Vec<usize> = (0..MATVEC_BLOCKS)
+            .map(|b| {
+                col_ptr
+                    .partition_point(|&p| p * MATVEC_BLOCKS < b * nnz)
+                    .min(n)
+            })
+            .collect();
+        blocks[0] = 0;
+        blocks.push(n);
+        for b in 1..blocks.len() {
+            blocks[b] = blocks[b].max(blocks[b - 1]);
+        }
         Some(UpperTriangle {
             col_ptr,
             row_idx,
             values,
+            blocks,
+            partial: std::sync::Mutex::new(Vec::new()),
         })
     }
     pub fn n(&self) -> usize {
@@ -280,19 +331,69 @@ impl UpperTriangle {
     pub fn nnz(&self) -> usize {
         self.values.len()
     }
-    /// `y = A x`: column j adds A_ij x_j to y_i (i < j) and Σ_{i ≤ j} A_ij x_i to y_j.
+    /// `y = A x`: column j adds A_ij x_j to y_i (i < j) and Σ_{i ≤ j} A_ij x_i to y_j;
+    /// block b of columns [c_b, c_b+1) writes rows below c_b+1 of its own vector, and
+    /// y_i is the sum of the blocks' values in block order.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
-        y.iter_mut().for_each(|v| *v = 0.0);
-        for j in 0..self.n() {
-            let (lo, hi) = (self.col_ptr[j], self.col_ptr[j + 1] - 1);
-            let xj = x[j];
-            let mut s = self.values[hi] * xj;
-            for (v, &i) in self.values[lo..hi].iter().zip(&self.row_idx[lo..hi]) {
-                let i = i as usize;
-                s += v * x[i];
-                y[i] += v * xj;
+        let n = self.n();
+        let mut guard = self.partial.lock().unwrap_or_else(|e| e.into_inner());
+        let partial: &mut Vec<Vec<f64>> = &mut guard;
+        partial.resize_with(MATVEC_BLOCKS - 1, Vec::new);
+        let (y0, _) = y.split_at_mut(self.blocks[1]);
+        let block = |b: usize, out: &mut [f64]| {
+            out.iter_mut().for_each(|v| *v = 0.0);
+            for j in self.blocks[b]..self.blocks[b + 1] {
+                let (lo, hi) = (self.col_ptr[j], self.col_ptr[j + 1] - 1);
+                let xj = x[j];
+                let mut s = self.values[hi] * xj;
+                for (v, &i) in self.values[lo..hi].iter().zip(&self.row_idx[lo..hi]) {
+                    let i = i as usize;
+                    s += v * x[i];
+                    out[i] += v * xj;
+                }
+                out[j] += s;
             }
-            y[j] += s;
+        };
+        for (b, p) in partial.iter_mut().enumerate() {
+            p.resize(self.blocks[b + 2], 0.0);
+        }
+        let parallel = self.nnz() >= PARALLEL_MATVEC_ENTRIES;
+        if parallel {
+            rayon::join(
+                || block(0, y0),
+                || {
+                    partial
+                        .par_iter_mut()
+                        .enumerate()
+                        .for_each(|(b, p)| block(b + 1, p))
+                },
+            );
+        } else {
+            block(0, y0);
+            for (b, p) in partial.iter_mut().enumerate() {
+                block(b + 1, p);
+            }
+        }
+        let c1 = self.blocks[1];
+        let sum = |start: usize, out: &mut [f64]| {
+            for (k, yi) in out.iter_mut().enumerate() {
+                let i = start + k;
+                let mut s = if i < c1 { *yi } else { 0.0 };
+                for p in partial.iter() {
+                    if let Some(v) = p.get(i) {
+                        s += v;
+                    }
+                }
+                *yi = s;
+            }
+        };
+        const CHUNK: usize = 1 << 15;
+        if parallel {
+            y.par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, out)| sum(c * CHUNK, out));
+        } else {
+            sum(0, &mut y[..n]);
         }
     }
 }
@@ -421,6 +522,52 @@ mod tests {
         for (p, q) in y.iter().zip(&z) {
             assert!((p - q).abs() <= 1e-13 * (1.0 + p.abs()), "{p} {q}");
         }
+    }
+
+    /// Above the parallel threshold the blocked upper-triangle product still equals the
+    /// full product to round-off, gives the same bits on one thread as on the pool, and
+    /// the same bits again when repeated (its block vectors are reused).
+    #[test]
+    fn blocked_upper_triangle_product_is_independent_of_the_threads() {
+        let n = 30_000;
+        let dofs: Vec<usize> = (0..n)
+            .flat_map(|e| [e, (e * 7 + 3) % n, (e * 13 + 1) % n, (e + 17) % n])
+            .collect();
+        let el = ElementDofs::new(4, dofs);
+        let p = Arc::new(SparsePattern::from_elements(n, &el));
+        let a = assemble_matrix::<(), (), _>(&p, &el, |_, e, ae| {
+            for r in 0..4 {
+                for c in 0..4 {
+                    ae[4 * r + c] = if r == c { 5.0 + (e % 7) as f64 } else { -1.0 };
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+        let u = UpperTriangle::from_symmetric(&a).unwrap();
+        assert!(u.nnz() >= PARALLEL_MATVEC_ENTRIES, "{}", u.nnz());
+        assert_eq!(u.blocks.len(), MATVEC_BLOCKS + 1);
+        assert!(u.blocks.windows(2).all(|w| w[0] < w[1]), "{:?}", u.blocks);
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let (mut y, mut z) = (vec![0.0; n], vec![0.0; n]);
+        a.mul_vec(&x, &mut y);
+        u.mul_vec(&x, &mut z);
+        for (p, q) in y.iter().zip(&z) {
+            assert!((p - q).abs() <= 1e-13 * (1.0 + p.abs()), "{p} {q}");
+        }
+        let mut again = vec![1.0; n];
+        u.mul_vec(&x, &mut again);
+        assert_eq!(z, again);
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(|| {
+                let mut w = vec![0.0; n];
+                u.clone().mul_vec(&x, &mut w);
+                w
+            });
+        assert_eq!(z, one);
     }
 
     /// Two 1D linear elements (bar stiffness [1 −1; −1 1]) assemble to the tridiagonal
