@@ -249,9 +249,8 @@ struct Work {
     res: Vec<f64>,
     t: Vec<f64>,
     rc: Vec<f64>,
-    /// the smoother's iterate increment, residual and product
+    /// the smoother's increment, its product with A, and its result
     d: Vec<f64>,
-    sres: Vec<f64>,
     st: Vec<f64>,
     sx: Vec<f64>,
 }
@@ -308,14 +307,7 @@ impl TwoLevel {
         self.lambda_max = LAMBDA_SAFETY * lanczos_lambda_max(a, inv_diag);
         let (n, nc) = (self.map.n_fine(), self.map.n_coarse());
         let w = &mut self.work;
-        for v in [
-            &mut w.res,
-            &mut w.t,
-            &mut w.d,
-            &mut w.sres,
-            &mut w.st,
-            &mut w.sx,
-        ] {
+        for v in [&mut w.res, &mut w.t, &mut w.d, &mut w.st, &mut w.sx] {
             v.resize(n, 0.0);
         }
         w.rc.resize(nc, 0.0);
