@@ -462,6 +462,21 @@ def m_load(doc, rng):
     return "load"
 
 
+def m_solver(doc, rng):
+    if doc.get("model") in ("strip2d", "sector3d"):
+        sv = doc.setdefault("solver", {})
+        c = rng.randrange(3)
+        if c == 0:
+            sv["linear"] = rng.choice(["auto", "cholesky", "cholesky_f32", "multigrid", "pcg",
+                                       "amg"])
+        elif c == 1:
+            sv["memory_limit_gb"] = rng.choice([0.0, 0.01, 0.02, 0.05, 1.0, 1e4, 1e5, -1.0])
+        else:
+            sv["pcg_tolerance"] = rng.choice([0.0, 1e-16, 1e-15, 1e-6, 1e-3, 1.0])
+            sv["linear"] = rng.choice(["cholesky_f32", "multigrid", "pcg"])
+    return "solver"
+
+
 def m_model_swap(doc, rng):
     doc["model"] = rng.choice(["strip2d", "sector3d", "frame2d", "bounce_pitch", "STRIP2D", 3])
     return "model"
@@ -469,7 +484,7 @@ def m_model_swap(doc, rng):
 
 STRUCT_MUTATIONS = [m_delete, m_duplicate_in_array, m_wrong_value, m_wrong_value, m_scale_number,
                     m_scale_number, m_unknown_key, m_swap_values, m_radii, m_pad, m_probe, m_holes,
-                    m_mesh, m_mesh, m_time, m_time, m_stress, m_load, m_model_swap]
+                    m_mesh, m_mesh, m_time, m_time, m_stress, m_load, m_solver, m_model_swap]
 
 
 def text_mutation(text, rng):
