@@ -52,7 +52,7 @@ pub const DEFAULT_RATIO: f64 = 30.0;
 const LANCZOS_STEPS: usize = 16;
 
 /// The prolongation P of the corner (linear) field onto all nodes: fine dof i takes
-/// ½ (x[first[i]] + x[second[i]]) of the coarse vector x (a corner has first = second).
+/// ½ (`x[first[i]] + x[second[i]]`) of the coarse vector x (a corner has first = second).
 #[derive(Clone, Debug)]
 pub struct CoarseMap {
     first: Vec<u32>,

@@ -168,7 +168,7 @@ impl SymMatrix {
     pub fn n(&self) -> usize {
         self.pattern.n()
     }
-    /// `y = A x`; rows in parallel above [`PARALLEL_MATVEC_ENTRIES`] entries, each row's
+    /// `y = A x`; rows in parallel above 200 000 stored entries, each row's
     /// sum in column order (the same bits for any thread count).
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
         let cp = self.pattern.col_ptr();

@@ -186,7 +186,7 @@ fn assemble_setup_on(
 /// in docs/physics.md#linear-solver-choice.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LinearReport {
-    /// `solver.linear` as given: "auto", "cholesky" or "pcg".
+    /// `solver.linear` as given: "auto", "cholesky", "cholesky_f32", "multigrid" or "pcg".
     pub requested: &'static str,
     /// The solver used (as `linear_solver`).
     pub method: &'static str,
@@ -264,9 +264,8 @@ impl LinearReport {
         self.cholesky_peak_bytes = Some(size.peak_bytes(false));
         self.f32_peak_bytes = Some(size.peak_bytes(true));
     }
-}
 
-impl LinearReport {
+    /// Record the coarse level of multigrid CG and its estimates.
     fn set_multigrid(&mut self, coarse: &FactorSize, scheme: Scheme) {
         self.coarse_dofs = Some(coarse.dofs);
         self.coarse_factor_values = Some(coarse.values);
@@ -431,8 +430,8 @@ pub fn auto_method(
 
 /// The solver for `choice` on the matrices of `pattern` (of `mesh`'s nodes), and why.
 /// "auto" follows [`auto_method`]; an explicit `auto_cholesky_limit` below the dofs sends
-/// it to multigrid CG without the fine analysis. The symbolic analysis done here is kept by the Cholesky solver for
-/// its factorisations.
+/// it to multigrid CG without the fine analysis. The symbolic analysis done here is kept
+/// by the Cholesky solver for its factorisations.
 fn choose_solver(
     choice: LinearChoice,
     pattern: &Arc<SparsePattern>,
