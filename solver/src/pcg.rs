@@ -68,14 +68,20 @@ pub struct Pcg {
     pub preconditioner: Preconditioner,
     /// Reuse the previous solution as the initial guess (default true).
     pub warm_start: bool,
-    /// With `warm_start`: start from the linear extrapolation 2xₙ − xₙ₋₁ of the last two
-    /// solutions (for time steps: Tⁿ⁺¹ ≈ 2Tⁿ − Tⁿ⁻¹) instead of xₙ (default false).
+    /// With `warm_start`: start from the extrapolation of the last solutions instead of
+    /// xₙ (default false): of order `extrapolation_order`, 2 (default) for the quadratic
+    /// 3xₙ − 3xₙ₋₁ + xₙ₋₂ once three solutions exist, else (or with 1) the linear
+    /// 2xₙ − xₙ₋₁. For time steps: Tⁿ⁺¹ ≈ 3Tⁿ − 3Tⁿ⁻¹ + Tⁿ⁻², exact for a field
+    /// quadratic in t.
     pub extrapolate: bool,
+    pub extrapolation_order: usize,
     matrix: Option<Held>,
     factor32: Option<CholeskyF32>,
     two_level: Option<TwoLevel>,
     /// The solution before `guess`, for `extrapolate`.
     previous: Option<Vec<f64>>,
+    /// The solution before `previous`, for `extrapolation_order` 2.
+    older: Option<Vec<f64>>,
     /// Position of each diagonal entry in the value array, and its inverse.
     diag_pos: Vec<usize>,
     inv_diag: Vec<f64>,
@@ -104,6 +110,8 @@ impl Default for Pcg {
             factor32: None,
             two_level: None,
             previous: None,
+            older: None,
+            extrapolation_order: 2,
             diag_pos: Vec::new(),
             inv_diag: Vec::new(),
             guess: None,
@@ -231,6 +239,7 @@ impl Pcg {
     pub fn set_guess(&mut self, x: &[f64]) {
         self.guess = Some(x.to_vec());
         self.previous = None;
+        self.older = None;
     }
 
     /// z = M⁻¹ r.
@@ -337,6 +346,7 @@ impl Pcg {
         if self.guess.as_ref().is_some_and(|g| g.len() != n) {
             self.guess = None;
             self.previous = None;
+            self.older = None;
         }
         self.total_iterations = 0;
         self.solves = 0;
@@ -409,6 +419,9 @@ impl Pcg {
             b.iter_mut().for_each(|v| *v = 0.0);
             self.last_iterations = 0;
             self.last_residual = 0.0;
+            if self.extrapolate && self.extrapolation_order >= 2 {
+                self.older = self.previous.take();
+            }
             self.previous = self.guess.replace(b.to_vec());
             return Ok(());
         }
@@ -419,6 +432,18 @@ impl Pcg {
             _ => CgVectors::new(vec![0.0; n]),
         };
         match (&self.guess, &self.previous, self.warm_start) {
+            (Some(g), Some(p), true)
+                if self.extrapolate
+                    && self.extrapolation_order >= 2
+                    && self.older.as_ref().is_some_and(|q| q.len() == n)
+                    && g.len() == n
+                    && p.len() == n =>
+            {
+                let q = self.older.as_ref().unwrap();
+                for i in 0..n {
+                    v.x[i] = 3.0 * g[i] - 3.0 * p[i] + q[i];
+                }
+            }
             (Some(g), Some(p), true) if self.extrapolate && g.len() == n && p.len() == n => {
                 for ((x, g), p) in v.x.iter_mut().zip(g).zip(p) {
                     *x = 2.0 * g - p;
@@ -453,11 +478,12 @@ impl Pcg {
         }
         b.copy_from_slice(&v.x);
         // the oldest solution's buffer becomes the newest: no allocation per step
-        let mut newest = self
-            .previous
-            .take()
-            .filter(|p| p.len() == n)
-            .unwrap_or_default();
+        let recycled = if self.extrapolate && self.extrapolation_order >= 2 {
+            std::mem::replace(&mut self.older, self.previous.take())
+        } else {
+            self.previous.take()
+        };
+        let mut newest = recycled.filter(|p| p.len() == n).unwrap_or_default();
         newest.clear();
         newest.extend_from_slice(&v.x);
         self.previous = self.guess.replace(newest);
@@ -771,6 +797,45 @@ mod tests {
         let x1 = run();
         let x2 = std::thread::scope(|sc| sc.spawn(run).join().unwrap());
         assert_eq!(x1, x2);
+    }
+
+    /// The quadratic predictor 3Tⁿ − 3Tⁿ⁻¹ + Tⁿ⁻² starts each step closer than the linear
+    /// one: on 200 BDF2 steps of the coarse sector, two-level CG needs at least 25 %
+    /// fewer iterations per solve (measured 10.8 → 7.3) and Jacobi-PCG too (83 → 55),
+    /// with the same temperatures to the tolerance.
+    #[test]
+    fn quadratic_predictor_saves_iterations() {
+        use crate::pmg::{CoarseMap, TwoLevel};
+        use crate::transient::TimeGrid;
+        let (sys, _, mesh) = heat_system_and_mesh();
+        let grid = TimeGrid {
+            start: 0.0,
+            dt: 3.0 / 200.0,
+            steps: 200,
+        };
+        for two_level in [true, false] {
+            let run = |order: usize| {
+                let mut p = if two_level {
+                    Pcg::with_two_level(TwoLevel::new(CoarseMap::from_mesh(&mesh).unwrap()))
+                } else {
+                    Pcg::new()
+                };
+                (p.tolerance, p.extrapolate, p.extrapolation_order) = (1e-12, true, order);
+                let (_, t) = bdf2_from_300(&sys, grid, None, &mut p);
+                let (solves, iterations) = p.iteration_count().unwrap();
+                (iterations as f64 / solves as f64, t)
+            };
+            let ((linear, t1), (quadratic, t2)) = (run(1), run(2));
+            println!("two-level {two_level}: iterations per solve {linear:.2} → {quadratic:.2}");
+            assert!(quadratic <= 0.75 * linear, "{linear} → {quadratic}");
+            let scale = t1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let diff = t1
+                .iter()
+                .zip(&t2)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(diff / scale < 1e-9, "{}", diff / scale);
+        }
     }
 
     /// Two-level (p-multigrid) CG, warm-started from the extrapolated previous step,
