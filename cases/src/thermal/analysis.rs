@@ -282,7 +282,9 @@ impl LinearReport {
 /// Estimated CG iterations per step of multigrid CG on `dofs` dofs, to the default
 /// tolerance 1e-12, warm-started from the extrapolated previous steps: 10.4 (n / 36 916)^⅓,
 /// through the 10.4 and 32.6 iterations measured on the vented sector at 36 916 and
-/// 1 082 603 dofs (14.4 at 222 584; README "Large models"). They grow with n because the
+/// 1 082 603 dofs with the linear predictor (14.4 at 222 584); with the quadratic one
+/// 6.7, 9.5 and 29.3 (the last over 20 steps), so it errs high (README "Large models").
+/// They grow with n because the
 /// sector's bricks flatten as the mesh is refined at a fixed two layers, and the modes
 /// that vary across a layer are neither smooth for the corner field nor stiff for the
 /// smoother (docs/physics.md#linear-solver-choice).
@@ -335,9 +337,11 @@ pub fn cholesky_bytes_per_step(factor: &FactorSize, matrix_nnz: usize, scheme: S
         + 24 * 8 * factor.dofs as u64
 }
 
-/// CG iterations per step with the f32 factor as preconditioner, warm-started from the
-/// extrapolation 2Tⁿ − Tⁿ⁻¹, to the default tolerance 1e-12 (measured on the vented
-/// sector with 200 BDF2 steps: 2.0 at 8 k dofs, see docs/physics.md#linear-solver-choice).
+/// CG iterations per step with the f32 factor as preconditioner, as the "auto" rule
+/// weighs them: 2, as measured with the linear predictor 2Tⁿ − Tⁿ⁻¹ (vented sector,
+/// 200 BDF2 steps). With the quadratic predictor it takes 1.06, but its steps are no
+/// faster than the f64 factor's, so the weight is kept and "auto" prefers the f64 factor
+/// whenever it fits (docs/physics.md#linear-solver-choice).
 pub const F32_ITERATIONS: u64 = 2;
 
 /// Bytes one time step of the f32-factor CG reads: per iteration both f32 sweeps and
