@@ -579,6 +579,32 @@ mod tests {
         (sys, n)
     }
 
+    /// max |a − b| / max |a|: the difference of history `b` from the reference `a`.
+    fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
+        let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let diff = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        diff / scale
+    }
+
+    /// `f` on a rayon pool of one thread (in a thread of its own).
+    fn on_one_thread<T: Send>(f: impl FnOnce() -> T + Send) -> T {
+        std::thread::scope(|sc| {
+            sc.spawn(|| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(1)
+                    .build()
+                    .unwrap()
+                    .install(f)
+            })
+            .join()
+            .unwrap()
+        })
+    }
+
     /// [`heat_system`] and its mesh.
     fn heat_system_and_mesh() -> (crate::heat::HeatSystem, usize, mesh::Mesh) {
         let mut spec = mesh::sector::SectorSpec::seed_default();
@@ -828,13 +854,8 @@ mod tests {
             let ((linear, t1), (quadratic, t2)) = (run(1), run(2));
             println!("two-level {two_level}: iterations per solve {linear:.2} → {quadratic:.2}");
             assert!(quadratic <= 0.75 * linear, "{linear} → {quadratic}");
-            let scale = t1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let diff = t1
-                .iter()
-                .zip(&t2)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
-            assert!(diff / scale < 1e-9, "{}", diff / scale);
+            let d = relative_difference(&t1, &t2);
+            assert!(d < 1e-9, "{d}");
         }
     }
 
@@ -869,12 +890,7 @@ mod tests {
             jacobi.tolerance = 1e-12;
             jacobi.extrapolate = true;
             run(&mut jacobi);
-            let scale = tc.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let diff = tc
-                .iter()
-                .zip(&tm)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
+            let d = relative_difference(&tc, &tm);
             let (im, ij) = (
                 mg.iteration_count().unwrap(),
                 jacobi.iteration_count().unwrap(),
@@ -886,27 +902,16 @@ mod tests {
                  solve {:.2} (Jacobi {:.2})",
                 mg.two_level().unwrap().map().n_coarse(),
                 prescribed.is_some(),
-                diff / scale,
+                d,
                 rm.energy.residual(),
                 rc.energy.residual(),
                 mean(im),
                 mean(ij)
             );
-            assert!(diff / scale < 1e-9, "{}", diff / scale);
+            assert!(d < 1e-9, "{d}");
             assert!(rm.energy.residual() <= 1e-10, "{}", rm.energy.residual());
             assert!(mean(im) * 4.0 <= mean(ij), "{} vs {}", mean(im), mean(ij));
-            let again = std::thread::scope(|sc| {
-                sc.spawn(|| {
-                    rayon::ThreadPoolBuilder::new()
-                        .num_threads(1)
-                        .build()
-                        .unwrap()
-                        .install(|| run(&mut two_level()).1)
-                })
-                .join()
-                .unwrap()
-            });
-            assert_eq!(tm, again);
+            assert_eq!(tm, on_one_thread(|| run(&mut two_level()).1));
         }
     }
 
@@ -936,13 +941,8 @@ mod tests {
         p.extrapolate = true;
         let (rp, tp) = run(&mut p);
         assert!(rc.energy.prescribed.abs() > 0.0, "{:?}", rc.energy);
-        let scale = tc.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let diff = tc
-            .iter()
-            .zip(&tp)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        assert!(diff / scale < 1e-9, "{}", diff / scale);
+        let d = relative_difference(&tc, &tp);
+        assert!(d < 1e-9, "{d}");
         assert!(rp.energy.residual() <= 1e-10, "{}", rp.energy.residual());
         assert!(matches!(p.matrix, Some(Held::Upper(_))));
         assert_eq!(p.iteration_count().map(|c| c.0), Some(12));
@@ -967,34 +967,18 @@ mod tests {
         let (rc, tc) = run(&mut Cholesky::new());
         let mut pcg = mixed();
         let (rp, tp) = run(&mut pcg);
-        let scale = tc.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let diff = tc
-            .iter()
-            .zip(&tp)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let d = relative_difference(&tc, &tp);
         println!(
             "f32-Cholesky PCG, 40 BDF2 steps, n = {n}: max |T − T_chol| / max T = {:.2e}, \
              ledger residual {:.2e} (cholesky {:.2e}), mean iterations {:.2}",
-            diff / scale,
+            d,
             rp.energy.residual(),
             rc.energy.residual(),
             pcg.mean_iterations()
         );
-        assert!(diff / scale < 1e-9, "{diff}");
+        assert!(d < 1e-9, "{d}");
         assert!(rp.energy.residual() <= 1e-10, "{}", rp.energy.residual());
         assert!(pcg.mean_iterations() < 10.0, "{}", pcg.mean_iterations());
-        let again = std::thread::scope(|sc| {
-            sc.spawn(|| {
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(1)
-                    .build()
-                    .unwrap()
-                    .install(|| run(&mut mixed()).1)
-            })
-            .join()
-            .unwrap()
-        });
-        assert_eq!(tp, again);
+        assert_eq!(tp, on_one_thread(|| run(&mut mixed()).1));
     }
 }
