@@ -246,7 +246,7 @@ fn assemble_volume(
     let cshape = cell_shape(mesh.kind);
     let ctable = ShapeTable::new(cshape, Rule::gauss(cshape, model.cell_points));
     let cells = cell_dofs(mesh);
-    let pattern = SparsePattern::from_elements(mesh.num_nodes(), &cells).shared_with(hint);
+    let pattern = SparsePattern::upper_from_elements(mesh.num_nodes(), &cells)?.shared_with(hint);
     let geometry = model.geometry;
     let map = |s: &mut Scratch, e: usize| -> Result<(), SolverError> {
         s.gather(mesh, cells.element(e));

@@ -57,6 +57,25 @@ pub enum SolverError {
         bytes: u64,
         limit: u64,
     },
+    /// The single-precision Cholesky factor met a non-positive pivot: the matrix is too
+    /// ill-conditioned for f32 (its f64 factor may still exist).
+    #[error(
+        "the single-precision factor broke down ({0}): the matrix is too ill-conditioned \
+         for f32 (e.g. cells of extreme aspect ratio)"
+    )]
+    SinglePrecision(String),
+    /// CG stopped at its iteration limit above the tolerance (for a tolerance near the
+    /// round-off of the system, the true residual may never get below it).
+    #[error(
+        "PCG did not converge: relative residual {residual:.3e} > {tolerance:.1e} after \
+         {iterations} iterations (max_iterations = {max_iterations})"
+    )]
+    NotConverged {
+        residual: f64,
+        tolerance: f64,
+        iterations: usize,
+        max_iterations: usize,
+    },
     #[error("non-finite value in the solution at step {step} (t = {time} s)")]
     NonFinite { step: usize, time: f64 },
     /// Newton's iterations of a nonlinear step did not meet the convergence criteria.

@@ -15,7 +15,7 @@ use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
 };
 use faer::sparse::{FaerError, SparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
+use faer::{Conj, MatMut, Par};
 use std::sync::Arc;
 
 /// A solver for symmetric positive-definite systems A x = b.
@@ -82,7 +82,7 @@ const PAR: Par = Par::Seq;
 /// can never be mistaken for it by sharing its address.
 #[derive(Default)]
 pub struct Cholesky {
-    symbolic: Option<(Arc<SparsePattern>, SymbolicCholesky<usize>)>,
+    symbolic: Option<(Arc<SparsePattern>, SymbolicCholesky<u32>)>,
     /// Numeric values of L on the symbolic structure, valid when `factored`.
     values: Vec<f64>,
     factored: bool,
@@ -134,7 +134,7 @@ impl Cholesky {
     pub(crate) fn symbolic_for(
         &mut self,
         pattern: &Arc<SparsePattern>,
-    ) -> Result<&SymbolicCholesky<usize>, SolverError> {
+    ) -> Result<&SymbolicCholesky<u32>, SolverError> {
         let cached = matches!(&self.symbolic, Some((p, _)) if Arc::ptr_eq(p, pattern));
         if !cached {
             self.symbolic = None;
@@ -143,7 +143,7 @@ impl Cholesky {
             self.key = None;
             let s = factorize_symbolic_cholesky(
                 pattern.symbolic().as_ref(),
-                Side::Lower,
+                pattern.side(),
                 Default::default(),
                 Default::default(),
             )
@@ -167,12 +167,12 @@ impl Cholesky {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FactorSize {
     pub dofs: usize,
-    /// Stored entries of A (both triangles).
+    /// Nonzeros of A (both triangles, whichever the pattern stores).
     pub matrix_values: usize,
     /// Stored values of L (structural nonzeros, including the explicit zeros of relaxed
     /// supernodes), 8 B each.
     pub values: usize,
-    /// Row indices of L's structure (one per row of each supernode), 8 B each.
+    /// Row indices of L's structure (one per row of each supernode), 4 B each.
     pub row_indices: usize,
     /// Bytes of faer's scratch for the numeric factorisation.
     pub workspace_bytes: usize,
@@ -190,35 +190,50 @@ impl FactorSize {
             .saturating_add(self.workspace_bytes as u64)
     }
     /// Bytes the two triangular sweeps of one solve read: L's values and row indices
-    /// twice (forward and back substitution), 2 · 8 · (values + row indices).
+    /// twice (forward and back substitution), 2 · (8 · values + 4 · row indices).
     pub fn solve_bytes(&self) -> u64 {
-        16 * (self.values as u64 + self.row_indices as u64)
+        16 * self.values as u64 + 8 * self.row_indices as u64
     }
     /// Bytes of the single-precision numeric factorisation ([`CholeskyF32`]): 4 · values
     /// plus about half of the f64 workspace (its largest part is a permuted copy of A's
-    /// values and row indices, 16 B per entry in f64, 12 B in f32).
+    /// values and row indices, 12 B per entry in f64, 8 B in f32).
     pub fn f32_bytes(&self) -> u64 {
         4 * self.values as u64 + self.workspace_bytes as u64 / 2
     }
     /// Bytes one application of the f32 factor reads: both sweeps over 4-byte values and
-    /// 8-byte row indices.
+    /// 4-byte row indices.
     pub fn f32_solve_bytes(&self) -> u64 {
-        8 * self.values as u64 + 16 * self.row_indices as u64
+        8 * (self.values as u64 + self.row_indices as u64)
+    }
+    /// The entries of A's upper triangle and diagonal, (nonzeros + n) / 2: what a
+    /// symmetric matrix of the linear paths stores.
+    pub fn upper_values(&self) -> u64 {
+        (self.matrix_values as u64 + self.dofs as u64) / 2
     }
     /// Estimated peak bytes of a linear transient on this factor, at its numeric
-    /// factorisation: the pattern (8 B per entry of A), C and K (8 B each), the step
-    /// matrix A (8 B), 16 n-vectors, and the factorisation itself: 8 · values plus
-    /// faer's workspace with `f32 = false`; its f32 copy of A (4 B per entry),
-    /// [`FactorSize::f32_bytes`] with `f32 = true`.
+    /// factorisation: the upper-triangle pattern (4 B per stored entry), C and K (8 B
+    /// each), the step matrix A (8 B), 24 n-vectors (16 of the stepping, the mat-vecs'
+    /// block vectors), the rest of the run ([`run_bytes`]), and the factorisation
+    /// itself: 8 · values plus faer's workspace with `f32 = false`; its f32 copy of A
+    /// (4 B per stored entry), [`FactorSize::f32_bytes`] with `f32 = true`.
     pub fn peak_bytes(&self, f32: bool) -> u64 {
-        let (nnz, n) = (self.matrix_values as u64, self.dofs as u64);
-        let common = 32 * nnz + 16 * 8 * n;
+        let (upper, n) = (self.upper_values(), self.dofs as u64);
+        let common = 28 * upper + 24 * 8 * n + run_bytes(self.dofs);
         if f32 {
-            common + 4 * nnz + self.f32_bytes()
+            common + 4 * upper + self.f32_bytes()
         } else {
             common + self.bytes()
         }
     }
+}
+
+/// The bytes of a run on `dofs` dofs beside its matrices and solver: the process and
+/// its libraries (20 MB) and 40 n-vectors for the mesh, the output fields kept and the
+/// writers' buffers. With it the peaks of [`FactorSize::peak_bytes`] and of multigrid CG
+/// came within −8 % to +8 % of the peak RSS measured on the vented sector at 37 k, 222 k
+/// and 1.08 M dofs (README "Large models"); without it they were 4–47 % low.
+pub fn run_bytes(dofs: usize) -> u64 {
+    20_000_000 + 40 * 8 * dofs as u64
 }
 
 /// Bytes of the numeric factorisation: 8 · `factor_values` (the values of L) plus the
@@ -271,7 +286,7 @@ impl Cholesky {
         };
         Ok(FactorSize {
             dofs: sym.nrows(),
-            matrix_values: pattern.nnz(),
+            matrix_values: pattern.nonzeros(),
             flops: factor_flops(sym.raw()),
             values: sym.len_val(),
             row_indices,
@@ -284,7 +299,7 @@ impl Cholesky {
 
 /// Σⱼ cⱼ² over the columns of L. Supernode s of width w with r rows below its diagonal
 /// block has the column counts r + w, r + w − 1, …, r + 1.
-fn factor_flops(raw: &SymbolicCholeskyRaw<usize>) -> f64 {
+fn factor_flops(raw: &SymbolicCholeskyRaw<u32>) -> f64 {
     match raw {
         SymbolicCholeskyRaw::Simplicial(s) => s
             .col_ptr()
@@ -331,7 +346,7 @@ impl LinearSolver for Cholesky {
             .factorize_numeric_llt(
                 &mut values,
                 a.as_faer(),
-                Side::Lower,
+                a.pattern.side(),
                 Default::default(),
                 PAR,
                 MemStack::new(&mut buf),
@@ -359,7 +374,7 @@ impl LinearSolver for Cholesky {
             )));
         }
         let mut buf = scratch(sym.solve_in_place_scratch::<f64>(1, PAR))?;
-        LltRef::<'_, usize, f64>::new(sym, &self.values).solve_in_place_with_conj(
+        LltRef::<'_, u32, f64>::new(sym, &self.values).solve_in_place_with_conj(
             Conj::No,
             MatMut::from_column_major_slice_mut(b, n, 1),
             PAR,
@@ -506,14 +521,14 @@ impl CholeskyF32 {
             .factorize_numeric_llt(
                 &mut values,
                 SparseColMatRef::new(a.pattern.symbolic().as_ref(), &a32),
-                Side::Lower,
+                a.pattern.side(),
                 Default::default(),
                 PAR,
                 MemStack::new(&mut buf),
                 Default::default(),
             )
             .map(|_| ())
-            .map_err(|e| SolverError::NotPositiveDefinite(format!("f32 factor: {e:?}")));
+            .map_err(|e| SolverError::SinglePrecision(format!("{e:?}")));
         drop(flush);
         drop(a32);
         self.values = values;
@@ -548,7 +563,7 @@ impl CholeskyF32 {
             _ => buf.insert(scratch(req)?),
         };
         let flush = FlushSubnormals::new();
-        LltRef::<'_, usize, f32>::new(sym, &self.values).solve_in_place_with_conj(
+        LltRef::<'_, u32, f32>::new(sym, &self.values).solve_in_place_with_conj(
             Conj::No,
             MatMut::from_column_major_slice_mut(w, n, 1),
             PAR,
@@ -602,19 +617,14 @@ impl Dirichlet {
         if self.dofs.is_empty() {
             return;
         }
-        let cp = a.pattern.col_ptr().to_vec();
-        let ri = a.pattern.row_idx().to_vec();
-        self.columns = vec![Vec::new(); self.dofs.len()];
-        for (k, &p) in self.dofs.iter().enumerate() {
-            for idx in cp[p]..cp[p + 1] {
-                if !self.mask[ri[idx]] {
-                    self.columns[k].push((ri[idx], a.values[idx]));
-                }
-            }
+        self.columns = a.columns(&self.dofs);
+        for col in &mut self.columns {
+            col.retain(|&(i, _)| !self.mask[i]);
         }
+        let ri = a.pattern.row_idx();
         for j in 0..a.n() {
-            for idx in cp[j]..cp[j + 1] {
-                let i = ri[idx];
+            for idx in a.pattern.column(j) {
+                let i = ri[idx] as usize;
                 if self.mask[i] || self.mask[j] {
                     a.values[idx] = if i == j { 1.0 } else { 0.0 };
                 }
@@ -643,10 +653,19 @@ mod tests {
     fn chain_has_no_fill() {
         let n = 50;
         let el = ElementDofs::new(2, (0..n - 1).flat_map(|i| [i, i + 1]).collect());
-        let p = Arc::new(SparsePattern::from_elements(n, &el));
+        let p = Arc::new(SparsePattern::upper_from_elements(n, &el).unwrap());
         let f = Cholesky::new().analyse(&p).unwrap();
         assert_eq!(f.dofs, n);
-        assert_eq!(f.matrix_values, 3 * n - 2);
+        assert_eq!(
+            (f.matrix_values, f.upper_values()),
+            (3 * n - 2, 2 * n as u64 - 1)
+        );
+        assert_eq!(p.nnz(), 2 * n - 1);
+        // both triangles stored give the same factor
+        let both = Arc::new(SparsePattern::from_elements(n, &el).unwrap());
+        let g = Cholesky::new().analyse(&both).unwrap();
+        assert_eq!((both.nnz(), g.matrix_values), (3 * n - 2, 3 * n - 2));
+        assert_eq!((g.values, g.flops), (f.values, f.flops));
         assert!(f.values >= 2 * n - 1, "{f:?}");
         assert_eq!(f.flops, (4 * (n - 1) + 1) as f64);
     }
@@ -656,7 +675,7 @@ mod tests {
     fn dense_block_counts() {
         let m = 40;
         let el = ElementDofs::new(m, (0..m).collect());
-        let p = Arc::new(SparsePattern::from_elements(m, &el));
+        let p = Arc::new(SparsePattern::upper_from_elements(m, &el).unwrap());
         let f = Cholesky::new().analyse(&p).unwrap();
         let exact: f64 = (1..=m).map(|c| (c * c) as f64).sum();
         assert_eq!(f.flops, exact);
@@ -667,32 +686,39 @@ mod tests {
     use crate::sparse::{assemble_matrix, ElementDofs, SparsePattern};
     use std::sync::Arc;
 
-    /// Bar of 4 linear elements with u(0) = 0, u(4) = 2: the solution is linear.
+    /// Bar of 4 linear elements with u(0) = 0, u(4) = 2: the solution is linear, with
+    /// the matrix stored in both triangles or in the upper one.
     #[test]
     fn cholesky_with_dirichlet_solves_a_bar() {
         let el = ElementDofs::new(2, vec![0, 1, 1, 2, 2, 3, 3, 4]);
-        let p = Arc::new(SparsePattern::from_elements(5, &el));
-        let mut a = assemble_matrix::<(), (), _>(&p, &el, |_, _, ae| {
-            ae.copy_from_slice(&[1.0, -1.0, -1.0, 1.0]);
-            Ok(())
-        })
-        .unwrap();
-        let mut bc = Dirichlet::new(5, vec![4, 0]);
-        bc.apply_to_matrix(&mut a);
-        let mut b = vec![0.0; 5];
-        bc.apply_to_rhs(&mut b, &[0.0, 2.0]);
-        let mut s = Cholesky::new();
-        s.factorize(&a).unwrap();
-        s.solve_in_place(&mut b).unwrap();
-        for (i, v) in b.iter().enumerate() {
-            assert!((v - 0.5 * i as f64).abs() < 1e-14, "{b:?}");
+        for p in [
+            SparsePattern::from_elements(5, &el).unwrap(),
+            SparsePattern::upper_from_elements(5, &el).unwrap(),
+        ] {
+            let p = Arc::new(p);
+            let mut a = assemble_matrix::<(), (), _>(&p, &el, |_, _, ae| {
+                ae.copy_from_slice(&[1.0, -1.0, -1.0, 1.0]);
+                Ok(())
+            })
+            .unwrap();
+            let mut bc = Dirichlet::new(5, vec![4, 0]);
+            bc.apply_to_matrix(&mut a);
+            assert_eq!(bc.columns, vec![vec![(1, -1.0)], vec![(3, -1.0)]]);
+            let mut b = vec![0.0; 5];
+            bc.apply_to_rhs(&mut b, &[0.0, 2.0]);
+            let mut s = Cholesky::new();
+            s.factorize(&a).unwrap();
+            s.solve_in_place(&mut b).unwrap();
+            for (i, v) in b.iter().enumerate() {
+                assert!((v - 0.5 * i as f64).abs() < 1e-14, "{b:?}");
+            }
         }
     }
 
     #[test]
     fn singular_matrix_is_an_error_not_a_panic() {
         let el = ElementDofs::new(2, vec![0, 1]);
-        let p = Arc::new(SparsePattern::from_elements(2, &el));
+        let p = Arc::new(SparsePattern::upper_from_elements(2, &el).unwrap());
         let a = assemble_matrix::<(), (), _>(&p, &el, |_, _, ae| {
             ae.copy_from_slice(&[1.0, -1.0, -1.0, 1.0]);
             Ok(())
@@ -709,7 +735,7 @@ mod tests {
     fn chain_pattern(n: usize, order: &[usize]) -> (ElementDofs, SparsePattern) {
         let dofs: Vec<usize> = order.windows(2).flat_map(|w| [w[0], w[1]]).collect();
         let el = ElementDofs::new(2, dofs);
-        let p = SparsePattern::from_elements(n, &el);
+        let p = SparsePattern::upper_from_elements(n, &el).unwrap();
         (el, p)
     }
 
@@ -887,7 +913,7 @@ mod tests {
         chol.analyse(&a.pattern).unwrap();
         // the AMD permutation lives on the heap: its address survives the move into the
         // f32 factor, and a second analysis would allocate a new one
-        let perm = |s: &SymbolicCholesky<usize>| s.perm().unwrap().arrays().0.as_ptr();
+        let perm = |s: &SymbolicCholesky<u32>| s.perm().unwrap().arrays().0.as_ptr();
         let before = perm(&chol.symbolic.as_ref().unwrap().1);
         let mut reused = CholeskyF32::from_analysis(chol);
         reused.factorize(&a).unwrap();

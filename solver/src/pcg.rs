@@ -16,15 +16,21 @@
 //! When the recursive residual meets the tolerance, the true residual b − A x is computed;
 //! if it does not (recursive and true residuals drift apart in floating point) the
 //! iteration restarts from the true residual, and if `max_iterations` runs out the solve is
-//! an error — never a silently wrong answer.
+//! an error — never a silently wrong answer. Three restarts in a row that do not halve
+//! the true residual end the solve with the same error: the residual then sits at the
+//! round-off floor of the system, above a tolerance too tight to reach, and more cycles
+//! would only spin ([`SolverError::NotConverged`]; the case runner names the tolerance
+//! key).
 //!
 //! Why a hand-written loop: faer's `conjugate_gradient` with `InitialGuessStatus::Zero`
 //! never loads b into the residual and can report convergence after one iteration
 //! (found with faer 0.24.4); a loop on [`SymMatrix::mul_vec`] is short and lets us control
 //! the summation order. Every dot product and sweep is sequential in index order, and the
 //! mat-vecs split their work into blocks fixed by the matrix alone
-//! ([`UpperTriangle::mul_vec`], [`SymMatrix::mul_vec`]), so the result is bit-identical
-//! for any thread count.
+//! ([`SymMatrix::mul_vec`]), so the result is bit-identical for any thread count. CG
+//! holds A's upper triangle (a matrix given with both triangles is converted once per
+//! factorisation; its upper pattern is kept, so solvers that cache per pattern reuse
+//! their analyses).
 //!
 //! Preconditioners ([`Preconditioner`]):
 //! - `Jacobi` (default): M = diag(A); one multiply per iteration.
@@ -40,8 +46,9 @@
 
 use crate::linsolve::{CholeskyF32, LinearSolver};
 use crate::pmg::TwoLevel;
-use crate::sparse::{SymMatrix, UpperTriangle};
+use crate::sparse::{SparsePattern, SymMatrix, Triangles};
 use crate::SolverError;
+use std::sync::Arc;
 
 /// The preconditioner of [`Pcg`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -75,7 +82,10 @@ pub struct Pcg {
     /// quadratic in t.
     pub extrapolate: bool,
     pub extrapolation_order: usize,
-    matrix: Option<Held>,
+    /// A, upper triangle stored.
+    matrix: Option<SymMatrix>,
+    /// The upper pattern of the last matrix given with both triangles.
+    upper: Option<Arc<SparsePattern>>,
     factor32: Option<CholeskyF32>,
     two_level: Option<TwoLevel>,
     /// The solution before `guess`, for `extrapolate`.
@@ -107,6 +117,7 @@ impl Default for Pcg {
             warm_start: true,
             extrapolate: false,
             matrix: None,
+            upper: None,
             factor32: None,
             two_level: None,
             previous: None,
@@ -126,35 +137,16 @@ impl Default for Pcg {
     }
 }
 
+/// Consecutive restarts without halving the true residual after which a solve is given
+/// up as not converging (see [`Pcg`]'s iteration).
+const STALLED_RESTARTS: usize = 3;
+
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     let mut s = 0.0;
     for (x, y) in a.iter().zip(b) {
         s += x * y;
     }
     s
-}
-
-/// The matrix CG multiplies by: its upper triangle with 32-bit indices ([`UpperTriangle`],
-/// 0.38× the bytes per mat-vec), or both triangles where the Gauss–Seidel sweeps need
-/// rows and columns (or the dofs do not fit 32 bits).
-enum Held {
-    Full(SymMatrix),
-    Upper(UpperTriangle),
-}
-
-impl Held {
-    fn n(&self) -> usize {
-        match self {
-            Held::Full(a) => a.n(),
-            Held::Upper(a) => a.n(),
-        }
-    }
-    fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
-        match self {
-            Held::Full(a) => a.mul_vec(x, y),
-            Held::Upper(a) => a.mul_vec(x, y),
-        }
-    }
 }
 
 /// The CG iterate x, residual r, preconditioned residual z, direction p and A·p.
@@ -179,7 +171,7 @@ impl CgVectors {
     }
 
     /// r = b − A x; returns |r|.
-    fn true_residual(&mut self, a: &Held, b: &[f64]) -> f64 {
+    fn true_residual(&mut self, a: &SymMatrix, b: &[f64]) -> f64 {
         a.mul_vec(&self.x, &mut self.ap);
         for i in 0..b.len() {
             self.r[i] = b[i] - self.ap[i];
@@ -243,7 +235,7 @@ impl Pcg {
     }
 
     /// z = M⁻¹ r.
-    fn precondition(&mut self, a: &Held, r: &[f64], z: &mut [f64]) -> Result<(), SolverError> {
+    fn precondition(&mut self, a: &SymMatrix, r: &[f64], z: &mut [f64]) -> Result<(), SolverError> {
         match self.preconditioner {
             Preconditioner::TwoLevel => {
                 let t = self.two_level.as_mut().ok_or_else(|| {
@@ -263,30 +255,27 @@ impl Pcg {
                 }
             }
             Preconditioner::SymmetricGaussSeidel => {
-                let Held::Full(a) = a else {
-                    return Err(SolverError::Input(
-                        "Gauss-Seidel sweeps need both triangles of A".into(),
-                    ));
-                };
-                // Row i of A is column i (both triangles stored, rows sorted).
-                let (cp, ri, v) = (a.pattern.col_ptr(), a.pattern.row_idx(), &a.values);
-                // forward: (D + L) y = r
+                // Column i of the upper triangle holds row i's entries left of the
+                // diagonal (A_ki = A_ik, k < i), the diagonal last.
+                let (ri, v) = (a.pattern.row_idx(), &a.values);
+                // forward: (D + L) y = r, row i's lower entries read down column i
                 for i in 0..r.len() {
-                    let (lo, d) = (cp[i], self.diag_pos[i]);
+                    let (lo, d) = (a.pattern.column(i).start, self.diag_pos[i]);
                     let mut s = r[i];
-                    for (a, &j) in v[lo..d].iter().zip(&ri[lo..d]) {
-                        s -= a * z[j];
+                    for (a, &k) in v[lo..d].iter().zip(&ri[lo..d]) {
+                        s -= a * z[k as usize];
                     }
                     z[i] = s * self.inv_diag[i];
                 }
-                // backward: (D + Lᵀ) z = D y
-                for i in (0..r.len()).rev() {
-                    let (d, hi) = (self.diag_pos[i] + 1, cp[i + 1]);
-                    let mut s = 0.0;
-                    for (a, &j) in v[d..hi].iter().zip(&ri[d..hi]) {
-                        s += a * z[j];
+                // backward: (D + Lᵀ) z = D y by columns, z_i = y_i − Σ_{j>i} A_ij z_j / D_i:
+                // once z_j is final, column j's rows i < j take their share
+                for j in (0..r.len()).rev() {
+                    let (lo, d) = (a.pattern.column(j).start, self.diag_pos[j]);
+                    let zj = z[j];
+                    for (a, &i) in v[lo..d].iter().zip(&ri[lo..d]) {
+                        let i = i as usize;
+                        z[i] -= a * zj * self.inv_diag[i];
                     }
-                    z[i] -= s * self.inv_diag[i];
                 }
             }
         }
@@ -295,12 +284,16 @@ impl Pcg {
 }
 
 impl Pcg {
-    /// The upper triangle of `a` to hold, unless the preconditioner sweeps both triangles.
-    fn upper_of(&self, a: &SymMatrix) -> Option<UpperTriangle> {
-        match self.preconditioner {
-            Preconditioner::SymmetricGaussSeidel => None,
-            _ => UpperTriangle::from_symmetric(a),
+    /// `a` with its upper triangle stored: itself, or converted onto the upper pattern
+    /// kept from the last conversion when that is equal.
+    fn upper_of(&mut self, a: SymMatrix) -> SymMatrix {
+        if a.pattern.triangles() == Triangles::Upper {
+            return a;
         }
+        let (pattern, source) = a.pattern.upper();
+        let pattern = pattern.shared_with(self.upper.take());
+        self.upper = Some(pattern.clone());
+        a.into_upper(Some((&pattern, &source)))
     }
 
     /// Diagonal, checks and (for `CholeskyF32`) the f32 factor of `a`; the caller keeps
@@ -356,24 +349,17 @@ impl Pcg {
 
 impl LinearSolver for Pcg {
     fn factorize(&mut self, a: &SymMatrix) -> Result<(), SolverError> {
-        // nothing of the previous matrix stays alive beside the new factorisation
-        (self.matrix, self.work) = (None, None);
-        self.prepare(a)?;
-        self.matrix = Some(match self.upper_of(a) {
-            Some(u) => Held::Upper(u),
-            None => Held::Full(a.clone()),
-        });
-        Ok(())
+        self.factorize_owned(a.clone())
     }
 
-    /// Keeps `a` itself: one step matrix alive, never a copy beside it.
+    /// Keeps `a` itself (or its upper triangle): one step matrix alive, never a copy
+    /// beside it.
     fn factorize_owned(&mut self, a: SymMatrix) -> Result<(), SolverError> {
+        // nothing of the previous matrix stays alive beside the new factorisation
         (self.matrix, self.work) = (None, None);
+        let a = self.upper_of(a);
         self.prepare(&a)?;
-        self.matrix = Some(match self.upper_of(&a) {
-            Some(u) => Held::Upper(u),
-            None => Held::Full(a),
-        });
+        self.matrix = Some(a);
         Ok(())
     }
 
@@ -402,7 +388,7 @@ impl LinearSolver for Pcg {
 }
 
 impl Pcg {
-    fn iterate(&mut self, a: &Held, b: &mut [f64]) -> Result<(), SolverError> {
+    fn iterate(&mut self, a: &SymMatrix, b: &mut [f64]) -> Result<(), SolverError> {
         let n = a.n();
         if b.len() != n {
             return Err(SolverError::Input(format!(
@@ -454,13 +440,19 @@ impl Pcg {
         }
         let mut iterations = 0;
         let mut rnorm = v.true_residual(a, b);
-        // Outer loop: (re)start from the true residual until it meets the target.
+        // Outer loop: (re)start from the true residual until it meets the target. Cycles
+        // that do not halve the true residual mean it sits at the round-off floor of the
+        // system, above a tolerance too tight to reach: after STALLED_RESTARTS of them in
+        // a row the solve stops (an error) instead of spinning to `max_iterations`.
+        let mut stalled = 0;
         while rnorm > target {
-            if iterations >= self.max_iterations {
+            if iterations >= self.max_iterations || stalled >= STALLED_RESTARTS {
                 break;
             }
             self.cg_cycle(a, &mut v, target, rnorm, &mut iterations)?;
-            rnorm = v.true_residual(a, b);
+            let new = v.true_residual(a, b);
+            stalled = if new > 0.5 * rnorm { stalled + 1 } else { 0 };
+            rnorm = new;
         }
         self.last_iterations = iterations;
         self.total_iterations += iterations;
@@ -468,13 +460,12 @@ impl Pcg {
         self.all_solves += 1;
         self.last_residual = rnorm / bnorm;
         if rnorm > target || !rnorm.is_finite() {
-            return Err(SolverError::Input(format!(
-                "PCG did not converge: relative residual {:.3e} > {:.1e} after {iterations} \
-                 iterations (max_iterations = {})",
-                rnorm / bnorm,
-                self.tolerance,
-                self.max_iterations
-            )));
+            return Err(SolverError::NotConverged {
+                residual: rnorm / bnorm,
+                tolerance: self.tolerance,
+                iterations,
+                max_iterations: self.max_iterations,
+            });
         }
         b.copy_from_slice(&v.x);
         // the oldest solution's buffer becomes the newest: no allocation per step
@@ -497,7 +488,7 @@ impl Pcg {
     /// A non-positive pᵀAp or rᵀz is a breakdown (A or M not positive definite).
     fn cg_cycle(
         &mut self,
-        a: &Held,
+        a: &SymMatrix,
         v: &mut CgVectors,
         target: f64,
         rnorm: f64,
@@ -768,13 +759,29 @@ mod tests {
         let mut b = vec![1.0; n];
         let err = s.solve_in_place(&mut b).unwrap_err();
         assert!(err.to_string().contains("did not converge"), "{err}");
+        assert!(
+            matches!(err, SolverError::NotConverged { iterations: 2, .. }),
+            "{err:?}"
+        );
+        // a tolerance below round-off stops after a few stalled restarts, not at the
+        // iteration limit
+        let mut s = Pcg::new();
+        s.tolerance = 1e-19;
+        s.factorize(&a).unwrap();
+        let mut b = vec![1.0; n];
+        match s.solve_in_place(&mut b) {
+            Err(SolverError::NotConverged { iterations, .. }) => {
+                assert!(iterations < s.max_iterations / 10, "{iterations}")
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]
     fn bar_solution_and_errors() {
         // 1D bar [1 −1; −1 1] per element plus a unit "capacity" diagonal: SPD tridiagonal.
         let el = ElementDofs::new(2, (0..9).flat_map(|i| [i, i + 1]).collect());
-        let p = Arc::new(SparsePattern::from_elements(10, &el));
+        let p = Arc::new(SparsePattern::from_elements(10, &el).unwrap());
         let a = assemble_matrix::<(), (), _>(&p, &el, |_, _, ae| {
             ae.copy_from_slice(&[1.5, -1.0, -1.0, 1.5]);
             Ok(())
@@ -944,7 +951,10 @@ mod tests {
         let d = relative_difference(&tc, &tp);
         assert!(d < 1e-9, "{d}");
         assert!(rp.energy.residual() <= 1e-10, "{}", rp.energy.residual());
-        assert!(matches!(p.matrix, Some(Held::Upper(_))));
+        assert!(p
+            .matrix
+            .as_ref()
+            .is_some_and(|a| a.pattern.triangles() == Triangles::Upper));
         assert_eq!(p.iteration_count().map(|c| c.0), Some(12));
     }
 

@@ -34,7 +34,7 @@
 //! each entry in a fixed order; everything else is sequential.
 
 use crate::linsolve::{Cholesky, FactorSize, LinearSolver};
-use crate::sparse::{ElementDofs, SparsePattern, SymMatrix};
+use crate::sparse::{ElementDofs, SparsePattern, SymMatrix, Triangles};
 use crate::SolverError;
 use mesh::Mesh;
 use rayon::prelude::*;
@@ -114,6 +114,35 @@ impl CoarseMap {
             cells: ElementDofs::new(corners, cells),
         })
     }
+    /// This map for `dim` unknowns per node, numbered node-major (dof = node · dim +
+    /// component, as the elastic system): each component prolongs on its own, from the
+    /// same component of the corners.
+    pub fn for_components(&self, dim: usize) -> Result<Self, SolverError> {
+        let n = self.first.len() * dim;
+        if dim == 0 || u32::try_from(n).is_err() {
+            return Err(SolverError::Input(format!(
+                "{n} dofs ({dim} per node) do not fit the two-level preconditioner's \
+                 32-bit indices"
+            )));
+        }
+        let spread = |v: &[u32]| -> Vec<u32> {
+            v.iter()
+                .flat_map(|&p| (0..dim as u32).map(move |c| p * dim as u32 + c))
+                .collect()
+        };
+        let cells = self
+            .cells
+            .dofs
+            .iter()
+            .flat_map(|&p| (0..dim).map(move |c| p * dim + c))
+            .collect();
+        Ok(CoarseMap {
+            first: spread(&self.first),
+            second: spread(&self.second),
+            n_coarse: self.n_coarse * dim,
+            cells: ElementDofs::new(self.cells.per_element * dim, cells),
+        })
+    }
     pub fn n_fine(&self) -> usize {
         self.first.len()
     }
@@ -137,14 +166,22 @@ impl CoarseMap {
         }
     }
 
-    /// The coarse pattern: the corner connectivity of the cells.
-    fn pattern(&self) -> Arc<SparsePattern> {
-        Arc::new(SparsePattern::from_elements(self.n_coarse, &self.cells))
+    /// The coarse pattern: the corner connectivity of the cells, upper triangle.
+    fn pattern(&self) -> Result<Arc<SparsePattern>, SolverError> {
+        Ok(Arc::new(SparsePattern::upper_from_elements(
+            self.n_coarse,
+            &self.cells,
+        )?))
     }
 
-    /// A_c = Pᵀ A P on `pattern` (from [`CoarseMap::pattern`]). Each fine entry A_ij adds
-    /// ¼ A_ij to A_c(I, J) for I ∈ {first i, second i}, J ∈ {first j, second j}; coarse
-    /// column J gathers the fine columns that have J as a parent.
+    /// A_c = Pᵀ A P, upper triangle, on `pattern` (from [`CoarseMap::pattern`]). Each
+    /// entry A_ij of the whole fine matrix adds ¼ A_ij to A_c(I, J) for I ∈ {first i,
+    /// second i}, J ∈ {first j, second j}, kept where I ≤ J; a stored upper entry
+    /// (i < j) stands for A_ij and its mirror A_ji.
+    ///
+    /// The coarse columns are split into one range per thread; each range scans every
+    /// fine entry in storage order and adds the shares that land in it, so each coarse
+    /// entry sums its shares in the same order whatever the split.
     fn galerkin(
         &self,
         a: &SymMatrix,
@@ -157,73 +194,55 @@ impl CoarseMap {
                 a.n()
             )));
         }
-        // the fine columns of each coarse column, a corner twice (both its halves)
-        let mut ptr = vec![0usize; nc + 1];
-        for (&f, &s) in self.first.iter().zip(&self.second) {
-            ptr[f as usize + 1] += 1;
-            ptr[s as usize + 1] += 1;
+        let fine_upper = a.pattern.triangles() == Triangles::Upper;
+        let fri = a.pattern.row_idx();
+        let ccp = pattern.col_ptr();
+        let ranges = rayon::current_num_threads().clamp(1, nc.max(1));
+        let bounds: Vec<usize> = (0..=ranges).map(|c| c * nc / ranges).collect();
+        let mut values = vec![0.0; pattern.nnz()];
+        let mut slices = Vec::with_capacity(ranges);
+        let mut rest = &mut values[..];
+        for c in 0..ranges {
+            let len = (ccp[bounds[c + 1]] - ccp[bounds[c]]) as usize;
+            let (head, tail) = rest.split_at_mut(len);
+            slices.push(head);
+            rest = tail;
         }
-        for j in 0..nc {
-            ptr[j + 1] += ptr[j];
-        }
-        let mut children = vec![0u32; ptr[nc]];
-        let mut next = ptr.clone();
-        for (j, (&f, &s)) in self.first.iter().zip(&self.second).enumerate() {
-            for p in [f, s] {
-                children[next[p as usize]] = j as u32;
-                next[p as usize] += 1;
-            }
-        }
-        drop(next);
-        let (fcp, fri) = (a.pattern.col_ptr(), a.pattern.row_idx());
-        let (ccp, cri) = (pattern.col_ptr(), pattern.row_idx());
-        const BLOCK: usize = 1024;
-        let blocks: Vec<usize> = (0..nc).step_by(BLOCK).collect();
-        let parts = blocks
-            .par_iter()
-            .map_init(
-                || (vec![0.0f64; nc], vec![u32::MAX; nc]),
-                |(acc, mark), &start| -> Result<Vec<f64>, SolverError> {
-                    let end = (start + BLOCK).min(nc);
-                    let mut out = Vec::with_capacity(ccp[end] - ccp[start]);
-                    for jc in start..end {
-                        let rows = &cri[ccp[jc]..ccp[jc + 1]];
-                        for &i in rows {
-                            mark[i] = jc as u32;
-                        }
-                        for &j in &children[ptr[jc]..ptr[jc + 1]] {
-                            let j = j as usize;
-                            for k in fcp[j]..fcp[j + 1] {
-                                let (i, v) = (fri[k], 0.25 * a.values[k]);
-                                for p in [self.first[i], self.second[i]] {
-                                    let p = p as usize;
-                                    if mark[p] != jc as u32 {
-                                        return Err(SolverError::Input(format!(
+        slices
+            .into_par_iter()
+            .enumerate()
+            .try_for_each(|(c, out)| -> Result<(), SolverError> {
+                let (lo, hi) = (bounds[c], bounds[c + 1]);
+                let base = ccp[lo] as usize;
+                for j in 0..n {
+                    let pj = [self.first[j] as usize, self.second[j] as usize];
+                    for k in a.pattern.column(j) {
+                        let i = fri[k] as usize;
+                        let v = 0.25 * a.values[k];
+                        let pi = [self.first[i] as usize, self.second[i] as usize];
+                        let mirror = fine_upper && i != j;
+                        for &p in &pi {
+                            for &q in &pj {
+                                // A_ij → A_c(p, q); its mirror A_ji → A_c(q, p)
+                                for (r, col, on) in [(p, q, p <= q), (q, p, mirror && q <= p)] {
+                                    if !on || col < lo || col >= hi {
+                                        continue;
+                                    }
+                                    let pos = pattern.find(r, col).ok_or_else(|| {
+                                        SolverError::Input(format!(
                                             "fine dofs {i} and {j} are coupled but their \
                                              corners are not (a non-conforming mesh?)"
-                                        )));
-                                    }
-                                    acc[p] += v;
+                                        ))
+                                    })?;
+                                    out[pos - base] += v;
                                 }
                             }
                         }
-                        for &i in rows {
-                            out.push(acc[i]);
-                            acc[i] = 0.0;
-                        }
                     }
-                    Ok(out)
-                },
-            )
-            .collect::<Result<Vec<_>, _>>()?;
-        let mut values = Vec::with_capacity(pattern.nnz());
-        for p in parts {
-            values.extend(p);
-        }
-        Ok(SymMatrix {
-            pattern: pattern.clone(),
-            values,
-        })
+                }
+                Ok(())
+            })?;
+        Ok(SymMatrix::new(pattern.clone(), values))
     }
 }
 
@@ -276,13 +295,20 @@ impl TwoLevel {
         self.lambda_max
     }
 
+    /// The coarse pattern, built at the first call.
+    fn coarse_pattern(&mut self) -> Result<Arc<SparsePattern>, SolverError> {
+        if let Some(p) = &self.pattern {
+            return Ok(p.clone());
+        }
+        let p = self.map.pattern()?;
+        self.pattern = Some(p.clone());
+        Ok(p)
+    }
+
     /// The symbolic analysis of the coarse pattern (kept for its factorisations) and the
     /// size of the coarse factor.
     pub fn analyse(&mut self) -> Result<FactorSize, SolverError> {
-        let pattern = self
-            .pattern
-            .get_or_insert_with(|| self.map.pattern())
-            .clone();
+        let pattern = self.coarse_pattern()?;
         self.coarse.analyse(&pattern)
     }
 
@@ -295,10 +321,7 @@ impl TwoLevel {
                 self.degree, self.ratio
             )));
         }
-        let pattern = self
-            .pattern
-            .get_or_insert_with(|| self.map.pattern())
-            .clone();
+        let pattern = self.coarse_pattern()?;
         let coarse = self.map.galerkin(a, &pattern)?;
         // the previous coarse factor is replaced, never held beside the new one
         self.coarse.factorize_owned(coarse)?;
@@ -571,17 +594,26 @@ mod tests {
             let map = CoarseMap::from_mesh(&mesh).unwrap();
             let p = prolongation_by_shape_functions(&mesh);
             let mut expected: BTreeMap<(usize, usize), f64> = BTreeMap::new();
-            let (cp, ri) = (a.pattern.col_ptr(), a.pattern.row_idx());
+            // every entry of the whole fine matrix, from its stored upper triangle
+            let ri = a.pattern.row_idx();
+            let mut whole = Vec::new();
             for j in 0..a.n() {
-                for k in cp[j]..cp[j + 1] {
-                    for (&ci, wi) in &p[ri[k]] {
-                        for (&cj, wj) in &p[j] {
-                            *expected.entry((ci, cj)).or_default() += wi * a.values[k] * wj;
-                        }
+                for k in a.pattern.column(j) {
+                    let i = ri[k] as usize;
+                    whole.push((i, j, a.values[k]));
+                    if i != j {
+                        whole.push((j, i, a.values[k]));
                     }
                 }
             }
-            let pattern = map.pattern();
+            for &(i, j, v) in &whole {
+                for (&ci, wi) in &p[i] {
+                    for (&cj, wj) in &p[j] {
+                        *expected.entry((ci, cj)).or_default() += wi * v * wj;
+                    }
+                }
+            }
+            let pattern = map.pattern().unwrap();
             let ac = map.galerkin(&a, &pattern).unwrap();
             let scale = ac.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             assert_eq!(ac.n(), map.n_coarse());
@@ -598,10 +630,22 @@ mod tests {
                     mesh.kind
                 );
             }
-            // and nothing else: the sums of all entries agree
+            // and nothing else: the sums of all entries agree (the stored off-diagonal
+            // entries count twice)
             let total: f64 = expected.values().sum();
-            let got: f64 = ac.values.iter().sum();
+            let got = 2.0 * ac.values.iter().sum::<f64>() - ac.diagonal().iter().sum::<f64>();
             assert!((total - got).abs() <= 1e-10 * scale, "{:?}", mesh.kind);
+            // the same product from the matrix with both triangles stored
+            let both = SparsePattern::from_elements(a.n(), &crate::heat::cell_dofs(&mesh));
+            let mut full = SymMatrix::zeros(Arc::new(both.unwrap()));
+            for &(i, j, v) in &whole {
+                let k = full.pattern.find(i, j).unwrap();
+                full.values[k] = v;
+            }
+            let again = map.galerkin(&full, &pattern).unwrap();
+            for (x, y) in again.values.iter().zip(&ac.values) {
+                assert!((x - y).abs() <= 1e-13 * scale, "{x} {y}");
+            }
         }
     }
 
@@ -630,6 +674,45 @@ mod tests {
             let lhs: f64 = fine.iter().zip(&y).map(|(a, b)| a * b).sum();
             let rhs: f64 = corner.iter().zip(&pty).map(|(a, b)| a * b).sum();
             assert!((lhs - rhs).abs() < 1e-12 * lhs.abs().max(1.0));
+        }
+    }
+
+    /// The map for three components per node prolongs three different linear fields,
+    /// each from its own component of the corners, and its coarse cells list the
+    /// corners' dofs node-major.
+    #[test]
+    fn component_map_prolongs_each_component_on_its_own() {
+        let (mesh, _, _) = meshes()
+            .into_iter()
+            .find(|m| m.0.kind == CellKind::Tet10)
+            .unwrap();
+        let d = 3;
+        let one = CoarseMap::from_mesh(&mesh).unwrap();
+        let map = one.for_components(d).unwrap();
+        assert_eq!(
+            (map.n_fine(), map.n_coarse()),
+            (d * one.n_fine(), d * one.n_coarse())
+        );
+        assert_eq!(map.cells.per_element, d * one.cells.per_element);
+        assert_eq!(map.cells.element(0)[d + 2], one.cells.element(0)[1] * d + 2);
+        let f = |c: usize, x: &[f64; 3]| 1.0 + c as f64 + 30.0 * x[c] - 7.0 * x[(c + 1) % 3];
+        let mut corner = vec![0.0; map.n_coarse()];
+        for (i, x) in mesh.coords.iter().enumerate() {
+            if one.first[i] == one.second[i] {
+                for c in 0..d {
+                    corner[one.first[i] as usize * d + c] = f(c, x);
+                }
+            }
+        }
+        let mut fine = vec![0.0; map.n_fine()];
+        map.prolong_add(&corner, &mut fine);
+        for (i, x) in mesh.coords.iter().enumerate() {
+            for c in 0..d {
+                assert!(
+                    (fine[i * d + c] - f(c, x)).abs() < 1e-12,
+                    "node {i} component {c}"
+                );
+            }
         }
     }
 

@@ -9,6 +9,7 @@
 //! scatters them **sequentially in element order**, so the floating-point sums are the
 //! same for any thread count (bit-identical results).
 
+use crate::SolverError;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -33,10 +34,26 @@ impl ElementDofs {
     }
 }
 
-/// A symmetric sparsity pattern (both triangles).
+/// Which entries of a symmetric pattern are stored.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Triangles {
+    /// Both triangles: row j of the matrix is its column j. Needed where the values
+    /// are not symmetric (the Newton tangent with k(T), solved by LU).
+    Both,
+    /// The upper triangle and the diagonal (rows ≤ j in column j, the diagonal last):
+    /// about half the memory and the bytes of a mat-vec. Every symmetric matrix of the
+    /// linear heat and elastic paths is stored so.
+    Upper,
+}
+
+/// A symmetric sparsity pattern (compressed columns, rows sorted, 32-bit indices).
 #[derive(Debug)]
 pub struct SparsePattern {
-    symbolic: SymbolicSparseColMat<usize>,
+    symbolic: SymbolicSparseColMat<u32>,
+    triangles: Triangles,
+    /// [`Triangles::Upper`]: the first column of each of the [`MATVEC_BLOCKS`] blocks of
+    /// the mat-vec, and n.
+    blocks: Vec<usize>,
 }
 
 impl SparsePattern {
@@ -45,59 +62,175 @@ impl SparsePattern {
     /// pattern `Arc`, so a pattern already analysed is worth keeping.
     pub fn shared_with(self, hint: Option<Arc<SparsePattern>>) -> Arc<SparsePattern> {
         match hint {
-            Some(p) if p.col_ptr() == self.col_ptr() && p.row_idx() == self.row_idx() => p,
+            Some(p)
+                if p.triangles == self.triangles
+                    && p.col_ptr() == self.col_ptr()
+                    && p.row_idx() == self.row_idx() =>
+            {
+                p
+            }
             _ => Arc::new(self),
         }
     }
 
     /// The pattern coupling every pair of dofs that share an element (and every
-    /// diagonal entry).
-    ///
+    /// diagonal entry), both triangles stored.
+    pub fn from_elements(n: usize, elements: &ElementDofs) -> Result<Self, SolverError> {
+        Self::build(n, elements, Triangles::Both)
+    }
+
+    /// [`SparsePattern::from_elements`], the upper triangle and the diagonal only.
+    pub fn upper_from_elements(n: usize, elements: &ElementDofs) -> Result<Self, SolverError> {
+        Self::build(n, elements, Triangles::Upper)
+    }
+
     /// Built from the dof → element incidence in two passes over the columns, a count
     /// and a fill, into arrays of their exact final size: no per-dof lists (which left
     /// ~0.5 kB of freed, fragmented heap per dof behind, ~0.5 GB at 1 M dofs).
-    pub fn from_elements(n: usize, elements: &ElementDofs) -> Self {
+    fn build(n: usize, elements: &ElementDofs, triangles: Triangles) -> Result<Self, SolverError> {
+        let too_large = |what: &str| {
+            SolverError::Input(format!(
+                "the sparsity pattern of {n} dofs has more {what} than 32-bit indices address \
+                 ({})",
+                u32::MAX
+            ))
+        };
+        u32::try_from(n).map_err(|_| too_large("dofs"))?;
         let inc = incidence(n, elements);
         // `mark[i] == tag`: row i already collected for the column of that tag.
         let mut mark = vec![0usize; n];
         let mut rows: Vec<usize> = Vec::new();
-        let mut col_ptr = Vec::with_capacity(n + 1);
+        let kept = |rows: &[usize], j: usize| match triangles {
+            Triangles::Both => rows.len(),
+            Triangles::Upper => rows.partition_point(|&i| i <= j),
+        };
+        let mut col_ptr: Vec<u32> = Vec::with_capacity(n + 1);
         col_ptr.push(0);
+        let mut total = 0usize;
         for j in 0..n {
             inc.column(elements, j, j + 1, &mut mark, &mut rows);
-            col_ptr.push(col_ptr[j] + rows.len());
+            total += kept(&rows, j);
+            col_ptr.push(u32::try_from(total).map_err(|_| too_large("entries"))?);
         }
-        let mut row_idx = Vec::with_capacity(col_ptr[n]);
+        let mut row_idx: Vec<u32> = Vec::with_capacity(total);
         for j in 0..n {
             inc.column(elements, j, n + j + 1, &mut mark, &mut rows);
-            row_idx.extend_from_slice(&rows);
+            let k = kept(&rows, j);
+            row_idx.extend(rows[..k].iter().map(|&i| i as u32));
         }
-        SparsePattern {
+        let blocks = match triangles {
+            Triangles::Both => Vec::new(),
+            Triangles::Upper => matvec_blocks(&col_ptr),
+        };
+        Ok(SparsePattern {
             symbolic: SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx),
-        }
+            triangles,
+            blocks,
+        })
     }
+
+    /// The upper triangle (and diagonal) of this pattern, as its own pattern, and for
+    /// each of its entries the position of the same entry in this one.
+    pub fn upper(&self) -> (SparsePattern, Vec<usize>) {
+        let (cp, ri) = (self.col_ptr(), self.row_idx());
+        let mut col_ptr: Vec<u32> = Vec::with_capacity(cp.len());
+        let mut row_idx = Vec::new();
+        let mut source = Vec::new();
+        col_ptr.push(0);
+        for j in 0..self.n() {
+            for k in cp[j] as usize..cp[j + 1] as usize {
+                if ri[k] as usize <= j {
+                    row_idx.push(ri[k]);
+                    source.push(k);
+                }
+            }
+            // no more entries than this pattern's, which fit u32
+            col_ptr.push(row_idx.len() as u32);
+        }
+        let blocks = matvec_blocks(&col_ptr);
+        let n = self.n();
+        let upper = SparsePattern {
+            symbolic: SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx),
+            triangles: Triangles::Upper,
+            blocks,
+        };
+        (upper, source)
+    }
+
     pub fn n(&self) -> usize {
         self.symbolic.nrows()
     }
+    /// Stored entries.
     pub fn nnz(&self) -> usize {
         self.symbolic.row_idx().len()
     }
-    pub fn col_ptr(&self) -> &[usize] {
+    /// Nonzeros of the whole symmetric matrix (both triangles), stored or not.
+    pub fn nonzeros(&self) -> usize {
+        match self.triangles {
+            Triangles::Both => self.nnz(),
+            Triangles::Upper => 2 * self.nnz() - self.n(),
+        }
+    }
+    pub fn triangles(&self) -> Triangles {
+        self.triangles
+    }
+    /// The triangle faer reads of a matrix on this pattern.
+    pub fn side(&self) -> faer::Side {
+        match self.triangles {
+            Triangles::Both => faer::Side::Lower,
+            Triangles::Upper => faer::Side::Upper,
+        }
+    }
+    pub fn col_ptr(&self) -> &[u32] {
         self.symbolic.col_ptr()
     }
-    pub fn row_idx(&self) -> &[usize] {
+    pub fn row_idx(&self) -> &[u32] {
         self.symbolic.row_idx()
     }
-    pub fn symbolic(&self) -> &SymbolicSparseColMat<usize> {
+    /// The stored entries of column j: `col_ptr[j]..col_ptr[j + 1]`.
+    #[inline]
+    pub fn column(&self, j: usize) -> std::ops::Range<usize> {
+        let cp = self.col_ptr();
+        cp[j] as usize..cp[j + 1] as usize
+    }
+    pub fn symbolic(&self) -> &SymbolicSparseColMat<u32> {
         &self.symbolic
     }
-    /// Position of entry (row, col) in the value array, if it is in the pattern.
+    /// Position of entry (row, col) in the value array, if it is in the pattern (for
+    /// [`Triangles::Upper`], of its mirror when row > col).
     #[inline]
     pub fn find(&self, row: usize, col: usize) -> Option<usize> {
-        let cp = self.col_ptr();
-        let rows = &self.row_idx()[cp[col]..cp[col + 1]];
-        rows.binary_search(&row).ok().map(|k| cp[col] + k)
+        let (row, col) = match self.triangles {
+            Triangles::Upper if row > col => (col, row),
+            _ => (row, col),
+        };
+        let range = self.column(col);
+        let start = range.start;
+        self.row_idx()[range]
+            .binary_search(&(row as u32))
+            .ok()
+            .map(|k| start + k)
     }
+}
+
+/// The column blocks of an upper-triangle mat-vec: block b starts at the first column
+/// whose entries reach b/B of the total; `MATVEC_BLOCKS + 1` bounds, ascending.
+fn matvec_blocks(col_ptr: &[u32]) -> Vec<usize> {
+    let n = col_ptr.len() - 1;
+    let nnz = col_ptr[n] as usize;
+    let mut blocks: Vec<usize> = (0..MATVEC_BLOCKS)
+        .map(|b| {
+            col_ptr
+                .partition_point(|&p| (p as usize) * MATVEC_BLOCKS < b * nnz)
+                .min(n)
+        })
+        .collect();
+    blocks[0] = 0;
+    blocks.push(n);
+    for b in 1..blocks.len() {
+        blocks[b] = blocks[b].max(blocks[b - 1]);
+    }
+    blocks
 }
 
 /// The elements incident to each dof, as compressed lists: the elements of dof i are
@@ -154,23 +287,72 @@ impl Incidence {
 }
 
 /// A symmetric matrix on a shared pattern.
-#[derive(Clone, Debug)]
+///
+/// The product of an upper-triangle matrix is hand-written because faer's sparse
+/// product needs both triangles: column j adds A_ij x_j to y_i (i < j) and
+/// Σ_{i ≤ j} A_ij x_i to y_j. It splits the columns into [`MATVEC_BLOCKS`] fixed blocks
+/// of about equal entries, run in parallel, each in column order into its own vector,
+/// and sums the blocks' vectors in block order: the sums are the same for any thread
+/// count.
 pub struct SymMatrix {
     pub pattern: Arc<SparsePattern>,
     pub values: Vec<f64>,
+    /// The partial products of blocks 1.. of the upper-triangle mat-vec (block 0 writes
+    /// into y), sized at the first product and kept.
+    partial: std::sync::Mutex<Vec<Vec<f64>>>,
+}
+
+/// Column blocks of an upper-triangle mat-vec: fixed, so that its sums do not depend on
+/// the thread count.
+pub const MATVEC_BLOCKS: usize = 4;
+
+/// Below this many stored entries a mat-vec runs on the calling thread (the same sums,
+/// without the cost of scheduling).
+const PARALLEL_MATVEC_ENTRIES: usize = 200_000;
+
+impl Clone for SymMatrix {
+    fn clone(&self) -> Self {
+        SymMatrix::new(self.pattern.clone(), self.values.clone())
+    }
+}
+
+impl std::fmt::Debug for SymMatrix {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SymMatrix")
+            .field("pattern", &self.pattern)
+            .field("values", &self.values)
+            .finish()
+    }
 }
 
 impl SymMatrix {
+    /// `values` on `pattern` (one per stored entry).
+    pub fn new(pattern: Arc<SparsePattern>, values: Vec<f64>) -> Self {
+        debug_assert_eq!(values.len(), pattern.nnz());
+        SymMatrix {
+            pattern,
+            values,
+            partial: std::sync::Mutex::new(Vec::new()),
+        }
+    }
     pub fn zeros(pattern: Arc<SparsePattern>) -> Self {
         let values = vec![0.0; pattern.nnz()];
-        SymMatrix { pattern, values }
+        SymMatrix::new(pattern, values)
     }
     pub fn n(&self) -> usize {
         self.pattern.n()
     }
-    /// `y = A x`; rows in parallel above 200 000 stored entries, each row's
-    /// sum in column order (the same bits for any thread count).
+    /// `y = A x`, the same bits for any thread count: both triangles by rows in
+    /// parallel, each row's sum in column order; the upper triangle in fixed column
+    /// blocks (see the type's docs). Sequential below 200 000 stored entries.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        match self.pattern.triangles {
+            Triangles::Both => self.mul_vec_both(x, y),
+            Triangles::Upper => self.mul_vec_upper(x, y),
+        }
+    }
+
+    fn mul_vec_both(&self, x: &[f64], y: &mut [f64]) {
         let cp = self.pattern.col_ptr();
         let ri = self.pattern.row_idx();
         // Symmetric: row j of A equals column j, so y_j = Σ_k A_{r_k j} x_{r_k}.
@@ -178,8 +360,8 @@ impl SymMatrix {
             for (k, yj) in out.iter_mut().enumerate() {
                 let j = start + k;
                 let mut s = 0.0;
-                for k in cp[j]..cp[j + 1] {
-                    s += self.values[k] * x[ri[k]];
+                for k in cp[j] as usize..cp[j + 1] as usize {
+                    s += self.values[k] * x[ri[k] as usize];
                 }
                 *yj = s;
             }
@@ -193,160 +375,33 @@ impl SymMatrix {
             rows(0, y);
         }
     }
-    /// `A 1`, the row sums.
-    pub fn row_sums(&self) -> Vec<f64> {
-        let ones = vec![1.0; self.n()];
-        let mut y = vec![0.0; self.n()];
-        self.mul_vec(&ones, &mut y);
-        y
-    }
-    /// `a·A + b·B` on the same pattern.
-    pub fn combine(a: f64, am: &SymMatrix, b: f64, bm: &SymMatrix) -> SymMatrix {
-        assert!(
-            Arc::ptr_eq(&am.pattern, &bm.pattern),
-            "matrices must share a pattern"
-        );
-        let values = am
-            .values
-            .iter()
-            .zip(&bm.values)
-            .map(|(x, y)| a * x + b * y)
-            .collect();
-        SymMatrix {
-            pattern: am.pattern.clone(),
-            values,
-        }
-    }
-    /// `self += s·other`.
-    pub fn add_scaled(&mut self, s: f64, other: &SymMatrix) {
-        assert!(
-            Arc::ptr_eq(&self.pattern, &other.pattern),
-            "matrices must share a pattern"
-        );
-        self.values
-            .iter_mut()
-            .zip(&other.values)
-            .for_each(|(x, y)| *x += s * y);
-    }
-    pub fn diagonal(&self) -> Vec<f64> {
-        (0..self.n())
-            .map(|i| self.values[self.pattern.find(i, i).expect("diagonal in pattern")])
-            .collect()
-    }
-    /// A faer view for the linear solvers.
-    pub fn as_faer(&self) -> SparseColMatRef<'_, usize, f64> {
-        SparseColMatRef::new(self.pattern.symbolic().as_ref(), &self.values)
-    }
-}
 
-/// The upper triangle (diagonal included) of a symmetric matrix, by columns, with 32-bit
-/// row indices: 12 B per stored entry instead of 16 B for each entry of both triangles,
-/// so a mat-vec reads ≈ 0.38× the bytes of [`SymMatrix::mul_vec`] and the matrix takes
-/// ≈ 0.77× the memory of a [`SymMatrix`]'s values alone (and needs no shared pattern).
-///
-/// Hand-written because faer's sparse product takes both triangles or a triangle with
-/// `usize`/`u32` index arrays of the pattern's type, not a triangle beside a `usize`
-/// pattern. The product splits the columns into [`MATVEC_BLOCKS`] fixed blocks of about
-/// equal entries, run in parallel, each in column order into its own vector, and sums
-/// the blocks' vectors in block order: the sums are the same for any thread count.
-#[derive(Debug)]
-pub struct UpperTriangle {
-    col_ptr: Vec<usize>,
-    /// Rows of each column, ascending, the diagonal last.
-    row_idx: Vec<u32>,
-    values: Vec<f64>,
-    /// First column of each block, and n.
-    blocks: Vec<usize>,
-    /// The partial products of blocks 1.. (block 0 writes into y), sized once.
-    partial: std::sync::Mutex<Vec<Vec<f64>>>,
-}
-
-/// Column blocks of [`UpperTriangle::mul_vec`]: fixed, so that its sums do not depend on
-/// the thread count.
-pub const MATVEC_BLOCKS: usize = 4;
-
-/// Below this many stored entries the blocks of a mat-vec run on the calling thread (the
-/// same sums, without the cost of scheduling).
-const PARALLEL_MATVEC_ENTRIES: usize = 200_000;
-
-impl Clone for UpperTriangle {
-    fn clone(&self) -> Self {
-        UpperTriangle {
-            col_ptr: self.col_ptr.clone(),
-            row_idx: self.row_idx.clone(),
-            values: self.values.clone(),
-            blocks: self.blocks.clone(),
-            partial: std::sync::Mutex::new(Vec::new()),
-        }
-    }
-}
-
-impl UpperTriangle {
-    /// The upper triangle of `a`; `None` when a row index does not fit 32 bits or a
-    /// column lacks its diagonal entry.
-    pub fn from_symmetric(a: &SymMatrix) -> Option<Self> {
-        let n = a.n();
-        u32::try_from(n).ok()?;
-        let (cp, ri) = (a.pattern.col_ptr(), a.pattern.row_idx());
-        let upper = |j: usize| cp[j]..cp[j] + ri[cp[j]..cp[j + 1]].partition_point(|&i| i <= j);
-        let nnz: usize = (0..n).map(|j| upper(j).len()).sum();
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::with_capacity(nnz);
-        let mut values = Vec::with_capacity(nnz);
-        col_ptr.push(0);
-        for j in 0..n {
-            let r = upper(j);
-            if r.is_empty() || ri[r.end - 1] != j {
-                return None;
-            }
-            row_idx.extend(ri[r.clone()].iter().map(|&i| i as u32));
-            values.extend_from_slice(&a.values[r]);
-            col_ptr.push(row_idx.len());
-        }
-        // block b starts at the first column whose entries reach b/B of the total
-        let mut blocks: Vec<usize> = (0..MATVEC_BLOCKS)
-            .map(|b| {
-                col_ptr
-                    .partition_point(|&p| p * MATVEC_BLOCKS < b * nnz)
-                    .min(n)
-            })
-            .collect();
-        blocks[0] = 0;
-        blocks.push(n);
-        for b in 1..blocks.len() {
-            blocks[b] = blocks[b].max(blocks[b - 1]);
-        }
-        Some(UpperTriangle {
-            col_ptr,
-            row_idx,
-            values,
-            blocks,
-            partial: std::sync::Mutex::new(Vec::new()),
-        })
-    }
-    pub fn n(&self) -> usize {
-        self.col_ptr.len() - 1
-    }
-    /// Stored entries (the upper triangle and the diagonal).
-    pub fn nnz(&self) -> usize {
-        self.values.len()
-    }
-    /// `y = A x`: column j adds A_ij x_j to y_i (i < j) and Σ_{i ≤ j} A_ij x_i to y_j;
-    /// block b of columns [c_b, c_b+1) writes rows below c_b+1 of its own vector, and
-    /// y_i is the sum of the blocks' values in block order.
-    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+    /// Block b of columns [c_b, c_b+1) writes rows below c_b+1 of its own vector, and y_i
+    /// is the sum of the blocks' values in block order.
+    fn mul_vec_upper(&self, x: &[f64], y: &mut [f64]) {
         let n = self.n();
-        let mut guard = self.partial.lock().unwrap_or_else(|e| e.into_inner());
-        let partial: &mut Vec<Vec<f64>> = &mut guard;
+        let (cp, ri, blocks) = (
+            self.pattern.col_ptr(),
+            self.pattern.row_idx(),
+            &self.pattern.blocks,
+        );
+        // the kept vectors, or (another product of this matrix running: a caller in a
+        // parallel loop) vectors of this call's own
+        let mut own = Vec::new();
+        let mut guard = self.partial.try_lock().ok();
+        let partial: &mut Vec<Vec<f64>> = match guard.as_deref_mut() {
+            Some(kept) => kept,
+            None => &mut own,
+        };
         partial.resize_with(MATVEC_BLOCKS - 1, Vec::new);
-        let (y0, _) = y.split_at_mut(self.blocks[1]);
+        let (y0, _) = y.split_at_mut(blocks[1]);
         let block = |b: usize, out: &mut [f64]| {
             out.iter_mut().for_each(|v| *v = 0.0);
-            for j in self.blocks[b]..self.blocks[b + 1] {
-                let (lo, hi) = (self.col_ptr[j], self.col_ptr[j + 1] - 1);
+            for j in blocks[b]..blocks[b + 1] {
+                let (lo, hi) = (cp[j] as usize, cp[j + 1] as usize - 1);
                 let xj = x[j];
                 let mut s = self.values[hi] * xj;
-                for (v, &i) in self.values[lo..hi].iter().zip(&self.row_idx[lo..hi]) {
+                for (v, &i) in self.values[lo..hi].iter().zip(&ri[lo..hi]) {
                     let i = i as usize;
                     s += v * x[i];
                     out[i] += v * xj;
@@ -355,9 +410,9 @@ impl UpperTriangle {
             }
         };
         for (b, p) in partial.iter_mut().enumerate() {
-            p.resize(self.blocks[b + 2], 0.0);
+            p.resize(blocks[b + 2], 0.0);
         }
-        let parallel = self.nnz() >= PARALLEL_MATVEC_ENTRIES;
+        let parallel = self.values.len() >= PARALLEL_MATVEC_ENTRIES;
         if parallel {
             rayon::join(
                 || block(0, y0),
@@ -374,7 +429,7 @@ impl UpperTriangle {
                 block(b + 1, p);
             }
         }
-        let c1 = self.blocks[1];
+        let c1 = blocks[1];
         let sum = |start: usize, out: &mut [f64]| {
             for (k, yi) in out.iter_mut().enumerate() {
                 let i = start + k;
@@ -395,6 +450,105 @@ impl UpperTriangle {
         } else {
             sum(0, &mut y[..n]);
         }
+    }
+
+    /// `A 1`, the row sums.
+    pub fn row_sums(&self) -> Vec<f64> {
+        let ones = vec![1.0; self.n()];
+        let mut y = vec![0.0; self.n()];
+        self.mul_vec(&ones, &mut y);
+        y
+    }
+    /// `a·A + b·B` on the same pattern.
+    pub fn combine(a: f64, am: &SymMatrix, b: f64, bm: &SymMatrix) -> SymMatrix {
+        assert!(
+            Arc::ptr_eq(&am.pattern, &bm.pattern),
+            "matrices must share a pattern"
+        );
+        let values = am
+            .values
+            .iter()
+            .zip(&bm.values)
+            .map(|(x, y)| a * x + b * y)
+            .collect();
+        SymMatrix::new(am.pattern.clone(), values)
+    }
+    /// `self += s·other`.
+    pub fn add_scaled(&mut self, s: f64, other: &SymMatrix) {
+        assert!(
+            Arc::ptr_eq(&self.pattern, &other.pattern),
+            "matrices must share a pattern"
+        );
+        self.values
+            .iter_mut()
+            .zip(&other.values)
+            .for_each(|(x, y)| *x += s * y);
+    }
+    pub fn diagonal(&self) -> Vec<f64> {
+        (0..self.n())
+            .map(|i| self.values[self.pattern.find(i, i).expect("diagonal in pattern")])
+            .collect()
+    }
+    /// The whole columns `dofs` (every row, both triangles, whatever is stored), each as
+    /// (row, value) in ascending rows.
+    pub fn columns(&self, dofs: &[usize]) -> Vec<Vec<(usize, f64)>> {
+        let n = self.n();
+        let mut slot = vec![usize::MAX; n];
+        for (k, &d) in dofs.iter().enumerate() {
+            slot[d] = k;
+        }
+        let mut out = vec![Vec::new(); dofs.len()];
+        let ri = self.pattern.row_idx();
+        match self.pattern.triangles {
+            Triangles::Both => {
+                for (k, &d) in dofs.iter().enumerate() {
+                    out[k] = self
+                        .pattern
+                        .column(d)
+                        .map(|p| (ri[p] as usize, self.values[p]))
+                        .collect();
+                }
+            }
+            Triangles::Upper => {
+                // column j's rows ≤ j when j is wanted; the rows > i of a wanted i come
+                // from the later columns, in ascending order
+                for j in 0..n {
+                    for p in self.pattern.column(j) {
+                        let (i, v) = (ri[p] as usize, self.values[p]);
+                        if slot[j] != usize::MAX {
+                            out[slot[j]].push((i, v));
+                        }
+                        if i != j && slot[i] != usize::MAX {
+                            out[slot[i]].push((j, v));
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+    /// This matrix with its upper triangle stored, on `pattern` if given (the
+    /// [`SparsePattern::upper`] of this matrix's pattern, with its source positions),
+    /// else on a new one. An upper-triangle matrix is returned as it is.
+    pub fn into_upper(self, pattern: Option<(&Arc<SparsePattern>, &[usize])>) -> SymMatrix {
+        if self.pattern.triangles == Triangles::Upper {
+            return self;
+        }
+        match pattern {
+            Some((p, source)) => {
+                let values = source.iter().map(|&k| self.values[k]).collect();
+                SymMatrix::new(p.clone(), values)
+            }
+            None => {
+                let (p, source) = self.pattern.upper();
+                let values = source.iter().map(|&k| self.values[k]).collect();
+                SymMatrix::new(Arc::new(p), values)
+            }
+        }
+    }
+    /// A faer view for the linear solvers (read on [`SparsePattern::side`]).
+    pub fn as_faer(&self) -> SparseColMatRef<'_, u32, f64> {
+        SparseColMatRef::new(self.pattern.symbolic().as_ref(), &self.values)
     }
 }
 
@@ -419,7 +573,9 @@ where
     Ok(m)
 }
 
-/// Add `Σ_e Aᵉ` into an existing matrix (e.g. boundary terms onto a volume matrix).
+/// Add `Σ_e Aᵉ` into an existing matrix (e.g. boundary terms onto a volume matrix). On
+/// a [`Triangles::Upper`] pattern the element matrices must be symmetric (their entries
+/// below the diagonal are not read).
 pub fn add_matrix<S, E, F>(m: &mut SymMatrix, elements: &ElementDofs, kernel: F) -> Result<(), E>
 where
     S: Default + Send,
@@ -439,11 +595,16 @@ where
                 ae.iter_mut().for_each(|v| *v = 0.0);
                 kernel(s, start + k, ae)
             })?;
+        let upper = m.pattern.triangles == Triangles::Upper;
         for k in 0..count {
             let dofs = elements.element(start + k);
             let ae = &buf[k * size..(k + 1) * size];
             for (a, &ca) in dofs.iter().enumerate() {
                 for (b, &rb) in dofs.iter().enumerate() {
+                    // the element matrix is symmetric: its lower entries are mirrors
+                    if upper && rb > ca {
+                        continue;
+                    }
                     let pos = m
                         .pattern
                         .find(rb, ca)
@@ -491,16 +652,17 @@ where
 mod tests {
     use super::*;
 
-    /// The upper-triangle product equals the full product of the same matrix (to
-    /// round-off: the sums run in a different order) on an irregular pattern.
+    /// The upper-triangle matrix assembled on its own pattern equals the upper triangle
+    /// of the full one, its product equals the full product (to round-off: the sums run
+    /// in a different order) and its whole columns are the full matrix's, on an
+    /// irregular pattern.
     #[test]
-    fn upper_triangle_product_matches_the_full_one() {
+    fn upper_triangle_matrix_matches_the_full_one() {
         let dofs: Vec<usize> = (0..40)
             .flat_map(|e| [e, (e * 7 + 3) % 43, (e * 5 + 11) % 43])
             .collect();
         let el = ElementDofs::new(3, dofs);
-        let p = Arc::new(SparsePattern::from_elements(43, &el));
-        let a = assemble_matrix::<(), (), _>(&p, &el, |_, e, ae| {
+        let kernel = |_: &mut (), e: usize, ae: &mut [f64]| -> Result<(), ()> {
             for r in 0..3 {
                 for c in 0..3 {
                     ae[3 * r + c] = if r == c {
@@ -511,16 +673,32 @@ mod tests {
                 }
             }
             Ok(())
-        })
-        .unwrap();
-        let u = UpperTriangle::from_symmetric(&a).unwrap();
-        assert_eq!(u.nnz(), (a.pattern.nnz() + 43) / 2);
+        };
+        let p = Arc::new(SparsePattern::from_elements(43, &el).unwrap());
+        let pu = Arc::new(SparsePattern::upper_from_elements(43, &el).unwrap());
+        let a = assemble_matrix(&p, &el, kernel).unwrap();
+        let u = assemble_matrix(&pu, &el, kernel).unwrap();
+        assert_eq!(pu.nnz(), (p.nnz() + 43) / 2);
+        assert_eq!(pu.nonzeros(), p.nnz());
+        let (up, source) = p.upper();
+        assert_eq!((up.col_ptr(), up.row_idx()), (pu.col_ptr(), pu.row_idx()));
+        let converted = a.clone().into_upper(Some((&pu, &source)));
+        assert_eq!(converted.values, u.values);
         let x: Vec<f64> = (0..43).map(|i| (i as f64 * 0.37).sin()).collect();
         let (mut y, mut z) = (vec![0.0; 43], vec![0.0; 43]);
         a.mul_vec(&x, &mut y);
         u.mul_vec(&x, &mut z);
         for (p, q) in y.iter().zip(&z) {
             assert!((p - q).abs() <= 1e-13 * (1.0 + p.abs()), "{p} {q}");
+        }
+        let wanted = [0, 5, 17, 42, 3];
+        assert_eq!(a.columns(&wanted), u.columns(&wanted));
+        assert_eq!(a.diagonal(), u.diagonal());
+        for (i, j) in [(3, 17), (17, 3), (5, 5)] {
+            assert_eq!(
+                a.pattern.find(i, j).map(|k| a.values[k]),
+                u.pattern.find(i, j).map(|k| u.values[k])
+            );
         }
     }
 
@@ -534,20 +712,25 @@ mod tests {
             .flat_map(|e| [e, (e * 7 + 3) % n, (e * 13 + 1) % n, (e + 17) % n])
             .collect();
         let el = ElementDofs::new(4, dofs);
-        let p = Arc::new(SparsePattern::from_elements(n, &el));
-        let a = assemble_matrix::<(), (), _>(&p, &el, |_, e, ae| {
+        let kernel = |_: &mut (), e: usize, ae: &mut [f64]| -> Result<(), ()> {
             for r in 0..4 {
                 for c in 0..4 {
                     ae[4 * r + c] = if r == c { 5.0 + (e % 7) as f64 } else { -1.0 };
                 }
             }
             Ok(())
-        })
-        .unwrap();
-        let u = UpperTriangle::from_symmetric(&a).unwrap();
-        assert!(u.nnz() >= PARALLEL_MATVEC_ENTRIES, "{}", u.nnz());
-        assert_eq!(u.blocks.len(), MATVEC_BLOCKS + 1);
-        assert!(u.blocks.windows(2).all(|w| w[0] < w[1]), "{:?}", u.blocks);
+        };
+        let p = Arc::new(SparsePattern::from_elements(n, &el).unwrap());
+        let a = assemble_matrix(&p, &el, kernel).unwrap();
+        let u = a.clone().into_upper(None);
+        assert!(
+            u.pattern.nnz() >= PARALLEL_MATVEC_ENTRIES,
+            "{}",
+            u.pattern.nnz()
+        );
+        let blocks = &u.pattern.blocks;
+        assert_eq!(blocks.len(), MATVEC_BLOCKS + 1);
+        assert!(blocks.windows(2).all(|w| w[0] < w[1]), "{blocks:?}");
         let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
         let (mut y, mut z) = (vec![0.0; n], vec![0.0; n]);
         a.mul_vec(&x, &mut y);
@@ -558,6 +741,12 @@ mod tests {
         let mut again = vec![1.0; n];
         u.mul_vec(&x, &mut again);
         assert_eq!(z, again);
+        // while the kept block vectors are in use, a product uses vectors of its own
+        let held = u.partial.lock().unwrap();
+        let mut busy = vec![1.0; n];
+        u.mul_vec(&x, &mut busy);
+        drop(held);
+        assert_eq!(z, busy);
         let one = rayon::ThreadPoolBuilder::new()
             .num_threads(1)
             .build()
@@ -575,7 +764,7 @@ mod tests {
     #[test]
     fn assembles_and_multiplies() {
         let el = ElementDofs::new(2, vec![0, 1, 1, 2]);
-        let p = Arc::new(SparsePattern::from_elements(3, &el));
+        let p = Arc::new(SparsePattern::from_elements(3, &el).unwrap());
         assert_eq!(p.nnz(), 7);
         let m = assemble_matrix::<(), (), _>(&p, &el, |_, _, ae| {
             ae.copy_from_slice(&[1.0, -1.0, -1.0, 1.0]);
@@ -601,7 +790,7 @@ mod tests {
     fn shared_with_keeps_an_equal_pattern_only() {
         let chain = |order: &[usize]| {
             let dofs: Vec<usize> = order.windows(2).flat_map(|w| [w[0], w[1]]).collect();
-            SparsePattern::from_elements(6, &ElementDofs::new(2, dofs))
+            SparsePattern::from_elements(6, &ElementDofs::new(2, dofs)).unwrap()
         };
         let straight = [0, 1, 2, 3, 4, 5];
         let hint = Arc::new(chain(&straight));
@@ -613,6 +802,10 @@ mod tests {
         assert!(!Arc::ptr_eq(&other, &hint));
         assert_ne!(other.row_idx(), hint.row_idx());
         assert!(!Arc::ptr_eq(&chain(&straight).shared_with(None), &hint));
+        // the upper triangle of the same elements is another pattern
+        let dofs: Vec<usize> = straight.windows(2).flat_map(|w| [w[0], w[1]]).collect();
+        let upper = SparsePattern::upper_from_elements(6, &ElementDofs::new(2, dofs)).unwrap();
+        assert!(!Arc::ptr_eq(&upper.shared_with(Some(hint.clone())), &hint));
     }
 
     /// The two-pass pattern equals the direct definition (every pair of dofs sharing an
@@ -634,7 +827,8 @@ mod tests {
             .run(&strategy, |(n, per, mut dofs)| {
                 dofs.truncate(dofs.len() / per * per);
                 let el = ElementDofs::new(per, dofs);
-                let p = SparsePattern::from_elements(n, &el);
+                let p = SparsePattern::from_elements(n, &el).unwrap();
+                let pu = SparsePattern::upper_from_elements(n, &el).unwrap();
                 let mut adj: Vec<Vec<usize>> = (0..n).map(|i| vec![i]).collect();
                 for e in 0..el.count() {
                     for &i in el.element(e) {
@@ -649,8 +843,20 @@ mod tests {
                     ri.extend_from_slice(a);
                     cp.push(ri.len());
                 }
+                let (cpu, riu): (Vec<u32>, Vec<u32>) = {
+                    let (mut cpu, mut riu) = (vec![0u32], Vec::new());
+                    for (j, a) in adj.iter().enumerate() {
+                        riu.extend(a.iter().filter(|&&i| i <= j).map(|&i| i as u32));
+                        cpu.push(riu.len() as u32);
+                    }
+                    (cpu, riu)
+                };
+                let cp: Vec<u32> = cp.iter().map(|&k| k as u32).collect();
+                let ri: Vec<u32> = ri.iter().map(|&k| k as u32).collect();
                 prop_assert_eq!(p.col_ptr(), &cp[..]);
                 prop_assert_eq!(p.row_idx(), &ri[..]);
+                prop_assert_eq!(pu.col_ptr(), &cpu[..]);
+                prop_assert_eq!(pu.row_idx(), &riu[..]);
                 Ok(())
             })
             .unwrap();

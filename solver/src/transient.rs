@@ -383,14 +383,14 @@ impl<'s> StepMatrices<'s> {
         let clock = std::time::Instant::now();
         let base = *self.fingerprint.get_or_insert_with(|| {
             let (c, k) = (&self.sys.capacity, &self.sys.stiffness);
-            fn words(v: &[usize]) -> impl Iterator<Item = u64> + '_ {
-                v.iter().map(|&i| i as u64)
+            fn words<T: Copy + Into<u64>>(v: &[T]) -> impl Iterator<Item = u64> + '_ {
+                v.iter().map(|&i| i.into())
             }
             let h = fingerprint(c.n() as u64, words(c.pattern.col_ptr()));
             let h = fingerprint(h, words(c.pattern.row_idx()));
             let h = fingerprint(h, c.values.iter().map(|v| v.to_bits()));
             let h = fingerprint(h, k.values.iter().map(|v| v.to_bits()));
-            fingerprint(h, words(&self.bc.dofs))
+            fingerprint(h, self.bc.dofs.iter().map(|&d| d as u64))
         });
         let key = fingerprint(base, [coef.0.to_bits(), coef.1.to_bits()]);
         if solver.recall(key) {

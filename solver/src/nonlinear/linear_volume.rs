@@ -109,8 +109,8 @@ impl LinearVolume {
         let cp = self.capacity.pattern.col_ptr();
         let ri = self.capacity.pattern.row_idx();
         let (c, k) = (&self.capacity.values, &self.conduction.values);
-        (cp[j]..cp[j + 1])
-            .map(|p| (s * c[p] + k[p]) * v[ri[p]])
+        (cp[j] as usize..cp[j + 1] as usize)
+            .map(|p| (s * c[p] + k[p]) * v[ri[p] as usize])
             .sum()
     }
 
@@ -154,16 +154,16 @@ impl LinearVolume {
                 let j = j0 + jj;
                 let (mut cu, mut cm, mut kt, mut km) = (0.0, 0.0, 0.0, 0.0);
                 if transient {
-                    for p in cp[j]..cp[j + 1] {
-                        let vi = &v[ri[p]];
+                    for p in cp[j] as usize..cp[j + 1] as usize {
+                        let vi = &v[ri[p] as usize];
                         cu += c[p] * vi[0];
                         cm += c[p].abs() * vi[1];
                         kt += k[p] * vi[2];
                         km += k[p].abs() * vi[3];
                     }
                 } else {
-                    for p in cp[j]..cp[j + 1] {
-                        let vi = &v[ri[p]];
+                    for p in cp[j] as usize..cp[j + 1] as usize {
+                        let vi = &v[ri[p] as usize];
                         kt += k[p] * vi[2];
                         km += k[p].abs() * vi[3];
                     }

@@ -9,7 +9,7 @@
 //! (COLAMD ordering) is cached per pattern.
 
 use crate::linsolve::{faer_error, LinearSolver};
-use crate::sparse::{SparsePattern, SymMatrix};
+use crate::sparse::{SparsePattern, SymMatrix, Triangles};
 use crate::SolverError;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuRef, NumericLu, SymbolicLu};
@@ -21,8 +21,8 @@ const PAR: Par = Par::Seq;
 /// Sparse LU (faer), symbolic analysis cached for one pattern (`Arc::ptr_eq`).
 #[derive(Default)]
 pub struct SparseLu {
-    symbolic: Option<(Arc<SparsePattern>, SymbolicLu<usize>)>,
-    numeric: NumericLu<usize, f64>,
+    symbolic: Option<(Arc<SparsePattern>, SymbolicLu<u32>)>,
+    numeric: NumericLu<u32, f64>,
     factored: bool,
 }
 
@@ -42,6 +42,11 @@ impl LinearSolver for SparseLu {
     /// Factorise the general matrix held in `a` (values need not be symmetric).
     fn factorize(&mut self, a: &SymMatrix) -> Result<(), SolverError> {
         self.factored = false;
+        if a.pattern.triangles() != Triangles::Both {
+            return Err(SolverError::Input(
+                "the LU of a general matrix needs both triangles stored".into(),
+            ));
+        }
         let cached = matches!(&self.symbolic, Some((p, _)) if Arc::ptr_eq(p, &a.pattern));
         if !cached {
             let s = factorize_symbolic_lu(a.pattern.symbolic().as_ref(), Default::default())
@@ -80,7 +85,7 @@ impl LinearSolver for SparseLu {
         let mut buf = buffer(sym.solve_in_place_scratch::<f64>(1, PAR))?;
         // `new_unchecked` skips the check that `numeric` was computed from `sym`, which
         // holds here: both are set together in `factorize`.
-        LuRef::<'_, usize, f64>::new_unchecked(sym, &self.numeric).solve_in_place_with_conj(
+        LuRef::<'_, u32, f64>::new_unchecked(sym, &self.numeric).solve_in_place_with_conj(
             Conj::No,
             MatMut::from_column_major_slice_mut(b, n, 1),
             PAR,
@@ -103,7 +108,7 @@ mod tests {
     #[test]
     fn solves_an_unsymmetric_system() {
         let el = ElementDofs::new(2, vec![0, 1, 1, 2]);
-        let p = Arc::new(SparsePattern::from_elements(3, &el));
+        let p = Arc::new(SparsePattern::from_elements(3, &el).unwrap());
         let mut a = SymMatrix::zeros(p.clone());
         // A = [4 1 0; 2 5 1; 0 3 6]
         for (r, c, v) in [

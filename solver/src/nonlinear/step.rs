@@ -156,7 +156,7 @@ impl NonlinearSetup {
             return Ok(self.prepared.as_ref().expect("checked"));
         }
         self.prepared = None;
-        let pattern = SparsePattern::from_elements(model.mesh.num_nodes(), cells)
+        let pattern = SparsePattern::from_elements(model.mesh.num_nodes(), cells)?
             .shared_with(self.pattern.take());
         let linear = if constant {
             let cshape = cell_shape(model.mesh.kind);
