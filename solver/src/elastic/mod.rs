@@ -20,7 +20,10 @@
 //! Voigt components ([`law`]); dΩ includes the thickness (planar) or 2πr (axisymmetric).
 //!
 //! [`ElasticSolver`] assembles and factorises K once; each temperature field is one
-//! load assembly, one solve and the stress recovery ([`crate::recovery`]).
+//! load assembly, one solve and the stress recovery ([`crate::recovery`]). The solve is
+//! sparse Cholesky, or ([`ElasticLinear::Multigrid`]) CG preconditioned by the two-level
+//! p-multigrid cycle of [`crate::pmg`] with one coarse map per displacement component,
+//! which needs no factor of K.
 
 pub mod constraints;
 pub mod kernel;
@@ -33,6 +36,8 @@ pub use tables::ElasticTables;
 
 use crate::linsolve::{Cholesky, Dirichlet, LinearSolver};
 use crate::mapping::{map_cell, Mapped, ShapeTable};
+use crate::pcg::Pcg;
+use crate::pmg::{CoarseMap, TwoLevel};
 use crate::quadrature::Rule;
 use crate::recovery::{average_to_nodes, principal, von_mises, Extrapolation};
 use crate::sparse::{assemble_matrix, assemble_vector, ElementDofs, SparsePattern, SymMatrix};
@@ -42,6 +47,27 @@ use mesh::shape::cell_shape;
 use mesh::Mesh;
 use rayon::prelude::*;
 use std::sync::Arc;
+
+/// How [`ElasticSolver`] solves K u = f.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ElasticLinear {
+    /// Sparse Cholesky of K, factorised once (per E(T) field with tables).
+    Cholesky,
+    /// CG preconditioned by the two-level p-multigrid V-cycle (each displacement
+    /// component on the corners of the cells as the coarse level), converged to the
+    /// relative residual `tolerance`, warm-started from the previous solve.
+    Multigrid { tolerance: f64 },
+    /// Cholesky when its numeric factorisation (values and workspace, from the
+    /// symbolic analysis of K) fits `factor_limit` bytes, else `Multigrid`.
+    Auto { tolerance: f64, factor_limit: u64 },
+}
+
+/// The solver of [`ElasticLinear::Auto`] once decided: a Cholesky that has analysed K's
+/// pattern, or another choice.
+enum Chosen {
+    Analysed(Box<Cholesky>),
+    Linear(ElasticLinear),
+}
 
 /// The largest unaveraged Gauss-point von Mises stress.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -121,7 +147,7 @@ pub struct ElasticSolver {
     values: Vec<f64>,
     /// Original column of K (all rows) at each constrained dof, for the reactions.
     reaction_columns: Vec<Vec<(usize, f64)>>,
-    solver: Cholesky,
+    solver: Box<dyn LinearSolver + Sync>,
     timings: SetupTimings,
 }
 
@@ -195,16 +221,36 @@ impl ElasticSolver {
         constraints: &[Constraint],
         cell_points: usize,
     ) -> Result<Self, SolverError> {
+        Self::with_cell_tables_using(
+            mesh,
+            idealisation,
+            materials,
+            cell_material,
+            constraints,
+            cell_points,
+            ElasticLinear::Cholesky,
+        )
+    }
+
+    /// [`ElasticSolver::with_cell_tables`], solving with `linear`.
+    pub fn with_cell_tables_using(
+        mesh: &Mesh,
+        idealisation: Idealisation,
+        materials: &[(ElasticMaterial, ElasticTables)],
+        cell_material: &[usize],
+        constraints: &[Constraint],
+        cell_points: usize,
+        linear: ElasticLinear,
+    ) -> Result<Self, SolverError> {
         let (materials, tables): (Vec<ElasticMaterial>, Vec<ElasticTables>) =
             materials.iter().cloned().unzip();
         Self::build(
             mesh,
             idealisation,
-            &materials,
-            cell_material,
-            tables,
+            (&materials, cell_material, tables),
             constraints,
             cell_points,
+            linear,
         )
     }
 
@@ -212,11 +258,10 @@ impl ElasticSolver {
     fn build(
         mesh: &Mesh,
         idealisation: Idealisation,
-        materials: &[ElasticMaterial],
-        cell_material: &[usize],
-        tables: Vec<ElasticTables>,
+        (materials, cell_material, tables): (&[ElasticMaterial], &[usize], Vec<ElasticTables>),
         constraints: &[Constraint],
         cell_points: usize,
+        linear: ElasticLinear,
     ) -> Result<Self, SolverError> {
         if materials.is_empty() {
             return Err(SolverError::Input("no elastic material".into()));
@@ -252,7 +297,7 @@ impl ElasticSolver {
         let extrapolation = Extrapolation::new(&table);
         let cells = element_dofs(mesh, dim);
         let n = mesh.num_nodes() * dim;
-        let pattern = Arc::new(SparsePattern::from_elements(n, &cells));
+        let pattern = Arc::new(SparsePattern::upper_from_elements(n, &cells)?);
         let law_at = |e: usize| &laws[law_of.get(e).copied().unwrap_or(0)];
         let mut k =
             assemble_stiffness(mesh, &law_at, &table, &constrained, &pattern, &cells, None)?;
@@ -261,8 +306,34 @@ impl ElasticSolver {
         let reaction_columns = reaction_columns(&pattern, &k, &dof_list);
         let mut dirichlet = Dirichlet::new(n, dof_list);
         dirichlet.apply_to_matrix(&mut k);
-        let mut solver = Cholesky::new();
-        factorise_stiffness(&mut solver, &k)?;
+        let linear = match linear {
+            ElasticLinear::Auto {
+                tolerance,
+                factor_limit,
+            } => {
+                // the analysis is kept by the Cholesky that factorises on this pattern
+                let mut chol = Cholesky::new();
+                if chol.analyse(&pattern)?.bytes() <= factor_limit {
+                    Chosen::Analysed(Box::new(chol))
+                } else {
+                    Chosen::Linear(ElasticLinear::Multigrid { tolerance })
+                }
+            }
+            other => Chosen::Linear(other),
+        };
+        let mut solver: Box<dyn LinearSolver + Sync> = match linear {
+            Chosen::Analysed(chol) => chol,
+            Chosen::Linear(ElasticLinear::Cholesky | ElasticLinear::Auto { .. }) => {
+                Box::new(Cholesky::new())
+            }
+            Chosen::Linear(ElasticLinear::Multigrid { tolerance }) => {
+                let map = CoarseMap::from_mesh(mesh)?.for_components(dim)?;
+                let mut pcg = Pcg::with_two_level(TwoLevel::new(map));
+                pcg.tolerance = tolerance;
+                Box::new(pcg)
+            }
+        };
+        factorise_stiffness(solver.as_mut(), k)?;
         let timings = SetupTimings {
             assembly: assembled - start,
             factorisation: assembled.elapsed(),
@@ -393,7 +464,13 @@ impl ElasticSolver {
         )?;
         self.reaction_columns = reaction_columns(&self.pattern, &k, &self.dirichlet.dofs);
         self.dirichlet.apply_to_matrix(&mut k);
-        factorise_stiffness(&mut self.solver, &k)
+        factorise_stiffness(self.solver.as_mut(), k)
+    }
+
+    /// The name of the linear solver ("cholesky", "pcg-two-level") and, for CG, the
+    /// (solves, iterations) so far.
+    pub fn linear_solver(&self) -> (&'static str, Option<(usize, usize)>) {
+        (self.solver.name(), self.solver.iteration_count())
     }
 
     /// Cell `e` into the scratch: node coordinates, the mapping at the Gauss points,
@@ -657,16 +734,14 @@ fn reaction_columns(
     k: &SymMatrix,
     dofs: &[usize],
 ) -> Vec<Vec<(usize, f64)>> {
-    let cp = pattern.col_ptr();
-    let ri = pattern.row_idx();
-    dofs.iter()
-        .map(|&p| (cp[p]..cp[p + 1]).map(|i| (ri[i], k.values[i])).collect())
-        .collect()
+    debug_assert!(std::ptr::eq(pattern, &*k.pattern));
+    k.columns(dofs)
 }
 
-/// Cholesky factorisation of the constrained K; a failure names the likely cause.
-fn factorise_stiffness(solver: &mut Cholesky, k: &SymMatrix) -> Result<(), SolverError> {
-    solver.factorize(k).map_err(|e| match e {
+/// Factorisation (or CG setup) of the constrained K, handed over; a failure names the
+/// likely cause.
+fn factorise_stiffness(solver: &mut dyn LinearSolver, k: SymMatrix) -> Result<(), SolverError> {
+    solver.factorize_owned(k).map_err(|e| match e {
         SolverError::NotPositiveDefinite(msg) => SolverError::NotPositiveDefinite(format!(
             "elastic stiffness: {msg}; likely a mechanism (zero-energy mode of reduced integration) or a \
              rigid-body mode left free"

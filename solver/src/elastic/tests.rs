@@ -339,3 +339,45 @@ fn cellwise_temperature_jump_in_a_restrained_bar() {
     let err = s.solve_cellwise(&nodal, 300.0).err().unwrap().to_string();
     assert!(err.contains("values for 16 cell nodes"), "{err}");
 }
+
+/// `ElasticLinear::Auto` keeps Cholesky while its factor fits the limit and takes
+/// multigrid CG when it does not; both give the exact piecewise-linear displacement of
+/// the restrained bar with a hot half (as `cellwise_temperature_jump_in_a_restrained_bar`).
+#[test]
+fn auto_takes_multigrid_when_the_factor_does_not_fit() {
+    let mesh = two_cells();
+    let ideal = Idealisation::PlaneStress { thickness: 1.0 };
+    let c = [
+        Constraint::component("left", 0, 0.0),
+        Constraint::component("right", 0, 0.0),
+        Constraint::component("all", 1, 0.0),
+    ];
+    let dt = 100.0;
+    let cell_t: Vec<f64> = (0..16)
+        .map(|i| if i < 8 { 300.0 + dt } else { 300.0 })
+        .collect();
+    let eps_hot = MAT.expansion * dt * (1.0 + MAT.poisson) / 2.0;
+    for (limit, name) in [(u64::MAX, "cholesky"), (0, "pcg-two-level")] {
+        let linear = ElasticLinear::Auto {
+            tolerance: 1e-13,
+            factor_limit: limit,
+        };
+        let mats = [(MAT, ElasticTables::default())];
+        let mut s =
+            ElasticSolver::with_cell_tables_using(&mesh, ideal, &mats, &[], &c, 3, linear).unwrap();
+        assert_eq!(s.linear_solver().0, name);
+        let f = s.solve_cellwise(&cell_t, 300.0).unwrap();
+        for (p, x) in mesh.coords.iter().enumerate() {
+            let want = if x[0] <= 2.0 {
+                eps_hot * (x[0] - 1.0)
+            } else {
+                eps_hot * (3.0 - x[0])
+            };
+            let u = f.displacement[p][0];
+            assert!(
+                (u - want).abs() < 1e-10 * eps_hot,
+                "{name} node {p}: {u} vs {want}"
+            );
+        }
+    }
+}
