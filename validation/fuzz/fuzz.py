@@ -424,8 +424,12 @@ def m_stress(doc, rng):
     if doc.get("model") in ("strip2d", "sector3d"):
         st = doc.setdefault("stress", {})
         st["enabled"] = True
-        c = rng.randrange(4)
-        if c == 0:
+        c = rng.randrange(5)
+        if c == 4:
+            st["linear"] = rng.choice(["multigrid", "cholesky", "auto", "lu", 3])
+            if rng.random() < 0.5:
+                st["pcg_tolerance"] = rng.choice([1e-10, 0.0, -1.0, 1.0, 1e-20, "tight"])
+        elif c == 0:
             st["times"] = rng.choice([["all"], ["peak"], [1e9], [-1.0], [], ["later"]])
         elif c == 1:
             st["idealisation"] = rng.choice(["plane_stress", "plane_strain", "axisymmetric", "solid", "x"])

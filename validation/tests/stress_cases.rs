@@ -331,3 +331,87 @@ fn sector_thin_disc_matches_timoshenko_goodier() {
     );
     assert!(err < 0.01 * scale, "{:.3e}", err / scale);
 }
+
+/// `stress.linear = "multigrid"` (CG with one coarse map per displacement component)
+/// reproduces the Cholesky solve of the vented sector (holes, skew cut face, a hub) under
+/// a radial temperature rise: displacements to 1e-8 of their largest value and the peak
+/// von Mises stress to 1e-7, with the iterations reported.
+#[test]
+fn sector_multigrid_stress_matches_cholesky() {
+    let spec = SectorSpec {
+        size: 0.006,
+        layers: 2,
+        ..SectorSpec::seed_default()
+    };
+    let mesh = sector(&spec).expect("sector mesh").0;
+    let mat = cast_iron();
+    let temps: Vec<f64> = mesh
+        .coords
+        .iter()
+        .map(|x| 300.0 + 100.0 * (x[0].hypot(x[1]) / 0.125).powi(2) + 2e4 * x[2])
+        .collect();
+    let run = |extra: &str| {
+        let text = format!("enabled = true\nhub_constraint = true\n{extra}");
+        let mut plan =
+            prepare(&ctx(), &section(&text), &mesh, Geometry::Solid, &mat, 300.0).unwrap();
+        let f = plan.solve(&temps).unwrap();
+        let (name, count) = plan.factorise().unwrap().linear_solver();
+        (f, name, count)
+    };
+    // "auto" (the default) keeps Cholesky: its factor fits
+    let (direct, name, _) = run("");
+    assert_eq!(name, "cholesky");
+    let (mg, name, count) = run("linear = \"multigrid\"\npcg_tolerance = 1e-12");
+    assert_eq!(name, "pcg-two-level");
+    let (solves, iterations) = count.unwrap();
+    let umax = direct
+        .displacement
+        .iter()
+        .flat_map(|u| u.iter())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let du = direct
+        .displacement
+        .iter()
+        .zip(&mg.displacement)
+        .flat_map(|(a, b)| (0..3).map(move |k| (a[k] - b[k]).abs()))
+        .fold(0.0f64, f64::max);
+    let (v1, v2) = (
+        direct.max_element_von_mises.value,
+        mg.max_element_von_mises.value,
+    );
+    println!(
+        "sector multigrid stress ({} nodes): {iterations} iterations in {solves} solve(s), \
+         max |Δu| / max |u| = {:.2e}, von Mises {v1:.6e} vs {v2:.6e}",
+        mesh.num_nodes(),
+        du / umax
+    );
+    assert!(du <= 1e-8 * umax, "{du:e} vs {umax:e}");
+    assert!((v1 - v2).abs() <= 1e-7 * v1, "{v1} {v2}");
+    // "auto" takes multigrid at once when d² × the conduction factor's values would not
+    // fit the factor limit, and keeps deciding on its own analysis otherwise
+    for (values, name) in [(1_000_000_000, "pcg-two-level"), (1_000, "cholesky")] {
+        let mut plan = prepare(
+            &ctx(),
+            &section("enabled = true"),
+            &mesh,
+            Geometry::Solid,
+            &mat,
+            300.0,
+        )
+        .unwrap();
+        plan.decide_linear(Some(values));
+        assert_eq!(plan.factorise().unwrap().linear_solver().0, name);
+    }
+    // an unknown or misplaced key is refused
+    let e = prepare(
+        &ctx(),
+        &section("enabled = true\nlinear = \"cholesky\"\npcg_tolerance = 1e-9"),
+        &mesh,
+        Geometry::Solid,
+        &mat,
+        300.0,
+    )
+    .err()
+    .expect("pcg_tolerance without multigrid");
+    assert!(e.to_string().contains("stress.pcg_tolerance"), "{e}");
+}

@@ -192,7 +192,7 @@ pub struct LinearReport {
     pub method: &'static str,
     pub reason: String,
     pub dofs: usize,
-    /// Stored entries of the step matrix (both triangles).
+    /// Nonzeros of the step matrix (both triangles; the upper one is stored).
     pub matrix_nnz: usize,
     /// Values of the Cholesky factor L from the symbolic analysis (none when it was not
     /// analysed: `linear = "pcg"`, or "auto" above `auto_cholesky_limit`).
@@ -204,9 +204,9 @@ pub struct LinearReport {
     /// The largest factorisation allowed, bytes.
     pub factor_memory_limit: u64,
     /// Estimated bytes read from memory per time step with Cholesky: both triangular
-    /// sweeps over L (values and row indices), the capacity mat-vec of the right-hand side
-    /// (values and row indices; the θ-method adds the conduction mat-vec) and ~24 passes
-    /// over n-vectors.
+    /// sweeps over L (values and 32-bit row indices), the capacity mat-vec of the
+    /// right-hand side (its upper triangle, 12 B per stored entry; the θ-method adds the
+    /// conduction mat-vec) and ~24 passes over n-vectors.
     pub cholesky_bytes_per_step: Option<u64>,
     /// Bytes of the single-precision factorisation (4 per value plus workspace).
     pub f32_factor_bytes: Option<u64>,
@@ -293,22 +293,24 @@ pub fn multigrid_iterations(dofs: usize) -> u64 {
 }
 
 /// Estimated peak bytes of a linear transient with multigrid CG, at the preconditioner's
-/// setup: the pattern, C, K and A of [`FactorSize::peak_bytes`] and A's upper triangle
-/// with 32-bit rows (12 B per entry), the coarse pattern, matrix and factor, the
-/// prolongation and its transpose (16 B per fine dof) and 28 n-vectors.
+/// setup: the upper-triangle pattern, C, K and A of [`FactorSize::peak_bytes`] (28 B
+/// per stored entry), the coarse pattern and matrix (12 B per stored entry) and its
+/// factor, the prolongation and its transpose (16 B per fine dof), 36 n-vectors (of
+/// the stepping, CG, the cycle and the mat-vecs' block vectors) and the rest of the run
+/// ([`solver::linsolve::run_bytes`]).
 pub fn multigrid_peak_bytes(dofs: usize, matrix_nnz: usize, coarse: &FactorSize) -> u64 {
-    let (n, nnz) = (dofs as u64, matrix_nnz as u64);
-    32 * nnz
-        + 6 * (nnz + n)
-        + 16 * coarse.matrix_values as u64
+    let (n, upper) = (dofs as u64, (matrix_nnz + dofs) as u64 / 2);
+    28 * upper
+        + 12 * coarse.upper_values()
         + coarse.bytes()
         + 16 * n
-        + 28 * 8 * n
+        + 36 * 8 * n
+        + solver::linsolve::run_bytes(dofs)
 }
 
 /// Bytes one step of multigrid CG reads: per iteration the CG mat-vec and the 2 · degree
-/// mat-vecs of the cycle with A's upper triangle (12 B per entry), one coarse solve and
-/// ~30 vector passes; the right-hand side's mat-vecs as with Cholesky.
+/// mat-vecs of the cycle with A's upper triangle (12 B per stored entry), one coarse
+/// solve and ~30 vector passes; the right-hand side's mat-vecs as with Cholesky.
 pub fn multigrid_bytes_per_step(
     dofs: usize,
     matrix_nnz: usize,
@@ -320,7 +322,7 @@ pub fn multigrid_bytes_per_step(
     let upper = (nnz + n) / 2;
     multigrid_iterations(dofs) * (matvecs * 12 * upper + coarse.solve_bytes() + 30 * 8 * n)
         + 2 * 12 * upper
-        + rhs_matvecs(scheme) * 16 * nnz
+        + rhs_matvecs(scheme) * 12 * upper
 }
 
 fn rhs_matvecs(scheme: Scheme) -> u64 {
@@ -332,9 +334,8 @@ fn rhs_matvecs(scheme: Scheme) -> u64 {
 
 /// Bytes one time step with Cholesky reads, as [`LinearReport::cholesky_bytes_per_step`].
 pub fn cholesky_bytes_per_step(factor: &FactorSize, matrix_nnz: usize, scheme: Scheme) -> u64 {
-    factor.solve_bytes()
-        + rhs_matvecs(scheme) * 16 * matrix_nnz as u64
-        + 24 * 8 * factor.dofs as u64
+    let upper = (matrix_nnz + factor.dofs) as u64 / 2;
+    factor.solve_bytes() + rhs_matvecs(scheme) * 12 * upper + 24 * 8 * factor.dofs as u64
 }
 
 /// CG iterations per step with the f32 factor as preconditioner, as the "auto" rule
@@ -357,7 +358,7 @@ pub fn f32_bytes_per_step(factor: &FactorSize, scheme: Scheme) -> u64 {
     let upper = (nnz + n) / 2;
     k * factor.f32_solve_bytes()
         + (k + 2) * 12 * upper
-        + rhs_matvecs(scheme) * 16 * nnz
+        + rhs_matvecs(scheme) * 12 * upper
         + (24 + 10 * k) * 8 * n
 }
 
@@ -458,7 +459,7 @@ fn choose_solver(
         method: "",
         reason: String::new(),
         dofs,
-        matrix_nnz: pattern.nnz(),
+        matrix_nnz: pattern.nonzeros(),
         factor_values: None,
         factor_row_indices: None,
         factor_bytes: None,
@@ -1108,6 +1109,7 @@ pub fn run_thermal_analysed(
     let (mut system, pattern) = if nonlinear {
         let pattern =
             SparsePattern::from_elements(s.mesh.num_nodes(), &solver::heat::cell_dofs(&s.mesh))
+                .map_err(analysis)?
                 .shared_with(hint);
         (None, pattern)
     } else {

@@ -23,13 +23,16 @@
 //! Explicit `constraints` replace the defaults. Whatever the set, a left-free rigid-body
 //! mode is an input error naming the mode, raised before anything is solved or written.
 
-use super::schema::{Component, IdealisationName, StressSection, StressTime};
+use super::schema::{
+    Component, IdealisationName, StressLinear, StressSection, StressTime, STRESS_PCG_TOLERANCE,
+};
 use crate::parse::check_range;
 use crate::{CaseContext, CaseError};
 use materials::Material;
 use mesh::Mesh;
 use solver::elastic::{
-    Constraint, Direction, ElasticMaterial, ElasticSolver, ElasticTables, Idealisation, StressField,
+    Constraint, Direction, ElasticLinear, ElasticMaterial, ElasticSolver, ElasticTables,
+    Idealisation, StressField,
 };
 use solver::mapping::Geometry;
 use solver::SolverError;
@@ -59,6 +62,8 @@ type CellElastic = (Vec<(ElasticMaterial, ElasticTables)>, Vec<usize>);
 /// stiffness is assembled and factorised at the first solve (or [`StressPlan::factorise`]).
 pub struct StressPlan {
     solver: Elastic,
+    /// `stress.linear` with its tolerance.
+    linear: ElasticLinear,
     file: PathBuf,
     pub idealisation: Idealisation,
     pub reference_temperature: f64,
@@ -429,6 +434,29 @@ pub fn prepare_cells(
         }
     }
 
+    let linear = match section.linear {
+        StressLinear::Cholesky => {
+            if section.pcg_tolerance.is_some() {
+                return Err(ctx.input_error(
+                    "stress.pcg_tolerance",
+                    "applies to stress.linear = \"multigrid\" or \"auto\" only",
+                ));
+            }
+            ElasticLinear::Cholesky
+        }
+        StressLinear::Multigrid | StressLinear::Auto => {
+            let tolerance = section.pcg_tolerance.unwrap_or(STRESS_PCG_TOLERANCE);
+            check_range(ctx, "stress.pcg_tolerance", tolerance, 1e-14, 1e-3, "")?;
+            if section.linear == StressLinear::Multigrid {
+                ElasticLinear::Multigrid { tolerance }
+            } else {
+                ElasticLinear::Auto {
+                    tolerance,
+                    factor_limit: solver::linsolve::FACTOR_MEMORY_LIMIT,
+                }
+            }
+        }
+    };
     let (mesh, list) = constraints(ctx, section, mesh, ideal)?;
     ElasticSolver::check(&mesh, ideal, mat, &list, 3)
         .map_err(|e| elastic_error(ctx, geometry, e))?;
@@ -442,6 +470,7 @@ pub fn prepare_cells(
             cell_materials,
             constraints: list.clone(),
         },
+        linear,
         file: ctx.file.clone(),
         idealisation: ideal,
         reference_temperature: t_ref,
@@ -472,7 +501,35 @@ fn elastic_error(ctx: &CaseContext, geometry: Geometry, e: SolverError) -> CaseE
     }
 }
 
+/// Whether the elastic Cholesky factor, estimated as d² × the `conduction_values` of
+/// the conduction factor at 8 B each, exceeds `limit` bytes: the rule of
+/// `stress.linear = "auto"`, shared by the run and the estimate before it.
+pub fn elastic_factor_exceeds(dim: usize, conduction_values: usize, limit: u64) -> bool {
+    let d = dim as f64;
+    8.0 * d * d * conduction_values as f64 > limit as f64
+}
+
 impl StressPlan {
+    /// With `stress.linear = "auto"`: take multigrid CG at once when the elastic factor,
+    /// estimated as d² × the conduction factor's `conduction_factor_values` (as the
+    /// estimate before the run does), would not fit the factor limit, so that the
+    /// symbolic analysis of the large K is not made only to be dropped. Otherwise (or
+    /// without a conduction factor) the elastic solver decides on its own analysis.
+    pub fn decide_linear(&mut self, conduction_factor_values: Option<usize>) {
+        if let (
+            ElasticLinear::Auto {
+                tolerance,
+                factor_limit,
+            },
+            Some(values),
+        ) = (self.linear, conduction_factor_values)
+        {
+            if elastic_factor_exceeds(self.idealisation.dim(), values, factor_limit) {
+                self.linear = ElasticLinear::Multigrid { tolerance };
+            }
+        }
+    }
+
     /// Assemble and factorise the stiffness unless already done (the first
     /// [`StressPlan::solve`] does it too).
     pub fn factorise(&mut self) -> Result<&mut ElasticSolver, CaseError> {
@@ -490,19 +547,24 @@ impl StressPlan {
                 file: self.file.clone(),
                 out_dir: PathBuf::new(),
             };
-            let solver = match cell_materials.as_deref() {
-                Some((mats, of)) => {
-                    ElasticSolver::with_cell_tables(mesh, *idealisation, mats, of, constraints, 3)
-                }
-                None => ElasticSolver::with_tables(
-                    mesh,
-                    *idealisation,
-                    *material,
-                    (**tables).clone(),
-                    constraints,
-                    3,
-                ),
-            }
+            let one;
+            let (mats, of): (&[(ElasticMaterial, ElasticTables)], &[usize]) =
+                match cell_materials.as_deref() {
+                    Some((mats, of)) => (mats, of),
+                    None => {
+                        one = [(*material, (**tables).clone())];
+                        (&one, &[])
+                    }
+                };
+            let solver = ElasticSolver::with_cell_tables_using(
+                mesh,
+                *idealisation,
+                mats,
+                of,
+                constraints,
+                3,
+                self.linear,
+            )
             .map_err(|e| elastic_error(&ctx, *geometry, e))?;
             self.solver = Elastic::Ready(Box::new(solver));
         }
@@ -521,9 +583,19 @@ impl StressPlan {
         let file = self.file.clone();
         self.factorise()?
             .solve(temperature, t_ref)
-            .map_err(|e| CaseError::Analysis {
-                file,
-                reason: format!("stress solve: {e}"),
+            .map_err(|e| match e {
+                e @ SolverError::NotConverged { .. } => CaseError::Input {
+                    file,
+                    key: "stress.pcg_tolerance".into(),
+                    reason: format!(
+                        "stress solve: {e}; raise stress.pcg_tolerance (default 1e-10) or use \
+                         stress.linear = \"cholesky\""
+                    ),
+                },
+                e => CaseError::Analysis {
+                    file,
+                    reason: format!("stress solve: {e}"),
+                },
             })
     }
 

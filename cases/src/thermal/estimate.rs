@@ -11,10 +11,12 @@
 //!      + N c_s (|L| + nnz(A))                    N steps of two triangular solves + products
 //!      + stress: s (c_a E g p² d + c_f d³ W) + m c_s d² |L|   (d dofs per node, m stress
 //!        times; s = 1, or 1 + m with an E(T) table, which refactorises at every time)
-//!   mem ≈ 1.3 (8 |L| + 32 nnz(A) + 8 n (F + 4)  (+ 8 d² |L| + 16 d² nnz(A) with stress)) + 20 MB
+//!   mem ≈ 1.3 (8 |L| + 14 (nnz(A) + n) + 8 n (F + 4)  (+ 8 d² |L| + 6 d² nnz(A) with stress)) + 20 MB
 //!   out ≈ F n (3 + a) · 16 B                     F field files, a arrays per node
 //! ```
 //!
+//! nnz(A) counts both triangles; C, K, A and their pattern store the upper one (28 B per
+//! stored entry, 14 (nnz(A) + n) in all), the Newton tangent's both (28 nnz(A)).
 //! The elastic factor is estimated from the conduction one: the same pattern with d × d
 //! blocks has d² times the values and d³ times the work. With Jacobi-PCG a step costs
 //! c_p nnz(A) √n instead; with multigrid CG c_s / 16 per byte it reads
@@ -170,7 +172,15 @@ fn estimate_analysed(
 ) -> Result<(Estimate, Analysis), CaseError> {
     let n = s.mesh.num_nodes();
     let cells = solver::heat::cell_dofs(&s.mesh);
-    let pattern = Arc::new(solver::sparse::SparsePattern::from_elements(n, &cells));
+    // the pattern the run builds its matrices on: both triangles for the Newton
+    // tangent (unsymmetric with k(T)), the upper triangle for the linear path
+    let pattern = if s.nonlinear() {
+        solver::sparse::SparsePattern::from_elements(n, &cells)
+    } else {
+        solver::sparse::SparsePattern::upper_from_elements(n, &cells)
+    }
+    .map_err(|e| super::model::solver_error(ctx, &s.model, e))?;
+    let pattern = Arc::new(pattern);
     drop(cells);
     let mut cholesky = Cholesky::new();
     let f = cholesky
@@ -303,6 +313,13 @@ fn coarse_size(s: &ThermalSetup) -> Option<FactorSize> {
 fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
     let i = &s.inputs;
     let (n, nnz, lv) = (f.dofs as f64, f.matrix_values as f64, f.values as f64);
+    // C, K, the step matrix (8 B per stored entry each) and their pattern (4 B): both
+    // triangles stored for the Newton tangent, the upper triangle otherwise
+    let matrices = if s.nonlinear() {
+        28.0 * nnz
+    } else {
+        28.0 * f.upper_values() as f64
+    };
     let dim = s.mesh.dim() as i32;
     let p = s.mesh.kind.nodes() as f64;
     // Gauss points per cell: the tensor rule of a quad/brick, the simplex rule of a
@@ -360,12 +377,11 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
                     coarse,
                     i.scheme,
                 ) as f64,
-            super::analysis::multigrid_peak_bytes(f.dofs, f.matrix_values, coarse) as f64
-                - 32.0 * nnz,
+            (super::analysis::multigrid_peak_bytes(f.dofs, f.matrix_values, coarse)
+                - solver::linsolve::run_bytes(f.dofs)) as f64
+                - 28.0 * f.upper_values() as f64,
         ),
-        Method::Multigrid(None) | Method::Pcg => {
-            (0.0, c.pcg * nnz * n.sqrt(), 6.0 * (nnz + n) + 40.0 * n)
-        }
+        Method::Multigrid(None) | Method::Pcg => (0.0, c.pcg * nnz * n.sqrt(), 40.0 * n),
     };
     // "auto" under a memory limit that not even the fallback fits
     let fallback_over_limit = match (&method, s.linear) {
@@ -425,11 +441,38 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
     } else {
         1.0
     };
-    let (stress_s, stress_mem) = if i.stress.enabled {
+    // as the elastic solver decides (solver::elastic::ElasticLinear::Auto), with the
+    // elastic factor estimated as d² × the conduction factor
+    let stress_multigrid = match i.stress.linear {
+        super::schema::StressLinear::Multigrid => true,
+        super::schema::StressLinear::Cholesky => false,
+        super::schema::StressLinear::Auto => super::elastic::elastic_factor_exceeds(
+            dim as usize,
+            f.values,
+            solver::linsolve::FACTOR_MEMORY_LIMIT,
+        ),
+    };
+    let (stress_s, stress_mem) = if i.stress.enabled && stress_multigrid {
+        // K on d² × the conduction matrix's stored entries (12 B each with its pattern),
+        // the coarse factor d² × the conduction coarse factor's values, 40 d n-vectors;
+        // per solve ELASTIC_MULTIGRID_ITERATIONS CG iterations of 7 mat-vecs of 12 B per
+        // entry and a coarse solve, at c_s / 16 per byte as the thermal multigrid
+        let upper = d * d * f.upper_values() as f64;
+        let coarse = coarse_size(s);
+        let coarse_values = coarse.map_or(0.0, |c| d * d * c.values as f64);
+        let per_solve = ELASTIC_MULTIGRID_ITERATIONS
+            * (7.0 * 12.0 * upper + 16.0 * coarse_values + 30.0 * 8.0 * d * n);
+        let coarse_work = coarse.map_or(0.0, |c| c.flops * d.powi(3));
+        (
+            setups * (assemble * d + c.factor * coarse_work)
+                + stress_times as f64 * c.step / 16.0 * per_solve,
+            12.0 * upper + 8.0 * coarse_values + 40.0 * 8.0 * d * n,
+        )
+    } else if i.stress.enabled {
         (
             setups * (assemble * d + c.factor * d.powi(3) * f.flops)
                 + stress_times as f64 * c.step * d * d * lv,
-            8.0 * d * d * lv + 16.0 * d * d * nnz,
+            8.0 * d * d * lv + 6.0 * d * d * nnz,
         )
     } else {
         (0.0, 0.0)
@@ -439,13 +482,18 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
         seconds: assemble + factor + steps * step + stress_s,
         step_seconds: steps * step,
         memory_bytes: 1.3
-            * (solver_mem + kept + 32.0 * nnz + 8.0 * n * (fields as f64 + 4.0) + stress_mem)
+            * (solver_mem + kept + matrices + 8.0 * n * (fields as f64 + 4.0) + stress_mem)
             + BASE_MEMORY,
         output_bytes: (fields + stress_times) as f64 * n * (3.0 + arrays) * 16.0,
         fields,
         fallback_over_limit,
     }
 }
+
+/// CG iterations per stress solve with `stress.linear = "multigrid"`, as the estimate
+/// takes them: 45 were measured at tolerance 1e-12 on the 102 k-dof vented sector (test
+/// `sector_multigrid_stress_matches_cholesky`); taken high, for the finer meshes.
+pub const ELASTIC_MULTIGRID_ITERATIONS: f64 = 80.0;
 
 /// The number of stress solves: "all" counts every output field.
 fn stress_times(s: &ThermalSetup, fields: usize) -> usize {

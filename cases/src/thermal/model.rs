@@ -456,6 +456,17 @@ pub fn solver_error(ctx: &CaseContext, model: &Model, e: solver::SolverError) ->
             };
             ctx.input_error(key, format!("{e}; {hint}"))
         }
+        e @ solver::SolverError::SinglePrecision(_) => ctx.input_error(
+            "solver.linear",
+            format!("{e}; use solver.linear = \"cholesky\" or \"multigrid\""),
+        ),
+        e @ solver::SolverError::NotConverged { .. } => ctx.input_error(
+            "solver.pcg_tolerance",
+            format!(
+                "{e}; a tolerance near the round-off of the system may not be reachable: \
+                 raise solver.pcg_tolerance (default 1e-12) or use solver.linear = \"cholesky\""
+            ),
+        ),
         other => CaseError::Analysis {
             file: ctx.file.clone(),
             reason: other.to_string(),

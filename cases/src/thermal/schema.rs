@@ -670,7 +670,29 @@ pub struct StressSection {
     /// Fix `inner_rim` radially (a rigid hub), default false.
     #[serde(default)]
     pub hub_constraint: bool,
+    /// The solver of K u = f: "auto" (default: Cholesky when its factor fits the factor
+    /// memory limit, else multigrid), "cholesky" or "multigrid" (CG with the two-level
+    /// p-multigrid cycle, no factor of K).
+    #[serde(default)]
+    pub linear: StressLinear,
+    /// Relative residual of the multigrid CG solve ("multigrid", or "auto" when it takes
+    /// multigrid), [1e-14, 1e-3], default 1e-10.
+    #[serde(default)]
+    pub pcg_tolerance: Option<f64>,
 }
+
+/// `stress.linear`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum StressLinear {
+    #[default]
+    Auto,
+    Cholesky,
+    Multigrid,
+}
+
+/// The default `stress.pcg_tolerance`.
+pub const STRESS_PCG_TOLERANCE: f64 = 1e-10;
 
 /// `geometry` of a strip.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]

@@ -54,6 +54,10 @@ pub struct StressSummary {
     pub max_von_mises: TimedMaximum,
     pub max_element_von_mises: Option<ElementMaximum>,
     pub timing: StressTiming,
+    /// The solver of K u = f (`stress.linear`): "cholesky" or "pcg-two-level".
+    pub linear_solver: &'static str,
+    /// Multigrid CG: the mean iterations per solve.
+    pub iterations_per_solve: Option<f64>,
 }
 
 /// Everything the writers need from the stress pass.
@@ -227,6 +231,7 @@ pub fn stress_pass(
     prepared: &mut Prepared,
 ) -> Result<StressOutputs, CaseError> {
     let plan = &mut prepared.plan;
+    plan.decide_linear(result.linear.factor_values);
     let clock = Instant::now();
     plan.factorise()?;
     prepared.setup_seconds += clock.elapsed().as_secs_f64();
@@ -251,6 +256,8 @@ pub fn stress_pass(
                 setup: prepared.setup_seconds,
                 solves: 0.0,
             },
+            linear_solver: "cholesky",
+            iterations_per_solve: None,
         },
     };
     progress::report(Progress::Start {
@@ -302,5 +309,10 @@ pub fn stress_pass(
     }
     progress::report(Progress::Finish);
     out.summary.timing.solves = clock.elapsed().as_secs_f64();
+    let (name, count) = plan.factorise()?.linear_solver();
+    out.summary.linear_solver = name;
+    out.summary.iterations_per_solve = count
+        .filter(|c| c.0 > 0)
+        .map(|(solves, iterations)| iterations as f64 / solves as f64);
     Ok(out)
 }

@@ -554,9 +554,13 @@ fn auto_rule_weighs_memory_and_time() {
         workspace_bytes: 830_000_000,
         flops: 0.0,
     };
-    let common = 32.0 * 50.5e6 + 128.0 * 1_082_603.0;
+    // the upper triangle and diagonal stored: (50.5 M + n) / 2 entries, 28 B each
+    // (pattern 4, C, K, A 8 each), 24 n-vectors, and the rest of the run: 20 MB and
+    // 40 n-vectors
+    let upper = ((50_500_000 + 1_082_603) / 2) as f64;
+    let common = 28.0 * upper + 192.0 * 1_082_603.0 + 20e6 + 320.0 * 1_082_603.0;
     let peak64 = common + 8.0 * 351.6e6 + 830e6;
-    let peak32 = common + 4.0 * 50.5e6 + 4.0 * 351.6e6 + 415e6;
+    let peak32 = common + 4.0 * upper + 4.0 * 351.6e6 + 415e6;
     assert!((size.peak_bytes(false) as f64 - peak64).abs() < 1e3);
     assert!((size.peak_bytes(true) as f64 - peak32).abs() < 1e3);
     let scheme = solver::transient::Scheme::Bdf2;
