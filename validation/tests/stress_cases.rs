@@ -387,9 +387,12 @@ fn sector_multigrid_stress_matches_cholesky() {
     );
     assert!(du <= 1e-8 * umax, "{du:e} vs {umax:e}");
     assert!((v1 - v2).abs() <= 1e-7 * v1, "{v1} {v2}");
-    // "auto" takes multigrid at once when d² × the conduction factor's values would not
-    // fit the factor limit, and keeps deciding on its own analysis otherwise
-    for (values, name) in [(1_000_000_000, "pcg-two-level"), (1_000, "cholesky")] {
+    // "auto" takes the estimate's choice, and decides on its own analysis without one
+    for (estimated, name) in [
+        (Some("multigrid"), "pcg-two-level"),
+        (Some("cholesky"), "cholesky"),
+        (None, "cholesky"),
+    ] {
         let mut plan = prepare(
             &ctx(),
             &section("enabled = true"),
@@ -399,7 +402,7 @@ fn sector_multigrid_stress_matches_cholesky() {
             300.0,
         )
         .unwrap();
-        plan.decide_linear(Some(values));
+        plan.decide_linear(estimated);
         assert_eq!(plan.factorise().unwrap().linear_solver().0, name);
     }
     // an unknown or misplaced key is refused

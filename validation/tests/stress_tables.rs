@@ -344,7 +344,7 @@ component = "axial"
     assert!(!s.inputs.disc.is_temperature_dependent());
     let mut plan = stress::prepare(&ctx, &s).unwrap().expect("stress enabled");
     let mut result = run_thermal(&ctx, &s).unwrap();
-    let out = stress::stress_pass(&ctx, &s, &mut result, &mut plan).unwrap();
+    let out = stress::stress_pass(&ctx, &s, &mut result, &mut plan, None).unwrap();
     let want = 1.216475e8; // von Mises of the uniaxial −E(T) ε_th
     let got = out.summary.max_von_mises.value;
     println!("case: max von Mises {got:.7e} Pa (want {want:.7e})");

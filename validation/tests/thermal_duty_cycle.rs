@@ -780,7 +780,7 @@ fn run_with_stress(
         .unwrap_or_else(|e| panic!("{e}"))
         .expect("stress enabled");
     let mut r = run_thermal(&ctx(), &s).unwrap_or_else(|e| panic!("{e}"));
-    let out = cases::thermal::stress::stress_pass(&ctx(), &s, &mut r, &mut plan)
+    let out = cases::thermal::stress::stress_pass(&ctx(), &s, &mut r, &mut plan, None)
         .unwrap_or_else(|e| panic!("{e}"));
     (s, r, out)
 }

@@ -502,30 +502,27 @@ fn elastic_error(ctx: &CaseContext, geometry: Geometry, e: SolverError) -> CaseE
 }
 
 /// Whether the elastic Cholesky factor, estimated as d² × the `conduction_values` of
-/// the conduction factor at 8 B each, exceeds `limit` bytes: the rule of
-/// `stress.linear = "auto"`, shared by the run and the estimate before it.
+/// the conduction factor at 8 B each, exceeds `limit` bytes: the first test of
+/// `stress.linear = "auto"`, which the estimate applies before the run
+/// ([`StressPlan::decide_linear`]).
 pub fn elastic_factor_exceeds(dim: usize, conduction_values: usize, limit: u64) -> bool {
     let d = dim as f64;
     8.0 * d * d * conduction_values as f64 > limit as f64
 }
 
 impl StressPlan {
-    /// With `stress.linear = "auto"`: take multigrid CG at once when the elastic factor,
-    /// estimated as d² × the conduction factor's `conduction_factor_values` (as the
-    /// estimate before the run does), would not fit the factor limit, so that the
-    /// symbolic analysis of the large K is not made only to be dropped. Otherwise (or
-    /// without a conduction factor) the elastic solver decides on its own analysis.
-    pub fn decide_linear(&mut self, conduction_factor_values: Option<usize>) {
-        if let (
-            ElasticLinear::Auto {
-                tolerance,
-                factor_limit,
-            },
-            Some(values),
-        ) = (self.linear, conduction_factor_values)
-        {
-            if elastic_factor_exceeds(self.idealisation.dim(), values, factor_limit) {
-                self.linear = ElasticLinear::Multigrid { tolerance };
+    /// With `stress.linear = "auto"`: take the solver the estimate before the run chose
+    /// (multigrid CG when the elastic factor, d² × the conduction factor, would not fit
+    /// the factor limit, or the stress pass with it not `solver.memory_limit_gb`), so
+    /// that the symbolic analysis of a K too large to factorise is not made only to be
+    /// dropped. `None` (no estimate) leaves the choice to the elastic solver, on its own
+    /// analysis of K.
+    pub fn decide_linear(&mut self, estimated: Option<&str>) {
+        if let ElasticLinear::Auto { tolerance, .. } = self.linear {
+            match estimated {
+                Some("multigrid") => self.linear = ElasticLinear::Multigrid { tolerance },
+                Some(_) => self.linear = ElasticLinear::Cholesky,
+                None => {}
             }
         }
     }

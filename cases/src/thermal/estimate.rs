@@ -11,14 +11,19 @@
 //!      + N c_s (|L| + nnz(A))                    N steps of two triangular solves + products
 //!      + stress: s (c_a E g p² d + c_f d³ W) + m c_s d² |L|   (d dofs per node, m stress
 //!        times; s = 1, or 1 + m with an E(T) table, which refactorises at every time)
-//!   mem ≈ 1.3 (8 |L| + 14 (nnz(A) + n) + 8 n (F + 4)  (+ 8 d² |L| + 6 d² nnz(A) with stress)) + 20 MB
+//!   mem ≈ max(1.3 (8 |L| + 14 (nnz(A) + n) + 8 n (F + 4)) + 20 MB,   thermal pass
+//!             1.3 (8 n (F + 4) + 8 d² |L| + 6 d² nnz(A)) + 20 MB)     stress pass
 //!   out ≈ F n (3 + a) · 16 B                     F field files, a arrays per node
 //! ```
 //!
 //! nnz(A) counts both triangles; C, K, A and their pattern store the upper one (28 B per
 //! stored entry, 14 (nnz(A) + n) in all), the Newton tangent's both (28 nnz(A)).
 //! The elastic factor is estimated from the conduction one: the same pattern with d × d
-//! blocks has d² times the values and d³ times the work. With Jacobi-PCG a step costs
+//! blocks has d² times the values and d³ times the work. The thermal solver is released
+//! before the stress pass, so the peak is the larger pass. With multigrid CG for the
+//! stress (`stress.linear`, or "auto" when the elastic factor does not fit the factor
+//! limit or its pass `solver.memory_limit_gb`) the stress pass holds K, the coarse
+//! factor and 90 d n-vectors instead of the factor. With Jacobi-PCG a step costs
 //! c_p nnz(A) √n instead; with multigrid CG c_s / 16 per byte it reads
 //! (`analysis::multigrid_bytes_per_step`; a Cholesky step reads ~16 B per unit of c_s).
 //! The constants were measured on the 2-core
@@ -28,7 +33,7 @@
 use super::analysis::AutoMethod;
 use super::model::ThermalSetup;
 use super::resolve::LinearChoice;
-use super::schema::{StressTime, MAX_OUTPUT_BYTES};
+use super::schema::{StressLinear, StressTime, MAX_OUTPUT_BYTES};
 use crate::{CaseContext, CaseError};
 use serde::Serialize;
 use solver::linsolve::{Cholesky, FactorSize};
@@ -114,6 +119,8 @@ pub struct Estimate {
     pub factor_work: f64,
     /// stored entries of the conduction matrix
     pub matrix_values: usize,
+    /// with `[stress]`: the stress solver and the estimated peak of the stress pass
+    pub stress: Option<StressEstimate>,
 }
 
 /// Limits of one case's estimate.
@@ -231,6 +238,28 @@ fn estimate_analysed(
             ),
         ));
     }
+    if let (Some(st), Some(limit)) = (e.stress, e.memory_limit) {
+        if st.memory_bytes > limit as f64 {
+            let other = if st.solver == "cholesky" {
+                ", use stress.linear = \"auto\" or \"multigrid\" (no factor of K)"
+            } else {
+                ""
+            };
+            return Err(ctx.input_error(
+                "solver.memory_limit_gb",
+                format!(
+                    "the stress pass with {} is estimated at {:.2} GB on {} elastic dofs, over \
+                     solver.memory_limit_gb = {:.2}: raise it to at least {:.2}{other} or \
+                     coarsen {mesh_keys}",
+                    st.solver,
+                    st.memory_bytes / 1e9,
+                    n * s.mesh.dim(),
+                    limit as f64 / 1e9,
+                    st.memory_bytes / 1e9,
+                ),
+            ));
+        }
+    }
     let mem_limit = limits.memory_bytes;
     if e.memory_bytes > mem_limit {
         return Err(ctx.input_error(
@@ -268,6 +297,7 @@ fn estimate_analysed(
         factor_values: f.values,
         factor_work: f.flops,
         matrix_values: f.matrix_values,
+        stress: e.stress,
     };
     Ok((estimate, analysis))
 }
@@ -291,6 +321,21 @@ struct Work {
     /// "auto" falling back to multigrid CG under `solver.memory_limit_gb`: its estimated
     /// peak and the limit, bytes
     fallback_over_limit: Option<(u64, u64)>,
+    /// With `[stress]`: its solver and the estimated peak of its pass.
+    stress: Option<StressEstimate>,
+    /// `solver.memory_limit_gb` in bytes, with `solver.linear = "auto"`.
+    memory_limit: Option<u64>,
+}
+
+/// summary.json `estimate.stress`: the stress pass as the estimate sees it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct StressEstimate {
+    /// the solver of K u = f, "cholesky" or "multigrid" (`stress.linear`, "auto" decided
+    /// here: the run takes this choice)
+    pub solver: &'static str,
+    /// estimated peak memory of the stress pass (after the thermal solver is released),
+    /// bytes
+    pub memory_bytes: f64,
 }
 
 /// The cost model of the module documentation.
@@ -441,52 +486,79 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
     } else {
         1.0
     };
-    // as the elastic solver decides (solver::elastic::ElasticLinear::Auto), with the
-    // elastic factor estimated as d² × the conduction factor
+    let memory_limit = match s.linear {
+        LinearChoice::Auto { memory_limit, .. } => memory_limit,
+        _ => None,
+    };
+    // the stress pass runs after the thermal solver is dropped: it holds the kept
+    // fields, the vectors and its own solver
+    let stress_peak = |solver: f64| 1.3 * (8.0 * n * (fields as f64 + 4.0) + solver) + BASE_MEMORY;
+    // the elastic Cholesky: d² × the conduction factor's values and workspace, K on
+    // d² × the conduction matrix's stored entries
+    let chol_mem = 8.0 * d * d * lv + 6.0 * d * d * nnz;
+    // the choice of `stress.linear = "auto"` (the run takes it from here,
+    // StressPlan::decide_linear): Cholesky unless its factor would pass the factor
+    // limit or its stress pass `solver.memory_limit_gb`
     let stress_multigrid = match i.stress.linear {
-        super::schema::StressLinear::Multigrid => true,
-        super::schema::StressLinear::Cholesky => false,
-        super::schema::StressLinear::Auto => super::elastic::elastic_factor_exceeds(
-            dim as usize,
-            f.values,
-            solver::linsolve::FACTOR_MEMORY_LIMIT,
-        ),
+        StressLinear::Multigrid => true,
+        StressLinear::Cholesky => false,
+        StressLinear::Auto => {
+            super::elastic::elastic_factor_exceeds(
+                dim as usize,
+                f.values,
+                solver::linsolve::FACTOR_MEMORY_LIMIT,
+            ) || memory_limit.is_some_and(|l| stress_peak(chol_mem) > l as f64)
+        }
     };
     let (stress_s, stress_mem) = if i.stress.enabled && stress_multigrid {
-        // K on d² × the conduction matrix's stored entries (12 B each with its pattern),
-        // the coarse factor d² × the conduction coarse factor's values, 40 d n-vectors;
-        // per solve ELASTIC_MULTIGRID_ITERATIONS CG iterations of 7 mat-vecs of 12 B per
-        // entry and a coarse solve, at c_s / 16 per byte as the thermal multigrid
+        // K (12 B per stored entry with its pattern), the coarse factor d² × the
+        // conduction coarse factor's values, and 90 d n-vectors for CG, the cycle, the
+        // Galerkin setup and the recovery (measured on the laden 60 km/h sector seed:
+        // peak RSS 311 MB at 36 916 nodes and 2.14 GB at 245 718, to which this gives
+        // +2 % and +6 %; with 40 it was 17 % and 12 % low)
         let upper = d * d * f.upper_values() as f64;
         let coarse = coarse_size(s);
         let coarse_values = coarse.map_or(0.0, |c| d * d * c.values as f64);
+        // per solve ELASTIC_MULTIGRID_ITERATIONS CG iterations of 7 mat-vecs of 12 B per
+        // entry and a coarse solve, at c_s / 16 per byte as the thermal multigrid
         let per_solve = ELASTIC_MULTIGRID_ITERATIONS
             * (7.0 * 12.0 * upper + 16.0 * coarse_values + 30.0 * 8.0 * d * n);
         let coarse_work = coarse.map_or(0.0, |c| c.flops * d.powi(3));
         (
             setups * (assemble * d + c.factor * coarse_work)
                 + stress_times as f64 * c.step / 16.0 * per_solve,
-            12.0 * upper + 8.0 * coarse_values + 40.0 * 8.0 * d * n,
+            12.0 * upper + 8.0 * coarse_values + 90.0 * 8.0 * d * n,
         )
     } else if i.stress.enabled {
         (
             setups * (assemble * d + c.factor * d.powi(3) * f.flops)
                 + stress_times as f64 * c.step * d * d * lv,
-            8.0 * d * d * lv + 6.0 * d * d * nnz,
+            chol_mem,
         )
     } else {
         (0.0, 0.0)
     };
+    let stress = i.stress.enabled.then(|| StressEstimate {
+        solver: if stress_multigrid {
+            "multigrid"
+        } else {
+            "cholesky"
+        },
+        memory_bytes: stress_peak(stress_mem),
+    });
     let arrays = if i.stress.enabled { 15.0 } else { 2.0 };
     Work {
         seconds: assemble + factor + steps * step + stress_s,
         step_seconds: steps * step,
-        memory_bytes: 1.3
-            * (solver_mem + kept + matrices + 8.0 * n * (fields as f64 + 4.0) + stress_mem)
-            + BASE_MEMORY,
+        // the thermal solver is released before the stress pass: the larger of the two
+        memory_bytes: (1.3 * (solver_mem + kept + matrices + 8.0 * n * (fields as f64 + 4.0))
+            + BASE_MEMORY)
+            .max(stress.map_or(0.0, |st| st.memory_bytes)),
         output_bytes: (fields + stress_times) as f64 * n * (3.0 + arrays) * 16.0,
         fields,
         fallback_over_limit,
+        stress,
+        memory_limit,
     }
 }
 
@@ -661,6 +733,7 @@ mod tests {
             factor_values: 1,
             factor_work: 1.0,
             matrix_values: 1,
+            stress: None,
         };
         assert!(super::super::sanity::check_estimate(&e, 21.9).is_none());
         let w = super::super::sanity::check_estimate(&e, 22.1).unwrap();

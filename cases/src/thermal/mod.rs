@@ -99,7 +99,10 @@ pub fn run(
     let mut result = analysis::run_thermal_analysed(ctx, &setup, Some(analysis))?;
     let mut warnings = sanity::check(ctx, &setup, &result)?;
     let stress = match plan.as_mut() {
-        Some(p) => Some(stress::stress_pass(ctx, &setup, &mut result, p)?),
+        Some(p) => {
+            let estimated = estimate.stress.map(|st| st.solver);
+            Some(stress::stress_pass(ctx, &setup, &mut result, p, estimated)?)
+        }
         None => None,
     };
     if let Some(st) = &stress {

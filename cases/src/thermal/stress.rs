@@ -223,15 +223,17 @@ fn named_components(
     }
 }
 
-/// Solve the stress problem at the requested times.
+/// Solve the stress problem at the requested times, with the stress solver the
+/// estimate chose (`estimated`, "cholesky" or "multigrid", for `stress.linear = "auto"`).
 pub fn stress_pass(
     ctx: &CaseContext,
     s: &ThermalSetup,
     result: &mut ThermalResult,
     prepared: &mut Prepared,
+    estimated: Option<&str>,
 ) -> Result<StressOutputs, CaseError> {
     let plan = &mut prepared.plan;
-    plan.decide_linear(result.linear.factor_values);
+    plan.decide_linear(estimated);
     let clock = Instant::now();
     plan.factorise()?;
     prepared.setup_seconds += clock.elapsed().as_secs_f64();

@@ -614,6 +614,61 @@ fn memory_limit_below_every_solver_is_refused() {
     }
 }
 
+/// `stress.linear = "auto"` weighs `solver.memory_limit_gb` too: the estimate takes the
+/// elastic Cholesky without a limit, multigrid CG under a limit between the two stress
+/// passes' estimated peaks, and refuses a limit below even multigrid's, naming the key;
+/// an explicit `stress.linear = "cholesky"` over the limit is refused with the hint.
+#[test]
+fn memory_limit_decides_the_stress_solver() {
+    use super::resolve::LinearChoice;
+    let estimate = |stress: &str, limit: Option<f64>| {
+        let text = vehicle(
+            "sector3d",
+            "",
+            &format!(
+                "[sector]\nholes = []\n[stress]\nenabled = true\ntimes = [\"stop\"]\n{stress}"
+            ),
+        );
+        let mut setup = super::setup(&ctx(), &text).unwrap();
+        setup.linear = LinearChoice::Auto {
+            tolerance: 1e-12,
+            dof_cap: None,
+            memory_limit: limit.map(|b| b as u64),
+        };
+        super::estimate::estimate(&ctx(), &setup)
+    };
+    let peak = |stress: &str| {
+        let st = estimate(stress, None).unwrap().stress.unwrap();
+        (st.solver, st.memory_bytes)
+    };
+    let (auto, _) = peak("");
+    let (chol_name, chol) = peak("linear = \"cholesky\"");
+    let (mg_name, mg) = peak("linear = \"multigrid\"");
+    assert_eq!(
+        (auto, chol_name, mg_name),
+        ("cholesky", "cholesky", "multigrid")
+    );
+    assert!(mg < 0.7 * chol, "{mg} {chol}");
+    // the thermal solvers fit far below the stress pass on the 3-dof elastic system
+    let between = (mg + chol) / 2.0;
+    let st = estimate("", Some(between)).unwrap().stress.unwrap();
+    assert_eq!(st.solver, "multigrid");
+    assert_eq!(st.memory_bytes, mg);
+    for (stress, limit, hint) in [
+        ("", 0.9 * mg, false),
+        ("linear = \"cholesky\"", between, true),
+    ] {
+        match estimate(stress, Some(limit)) {
+            Err(CaseError::Input { key, reason, .. }) => {
+                assert_eq!(key, "solver.memory_limit_gb", "{reason}");
+                assert!(reason.contains("stress pass"), "{reason}");
+                assert_eq!(reason.contains("stress.linear"), hint, "{reason}");
+            }
+            other => panic!("expected the memory limit refused, got {other:?}"),
+        }
+    }
+}
+
 /// `solver.memory_limit_gb` outside [0.01, 1e4] GB is refused naming the key.
 #[test]
 fn memory_limit_out_of_range_is_refused() {
