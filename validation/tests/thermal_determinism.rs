@@ -16,7 +16,9 @@
 //! layer, r_e 110 mm, 261 kg from 60 km/h) cover the sector mesher and the 3D paths: a duty
 //! cycle on the nonlinear path (AISI 304 k(T), c(T) tables and radiation, Newton with the
 //! LU tangent; 4 brake + 2 cooling steps) and a constant-property run on the linear path
-//! with the stress pass (6 steps, stress at the stop). Tolerance: none (bit-for-bit).
+//! with the stress pass (6 steps, stress at the stop), the latter also with multigrid CG for
+//! both the thermal steps and the stress solve; the planar strip case also runs with each
+//! `solver.linear` (40 steps). Tolerance: none (bit-for-bit).
 
 use std::path::Path;
 
@@ -132,7 +134,7 @@ fn one_and_four_threads_give_identical_outputs_for_every_solver() {
     let text = cases::batch::seed_text("strip2d-ci-191kg-r55-60kmph-planar");
     assert!(!text.contains("[solver]"), "{text}");
     let tmp = tempfile::tempdir().unwrap();
-    for linear in ["cholesky", "cholesky_f32", "pcg"] {
+    for linear in ["cholesky", "cholesky_f32", "multigrid", "pcg"] {
         let case = tmp.path().join(format!("{linear}.toml"));
         std::fs::write(
             &case,
@@ -282,4 +284,21 @@ fn one_and_four_threads_give_identical_outputs_sector_nonlinear_duty_cycle() {
 fn one_and_four_threads_give_identical_outputs_sector_linear_with_stress() {
     let s = check_text("sector-linear-stress", SECTOR_LINEAR_STRESS, true);
     assert_eq!(s["thermal_solver"]["path"], "linear", "{s}");
+}
+
+/// The same sector with multigrid CG for both the thermal steps and the stress solve
+/// (no factor of the fine matrices): the same bits with 1 and 4 threads.
+#[test]
+fn one_and_four_threads_give_identical_outputs_sector_multigrid_with_stress() {
+    // [stress] is the last table of the case
+    let text = format!(
+        "{SECTOR_LINEAR_STRESS}linear = \"multigrid\"\n\n[solver]\nlinear = \"multigrid\"\n"
+    );
+    let s = check_text("sector-multigrid-stress", &text, true);
+    assert_eq!(s["stress"]["linear_solver"], "pcg-two-level", "{s}");
+    assert!(
+        s["stress"]["iterations_per_solve"].as_f64().unwrap() > 1.0,
+        "{s}"
+    );
+    assert_eq!(s["linear_choice"]["method"], "pcg-two-level", "{s}");
 }
