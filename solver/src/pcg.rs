@@ -88,6 +88,10 @@ pub struct Pcg {
     upper: Option<Arc<SparsePattern>>,
     factor32: Option<CholeskyF32>,
     two_level: Option<TwoLevel>,
+    /// With the f32 factor: the two-level cycle that takes over if the factor breaks
+    /// down ([`Pcg::or_two_level_on_breakdown`]), and the breakdown once it happened.
+    fallback: Option<TwoLevel>,
+    breakdown: Option<String>,
     /// The solution before `guess`, for `extrapolate`.
     previous: Option<Vec<f64>>,
     /// The solution before `previous`, for `extrapolation_order` 2.
@@ -120,6 +124,8 @@ impl Default for Pcg {
             upper: None,
             factor32: None,
             two_level: None,
+            fallback: None,
+            breakdown: None,
             previous: None,
             older: None,
             extrapolation_order: 2,
@@ -206,6 +212,17 @@ impl Pcg {
             two_level: Some(two_level),
             ..Self::default()
         }
+    }
+    /// With the f32 factor: when its factorisation breaks down (a non-positive pivot in
+    /// single precision, [`SolverError::SinglePrecision`]), continue with `two_level`
+    /// as the preconditioner instead of failing. Nothing of it is set up before that.
+    pub fn or_two_level_on_breakdown(mut self, two_level: TwoLevel) -> Self {
+        self.fallback = Some(two_level);
+        self
+    }
+    /// The message of the f32 factor's breakdown, when the two-level cycle took over.
+    pub fn breakdown(&self) -> Option<&str> {
+        self.breakdown.as_deref()
     }
     /// The two-level preconditioner, if that is the one used.
     pub fn two_level(&self) -> Option<&TwoLevel> {
@@ -332,9 +349,22 @@ impl Pcg {
         self.diag_pos = diag_pos;
         self.inv_diag = inv_diag;
         if self.preconditioner == Preconditioner::CholeskyF32 {
-            self.factor32
+            match self
+                .factor32
                 .get_or_insert_with(CholeskyF32::new)
-                .factorize(a)?;
+                .factorize(a)
+            {
+                Err(SolverError::SinglePrecision(msg)) if self.fallback.is_some() => {
+                    // the failed factor's values go before the cycle is set up
+                    self.factor32 = None;
+                    let mut two_level = self.fallback.take().expect("checked");
+                    two_level.prepare(a, &self.inv_diag)?;
+                    self.two_level = Some(two_level);
+                    self.preconditioner = Preconditioner::TwoLevel;
+                    self.breakdown = Some(msg);
+                }
+                other => other?,
+            }
         }
         if self.guess.as_ref().is_some_and(|g| g.len() != n) {
             self.guess = None;
@@ -956,6 +986,46 @@ mod tests {
             .as_ref()
             .is_some_and(|a| a.pattern.triangles() == Triangles::Upper));
         assert_eq!(p.iteration_count().map(|c| c.0), Some(12));
+    }
+
+    /// A step matrix whose entries overflow f32 (the sector's A scaled by 1e39): the f32
+    /// factor breaks down with [`SolverError::SinglePrecision`]; with
+    /// [`Pcg::or_two_level_on_breakdown`] the two-level cycle takes over and the solve
+    /// equals Cholesky's to 1e-9 relative.
+    #[test]
+    fn f32_breakdown_falls_back_to_the_two_level_cycle() {
+        use crate::pmg::{CoarseMap, TwoLevel};
+        let (sys, n, mesh) = heat_system_and_mesh();
+        let dt = 3.0 / 40.0;
+        let mut a = SymMatrix::combine(1.0 / dt, &sys.capacity, 1.0, &sys.stiffness);
+        a.values.iter_mut().for_each(|v| *v *= 1e39);
+        let mut b = step(&sys, dt, 0.0, &vec![300.0; n]);
+        b.iter_mut().for_each(|v| *v *= 1e39);
+        let mut direct = b.clone();
+        let mut chol = Cholesky::new();
+        chol.factorize(&a).unwrap();
+        chol.solve_in_place(&mut direct).unwrap();
+        let mut bare = Pcg::with_preconditioner(Preconditioner::CholeskyF32);
+        match bare.factorize(&a) {
+            Err(SolverError::SinglePrecision(_)) => {}
+            other => panic!("expected the f32 factor to break down, got {other:?}"),
+        }
+        let mut p = Pcg::with_preconditioner(Preconditioner::CholeskyF32)
+            .or_two_level_on_breakdown(TwoLevel::new(CoarseMap::from_mesh(&mesh).unwrap()));
+        p.tolerance = 1e-12;
+        p.factorize(&a).unwrap();
+        assert_eq!(p.name(), "pcg-two-level");
+        assert!(p.breakdown().is_some() && p.factor32.is_none());
+        let mut x = b.clone();
+        p.solve_in_place(&mut x).unwrap();
+        let d = relative_difference(&direct, &x);
+        assert!(d < 1e-9, "{d}");
+        // a factor that does not break down keeps the f32 preconditioner
+        let a1 = SymMatrix::combine(1.0 / dt, &sys.capacity, 1.0, &sys.stiffness);
+        let mut q = Pcg::with_preconditioner(Preconditioner::CholeskyF32)
+            .or_two_level_on_breakdown(TwoLevel::new(CoarseMap::from_mesh(&mesh).unwrap()));
+        q.factorize(&a1).unwrap();
+        assert_eq!((q.name(), q.breakdown()), ("pcg-cholesky-f32", None));
     }
 
     #[test]

@@ -490,11 +490,18 @@ fn choose_solver(
         pcg.tolerance = tolerance;
         Box::new(pcg)
     };
-    // the f32 factor takes over the analysed `Cholesky` (no second AMD ordering)
-    let f32_cg = |tolerance: f64, analysed: Cholesky| -> Box<dyn LinearSolver> {
+    // the f32 factor takes over the analysed `Cholesky` (no second AMD ordering); with
+    // `fallback` ("auto"), the two-level cycle on the corner field of `mesh` takes over
+    // if the f32 factor breaks down
+    let f32_cg = |tolerance: f64, analysed: Cholesky, fallback: bool| -> Box<dyn LinearSolver> {
         let mut pcg = solver::pcg::Pcg::with_f32_factor(
             solver::linsolve::CholeskyF32::from_analysis(analysed),
         );
+        if fallback {
+            if let Ok(map) = CoarseMap::from_mesh(mesh) {
+                pcg = pcg.or_two_level_on_breakdown(TwoLevel::new(map));
+            }
+        }
         pcg.tolerance = tolerance;
         pcg.extrapolate = true;
         Box::new(pcg)
@@ -533,7 +540,7 @@ fn choose_solver(
             let size = chol.analyse(pattern)?;
             report.set_factor(&size, scheme);
             report.reason = "solver.linear = \"cholesky_f32\"".into();
-            f32_cg(tolerance, chol)
+            f32_cg(tolerance, chol, false)
         }
         LinearChoice::Cholesky => {
             let mut chol = cholesky();
@@ -558,7 +565,7 @@ fn choose_solver(
                     keep(&mut chol, &size, &mut report);
                     Box::new(chol)
                 }
-                AutoMethod::CholeskyF32 => f32_cg(tolerance, chol),
+                AutoMethod::CholeskyF32 => f32_cg(tolerance, chol, true),
                 AutoMethod::Multigrid => {
                     // the fine analysis is not needed any more
                     drop(chol);
@@ -1298,6 +1305,18 @@ pub fn run_thermal_analysed(
         .iteration_count()
         .filter(|c| c.0 > 0)
         .map(|(solves, iterations)| iterations as f64 / solves as f64);
+    // "auto"'s f32 factor broke down and the two-level cycle took over
+    let solver_name = if chosen.name() != solver_name {
+        linear.reason = format!(
+            "{}; the single-precision factor broke down, so CG \
+             continued with the two-level multigrid cycle",
+            linear.reason
+        );
+        linear.method = chosen.name();
+        chosen.name()
+    } else {
+        solver_name
+    };
     Ok(rec.into_result(dt, energy, timing, solver_name, path, linear, duty))
 }
 
