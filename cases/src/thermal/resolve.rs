@@ -340,6 +340,23 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
     if let Some(gb) = c.solver.memory_limit_gb {
         check_range(ctx, "solver.memory_limit_gb", gb, 0.01, 1e4, "GB")?;
     }
+    // the keys that steer "auto" do not belong beside a solver named outright
+    if c.solver.linear != LinearName::Auto {
+        for (key, given) in [
+            ("solver.memory_limit_gb", c.solver.memory_limit_gb.is_some()),
+            (
+                "solver.auto_cholesky_limit",
+                c.solver.auto_cholesky_limit.is_some(),
+            ),
+        ] {
+            if given {
+                return Err(ctx.input_error(
+                    key,
+                    "applies to solver.linear = \"auto\" only: drop it, or let \"auto\" choose",
+                ));
+            }
+        }
+    }
     Ok(Resolved {
         name: c.name.clone(),
         disc_dims: c.disc.clone(),

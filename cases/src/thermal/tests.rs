@@ -669,12 +669,41 @@ fn memory_limit_decides_the_stress_solver() {
     }
 }
 
-/// `solver.memory_limit_gb` outside [0.01, 1e4] GB is refused naming the key.
+/// `solver.memory_limit_gb` outside [0.01, 1e4] GB is refused naming the key, and so
+/// are it and `solver.auto_cholesky_limit` beside a solver named outright (they steer
+/// "auto" only; before, they were ignored).
 #[test]
 fn memory_limit_out_of_range_is_refused() {
     let text = vehicle("strip2d", "", "[solver]\nmemory_limit_gb = 0.001\n");
     let (k, reason) = input_error(parse(ThermalKind::Strip, &text));
     assert_eq!(k, "solver.memory_limit_gb", "{reason}");
+    for (linear, extra, key) in [
+        (
+            "cholesky",
+            "memory_limit_gb = 2.0",
+            "solver.memory_limit_gb",
+        ),
+        (
+            "multigrid",
+            "auto_cholesky_limit = 10",
+            "solver.auto_cholesky_limit",
+        ),
+    ] {
+        let text = vehicle(
+            "strip2d",
+            "",
+            &format!("[solver]\nlinear = \"{linear}\"\n{extra}\n"),
+        );
+        let (k, reason) = input_error(parse(ThermalKind::Strip, &text));
+        assert_eq!(k, key, "{reason}");
+        assert!(reason.contains("\"auto\" only"), "{reason}");
+    }
+    let text = vehicle(
+        "strip2d",
+        "",
+        "[solver]\nlinear = \"auto\"\nmemory_limit_gb = 2.0\nauto_cholesky_limit = 10\n",
+    );
+    parse(ThermalKind::Strip, &text).unwrap();
 }
 
 /// Fuzzing findings: each was accepted and failed late without a key.
