@@ -332,7 +332,7 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
     check_range(
         ctx,
         "solver.pcg_tolerance",
-        c.solver.pcg_tolerance,
+        c.solver.tolerance(),
         1e-15,
         1e-6,
         "",
@@ -340,8 +340,15 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
     if let Some(gb) = c.solver.memory_limit_gb {
         check_range(ctx, "solver.memory_limit_gb", gb, 0.01, 1e4, "GB")?;
     }
-    // the keys that steer "auto" do not belong beside a solver named outright
+    // keys for a solver other than the one named do not belong
     if c.solver.linear != LinearName::Auto {
+        if c.solver.linear == LinearName::Cholesky && c.solver.pcg_tolerance.is_some() {
+            return Err(ctx.input_error(
+                "solver.pcg_tolerance",
+                "applies to the CG solvers (solver.linear = \"auto\", \"cholesky_f32\", \
+                 \"multigrid\", \"pcg\") only; \"cholesky\" solves directly",
+            ));
+        }
         for (key, given) in [
             ("solver.memory_limit_gb", c.solver.memory_limit_gb.is_some()),
             (
@@ -919,16 +926,16 @@ impl LinearChoice {
         match spec.linear {
             LinearName::Cholesky => LinearChoice::Cholesky,
             LinearName::CholeskyF32 => LinearChoice::CholeskyF32 {
-                tolerance: spec.pcg_tolerance,
+                tolerance: spec.tolerance(),
             },
             LinearName::Multigrid => LinearChoice::Multigrid {
-                tolerance: spec.pcg_tolerance,
+                tolerance: spec.tolerance(),
             },
             LinearName::Pcg => LinearChoice::Pcg {
-                tolerance: spec.pcg_tolerance,
+                tolerance: spec.tolerance(),
             },
             LinearName::Auto => LinearChoice::Auto {
-                tolerance: spec.pcg_tolerance,
+                tolerance: spec.tolerance(),
                 dof_cap: spec.auto_cholesky_limit,
                 memory_limit: spec.memory_limit_gb.map(|gb| (gb * 1e9) as u64),
             },

@@ -545,9 +545,10 @@ pub enum LinearName {
 pub struct SolverSpec {
     #[serde(default)]
     pub linear: LinearName,
-    /// relative residual of PCG, default 1e-12
-    #[serde(default = "d_pcg_tol")]
-    pub pcg_tolerance: f64,
+    /// relative residual of the CG solvers, default 1e-12 ([`SolverSpec::tolerance`]);
+    /// refused with `linear = "cholesky"`, which has no CG
+    #[serde(default)]
+    pub pcg_tolerance: Option<f64>,
     /// "auto": multigrid-preconditioned CG above this many dofs even when a factor
     /// fits (an explicit cap; default none).
     #[serde(default)]
@@ -558,14 +559,20 @@ pub struct SolverSpec {
     #[serde(default)]
     pub memory_limit_gb: Option<f64>,
 }
-fn d_pcg_tol() -> f64 {
-    1e-12
+/// The default `solver.pcg_tolerance`.
+pub const PCG_TOLERANCE: f64 = 1e-12;
+
+impl SolverSpec {
+    /// `pcg_tolerance`, or its default.
+    pub fn tolerance(&self) -> f64 {
+        self.pcg_tolerance.unwrap_or(PCG_TOLERANCE)
+    }
 }
 impl Default for SolverSpec {
     fn default() -> Self {
         SolverSpec {
             linear: LinearName::Auto,
-            pcg_tolerance: d_pcg_tol(),
+            pcg_tolerance: None,
             auto_cholesky_limit: None,
             memory_limit_gb: None,
         }

@@ -671,7 +671,8 @@ fn memory_limit_decides_the_stress_solver() {
 
 /// `solver.memory_limit_gb` outside [0.01, 1e4] GB is refused naming the key, and so
 /// are it and `solver.auto_cholesky_limit` beside a solver named outright (they steer
-/// "auto" only; before, they were ignored).
+/// "auto" only), and `solver.pcg_tolerance` with "cholesky" (no CG); before, they were
+/// ignored.
 #[test]
 fn memory_limit_out_of_range_is_refused() {
     let text = vehicle("strip2d", "", "[solver]\nmemory_limit_gb = 0.001\n");
@@ -688,6 +689,7 @@ fn memory_limit_out_of_range_is_refused() {
             "auto_cholesky_limit = 10",
             "solver.auto_cholesky_limit",
         ),
+        ("cholesky", "pcg_tolerance = 1e-10", "solver.pcg_tolerance"),
     ] {
         let text = vehicle(
             "strip2d",
@@ -696,7 +698,15 @@ fn memory_limit_out_of_range_is_refused() {
         );
         let (k, reason) = input_error(parse(ThermalKind::Strip, &text));
         assert_eq!(k, key, "{reason}");
-        assert!(reason.contains("\"auto\" only"), "{reason}");
+        assert!(reason.contains("only"), "{reason}");
+    }
+    for linear in ["auto", "cholesky_f32", "multigrid", "pcg"] {
+        let text = vehicle(
+            "strip2d",
+            "",
+            &format!("[solver]\nlinear = \"{linear}\"\npcg_tolerance = 1e-10\n"),
+        );
+        parse(ThermalKind::Strip, &text).unwrap();
     }
     let text = vehicle(
         "strip2d",
