@@ -7,7 +7,7 @@
 //! 1 % of max|σ_θ| on a coarse unstructured mesh of 6 mm cells; measured 0.59 %).
 
 use crate::stress_common::*;
-use cases::thermal::elastic::{prepare, StressArrays};
+use cases::thermal::elastic::{prepare, StressArrays, StressPlan};
 use cases::thermal::schema::{StressSection, StressTime as TimeSpec};
 use cases::{CaseContext, CaseError};
 use mesh::sector::{sector, SectorSpec};
@@ -213,6 +213,16 @@ fn sector_mesh(half_thickness: f64) -> mesh::Mesh {
 }
 
 /// Polar components (σ_rr, σ_θθ) of a nodal tensor at x.
+/// The solid stress plan of a sector `mesh` for the `[stress]` table `text`, 300 K
+/// initial temperature.
+fn solid_plan(
+    mesh: &mesh::Mesh,
+    mat: &materials::Material,
+    text: &str,
+) -> Result<StressPlan, CaseError> {
+    prepare(&ctx(), &section(text), mesh, Geometry::Solid, mat, 300.0)
+}
+
 fn polar(s: &[f64; 6], x: &[f64; 3]) -> (f64, f64) {
     let t = x[1].atan2(x[0]);
     let (c, sn) = (t.cos(), t.sin());
@@ -228,15 +238,7 @@ fn sector_defaults_give_free_expansion_with_skew_cut_face() {
     let mesh = sector_mesh(h);
     let mat = cast_iron();
     let (e, al) = (mat.young_modulus.unwrap(), mat.thermal_expansion.unwrap());
-    let mut plan = prepare(
-        &ctx(),
-        &section("enabled = true"),
-        &mesh,
-        Geometry::Solid,
-        &mat,
-        300.0,
-    )
-    .unwrap();
+    let mut plan = solid_plan(&mesh, &mat, "enabled = true").unwrap();
     println!(
         "sector: {} nodes, constraints {:?}",
         mesh.num_nodes(),
@@ -299,15 +301,7 @@ fn sector_thin_disc_matches_timoshenko_goodier() {
         poisson: nu,
         alpha: al,
     };
-    let mut plan = prepare(
-        &ctx(),
-        &section("enabled = true"),
-        &mesh,
-        Geometry::Solid,
-        &mat,
-        300.0,
-    )
-    .unwrap();
+    let mut plan = solid_plan(&mesh, &mat, "enabled = true").unwrap();
     let temps: Vec<f64> = mesh
         .coords
         .iter()
@@ -352,8 +346,7 @@ fn sector_multigrid_stress_matches_cholesky() {
         .collect();
     let run = |extra: &str| {
         let text = format!("enabled = true\nhub_constraint = true\n{extra}");
-        let mut plan =
-            prepare(&ctx(), &section(&text), &mesh, Geometry::Solid, &mat, 300.0).unwrap();
+        let mut plan = solid_plan(&mesh, &mat, &text).unwrap();
         let f = plan.solve(&temps).unwrap();
         let (name, count) = plan.factorise().unwrap().linear_solver();
         (f, name, count)
@@ -393,26 +386,15 @@ fn sector_multigrid_stress_matches_cholesky() {
         (Some("cholesky"), "cholesky"),
         (None, "cholesky"),
     ] {
-        let mut plan = prepare(
-            &ctx(),
-            &section("enabled = true"),
-            &mesh,
-            Geometry::Solid,
-            &mat,
-            300.0,
-        )
-        .unwrap();
+        let mut plan = solid_plan(&mesh, &mat, "enabled = true").unwrap();
         plan.decide_linear(estimated);
         assert_eq!(plan.factorise().unwrap().linear_solver().0, name);
     }
     // an unknown or misplaced key is refused
-    let e = prepare(
-        &ctx(),
-        &section("enabled = true\nlinear = \"cholesky\"\npcg_tolerance = 1e-9"),
+    let e = solid_plan(
         &mesh,
-        Geometry::Solid,
         &mat,
-        300.0,
+        "enabled = true\nlinear = \"cholesky\"\npcg_tolerance = 1e-9",
     )
     .err()
     .expect("pcg_tolerance without multigrid");

@@ -270,6 +270,15 @@ fn two_cells() -> Mesh {
     }
 }
 
+/// The bar of [`two_cells`] held at both ends in x and everywhere in y.
+fn restrained_bar() -> [Constraint; 3] {
+    [
+        Constraint::component("left", 0, 0.0),
+        Constraint::component("right", 0, 0.0),
+        Constraint::component("all", 1, 0.0),
+    ]
+}
+
 /// A temperature jump between cells: a plane-stress bar of a hot half (ΔT, x < 2) and a
 /// cold half, ends held in x, u_y = 0 everywhere. The exact solution is piecewise linear
 /// in x (in the element space): σ_xx = −EαΔT / (2(1 − ν)) in both halves, the interface
@@ -281,11 +290,7 @@ fn two_cells() -> Mesh {
 fn cellwise_temperature_jump_in_a_restrained_bar() {
     let mesh = two_cells();
     let ideal = Idealisation::PlaneStress { thickness: 1.0 };
-    let c = [
-        Constraint::component("left", 0, 0.0),
-        Constraint::component("right", 0, 0.0),
-        Constraint::component("all", 1, 0.0),
-    ];
+    let c = restrained_bar();
     let mut s = ElasticSolver::new(&mesh, ideal, MAT, &c, 3).unwrap();
     let dt = 100.0;
     let cell_t: Vec<f64> = (0..16)
@@ -347,11 +352,7 @@ fn cellwise_temperature_jump_in_a_restrained_bar() {
 fn auto_takes_multigrid_when_the_factor_does_not_fit() {
     let mesh = two_cells();
     let ideal = Idealisation::PlaneStress { thickness: 1.0 };
-    let c = [
-        Constraint::component("left", 0, 0.0),
-        Constraint::component("right", 0, 0.0),
-        Constraint::component("all", 1, 0.0),
-    ];
+    let c = restrained_bar();
     let dt = 100.0;
     let cell_t: Vec<f64> = (0..16)
         .map(|i| if i < 8 { 300.0 + dt } else { 300.0 })
