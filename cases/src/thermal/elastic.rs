@@ -553,7 +553,7 @@ impl StressPlan {
                         (&one, &[])
                     }
                 };
-            let solver = ElasticSolver::with_cell_tables_using(
+            let solver = ElasticSolver::with_cell_tables(
                 mesh,
                 *idealisation,
                 mats,

@@ -183,6 +183,7 @@ impl ElasticSolver {
             &[],
             constraints,
             cell_points,
+            ElasticLinear::Cholesky,
         )
     }
 
@@ -207,33 +208,15 @@ impl ElasticSolver {
             cell_material,
             constraints,
             cell_points,
-        )
-    }
-
-    /// [`ElasticSolver::with_cell_materials`] with each material's own E(T), α(T)
-    /// tables: cell e has `materials[cell_material[e]]` (an empty `cell_material`: every
-    /// cell `materials[0]`). With any E table each solve refactorises K.
-    pub fn with_cell_tables(
-        mesh: &Mesh,
-        idealisation: Idealisation,
-        materials: &[(ElasticMaterial, ElasticTables)],
-        cell_material: &[usize],
-        constraints: &[Constraint],
-        cell_points: usize,
-    ) -> Result<Self, SolverError> {
-        Self::with_cell_tables_using(
-            mesh,
-            idealisation,
-            materials,
-            cell_material,
-            constraints,
-            cell_points,
             ElasticLinear::Cholesky,
         )
     }
 
-    /// [`ElasticSolver::with_cell_tables`], solving with `linear`.
-    pub fn with_cell_tables_using(
+    /// [`ElasticSolver::with_cell_materials`] with each material's own E(T), α(T)
+    /// tables, solving with `linear`: cell e has `materials[cell_material[e]]` (an empty
+    /// `cell_material`: every cell `materials[0]`). With any E table each solve
+    /// refactorises K.
+    pub fn with_cell_tables(
         mesh: &Mesh,
         idealisation: Idealisation,
         materials: &[(ElasticMaterial, ElasticTables)],

@@ -365,7 +365,7 @@ fn auto_takes_multigrid_when_the_factor_does_not_fit() {
         };
         let mats = [(MAT, ElasticTables::default())];
         let mut s =
-            ElasticSolver::with_cell_tables_using(&mesh, ideal, &mats, &[], &c, 3, linear).unwrap();
+            ElasticSolver::with_cell_tables(&mesh, ideal, &mats, &[], &c, 3, linear).unwrap();
         assert_eq!(s.linear_solver().0, name);
         let f = s.solve_cellwise(&cell_t, 300.0).unwrap();
         for (p, x) in mesh.coords.iter().enumerate() {
