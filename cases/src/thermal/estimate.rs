@@ -517,7 +517,11 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
         // peak RSS 311 MB at 36 916 nodes and 2.14 GB at 245 718, to which this gives
         // +2 % and +6 %; with 40 it was 17 % and 12 % low)
         let upper = d * d * f.upper_values() as f64;
-        let coarse = coarse_size(s);
+        // the thermal multigrid's coarse analysis when it has one (the same corner map)
+        let coarse = match &method {
+            Method::Multigrid(Some(c)) => Some(*c),
+            _ => coarse_size(s),
+        };
         let coarse_values = coarse.map_or(0.0, |c| d * d * c.values as f64);
         // per solve ELASTIC_MULTIGRID_ITERATIONS CG iterations of 7 mat-vecs of 12 B per
         // entry and a coarse solve, at c_s / 16 per byte as the thermal multigrid
