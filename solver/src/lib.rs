@@ -5,6 +5,8 @@
 //!   layer of the `mesh` crate, which also does point location (see [`heat::locate`]);
 //! - [`sparse`]: shared sparsity pattern, symmetric matrices, deterministic parallel
 //!   assembly; [`linsolve`]: the linear-solver trait and the faer Cholesky behind it;
+//!   [`pcg`]: conjugate gradients with Jacobi, f32-factor and [`pmg`] multigrid
+//!   preconditioners and the [`projection`] predictor;
 //! - [`heat`]: heat-conduction kernels and assembly of the semi-discrete system
 //!   C·dT/dt + K·T = f(t); [`transient`]: θ-method, BDF2 and steady solves with an
 //!   energy ledger and an observer; [`nonlinear`]: Newton per step for k(T), ρc(T),
@@ -22,6 +24,7 @@ pub mod mapping;
 pub mod nonlinear;
 pub mod pcg;
 pub mod pmg;
+pub mod projection;
 pub mod quadrature;
 pub mod recovery;
 pub mod sparse;

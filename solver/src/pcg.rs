@@ -42,10 +42,13 @@
 //!   default sector: 43 iterations 0.38 s vs Jacobi 117 iterations 0.28 s).
 //!
 //! Warm start: the transient loop factorises once and then solves with a new b every step;
-//! the previous solution Tⁿ is the initial guess for Tⁿ⁺¹ (close, since Δt is small).
+//! the previous solution Tⁿ is the initial guess for Tⁿ⁺¹ (close, since Δt is small), or
+//! its extrapolation (`extrapolate`), or with [`Pcg::set_projection`] the A-orthogonal
+//! projection of Tⁿ⁺¹ on the span of earlier solutions ([`crate::projection`]).
 
 use crate::linsolve::{CholeskyF32, LinearSolver};
 use crate::pmg::TwoLevel;
+use crate::projection::Projection;
 use crate::sparse::{SparsePattern, SymMatrix, Triangles};
 use crate::SolverError;
 use std::sync::Arc;
@@ -110,6 +113,8 @@ pub struct Pcg {
     /// Solves and iterations since the solver was made.
     all_solves: usize,
     all_iterations: usize,
+    /// The projection predictor ([`Pcg::set_projection`]; capacity 0: off).
+    projection: Projection,
 }
 
 impl Default for Pcg {
@@ -139,6 +144,7 @@ impl Default for Pcg {
             last_residual: 0.0,
             all_solves: 0,
             all_iterations: 0,
+            projection: Projection::default(),
         }
     }
 }
@@ -244,6 +250,24 @@ impl Pcg {
     pub fn last_residual(&self) -> f64 {
         self.last_residual
     }
+    /// With `capacity` > 0 and `warm_start`, the initial guess is the A-orthogonal
+    /// projection of the solution onto the span of up to `capacity` earlier solutions
+    /// ([`crate::projection`]) instead of the extrapolation; 0 (default) turns it off.
+    /// It holds `capacity` n-vectors.
+    pub fn set_projection(&mut self, capacity: usize) {
+        self.projection = Projection::new(capacity);
+    }
+    /// Vectors in the projection basis now.
+    pub fn projection_len(&self) -> usize {
+        self.projection.len()
+    }
+
+    /// The solutions before the last two are kept: for the quadratic extrapolation and
+    /// for rebuilding the projection basis.
+    fn keeps_older(&self) -> bool {
+        (self.extrapolate && self.extrapolation_order >= 2) || self.projection.capacity() > 0
+    }
+
     /// Set the initial guess of the next solve (e.g. the state a benchmark restarts from).
     pub fn set_guess(&mut self, x: &[f64]) {
         self.guess = Some(x.to_vec());
@@ -373,6 +397,8 @@ impl Pcg {
         }
         self.total_iterations = 0;
         self.solves = 0;
+        // the basis is A-orthonormal for the previous matrix only
+        self.projection.clear();
         Ok(())
     }
 }
@@ -435,7 +461,7 @@ impl Pcg {
             b.iter_mut().for_each(|v| *v = 0.0);
             self.last_iterations = 0;
             self.last_residual = 0.0;
-            if self.extrapolate && self.extrapolation_order >= 2 {
+            if self.keeps_older() {
                 self.older = self.previous.take();
             }
             self.previous = self.guess.replace(b.to_vec());
@@ -468,6 +494,21 @@ impl Pcg {
             (Some(g), _, true) if g.len() == n => v.x.copy_from_slice(g),
             _ => v.x.iter_mut().for_each(|x| *x = 0.0),
         }
+        let mut predicted = false;
+        if self.projection.capacity() > 0 && self.warm_start {
+            if self.projection.is_empty() {
+                // (re)built from the last solutions, newest first
+                for s in [&self.guess, &self.previous, &self.older] {
+                    if let Some(s) = s.as_ref().filter(|s| s.len() == n) {
+                        self.projection.extend_with(a, s, &mut v.ap);
+                    }
+                }
+            }
+            if !self.projection.is_empty() {
+                self.projection.predict(b, &mut v.x);
+                predicted = true;
+            }
+        }
         let mut iterations = 0;
         let mut rnorm = v.true_residual(a, b);
         // Outer loop: (re)start from the true residual until it meets the target. Cycles
@@ -498,8 +539,16 @@ impl Pcg {
             });
         }
         b.copy_from_slice(&v.x);
+        if predicted {
+            if self.projection.is_full() {
+                // rebuilt at the next solve from the newest solutions
+                self.projection.clear();
+            } else {
+                self.projection.extend_with_increment(a, &v.x, &mut v.ap);
+            }
+        }
         // the oldest solution's buffer becomes the newest: no allocation per step
-        let recycled = if self.extrapolate && self.extrapolation_order >= 2 {
+        let recycled = if self.keeps_older() {
             std::mem::replace(&mut self.older, self.previous.take())
         } else {
             self.previous.take()
@@ -949,6 +998,75 @@ mod tests {
             assert!(rm.energy.residual() <= 1e-10, "{}", rm.energy.residual());
             assert!(mean(im) * 4.0 <= mean(ij), "{} vs {}", mean(im), mean(ij));
             assert_eq!(tm, on_one_thread(|| run(&mut two_level()).1));
+        }
+    }
+
+    /// The projection predictor (crate::projection) on 80 BDF2 steps of the coarse test
+    /// sector, with multigrid CG with and without prescribed dofs and Jacobi CG without:
+    /// the history equals Cholesky's to 1e-9 relative, the ledger closes to 1e-10,
+    /// the basis restarts (capacity 12 < 80 steps), the iterations fall at least 1.6×
+    /// below the extrapolation's (measured 1.96× with multigrid, 2.03× with Jacobi), and
+    /// one thread gives the same bits.
+    #[test]
+    fn projection_predictor_reproduces_the_direct_solution_in_fewer_iterations() {
+        use crate::pmg::{CoarseMap, TwoLevel};
+        use crate::transient::{Prescribed, TimeGrid};
+        let (sys, n, mesh) = heat_system_and_mesh();
+        let grid = TimeGrid {
+            start: 0.0,
+            dt: 3.0 / 80.0,
+            steps: 80,
+        };
+        let fixed: Vec<usize> = (0..n).step_by(97).collect();
+        let held = Prescribed::constant(fixed.clone(), vec![310.0; fixed.len()]);
+        let make = |multigrid: bool, projection: usize| {
+            let mut p = if multigrid {
+                Pcg::with_two_level(TwoLevel::new(CoarseMap::from_mesh(&mesh).unwrap()))
+            } else {
+                Pcg::new()
+            };
+            p.tolerance = 1e-12;
+            p.extrapolate = true;
+            p.set_projection(projection);
+            p
+        };
+        let mean = |c: (usize, usize)| c.1 as f64 / c.0 as f64;
+        for prescribed in [None, Some(&held)] {
+            let run = |solver: &mut dyn LinearSolver| bdf2_from_300(&sys, grid, prescribed, solver);
+            let (_, tc) = run(&mut Cholesky::new());
+            // Jacobi (slow in a debug build) on the free case only
+            let solvers: &[bool] = if prescribed.is_some() {
+                &[true]
+            } else {
+                &[true, false]
+            };
+            for &multigrid in solvers {
+                let mut plain = make(multigrid, 0);
+                run(&mut plain);
+                let mut projected = make(multigrid, 12);
+                let (rp, tp) = run(&mut projected);
+                let d = relative_difference(&tc, &tp);
+                let (ip, i0) = (
+                    mean(projected.iteration_count().unwrap()),
+                    mean(plain.iteration_count().unwrap()),
+                );
+                println!(
+                    "projection 12, {} CG, prescribed {}: max |T − T_chol| / max T = {d:.2e}, \
+                     ledger {:.2e}, iterations per solve {ip:.2} (extrapolation {i0:.2}), \
+                     basis at the end {}",
+                    if multigrid { "multigrid" } else { "Jacobi" },
+                    prescribed.is_some(),
+                    rp.energy.residual(),
+                    projected.projection_len()
+                );
+                assert!(d < 1e-9, "{d}");
+                assert!(rp.energy.residual() <= 1e-10, "{}", rp.energy.residual());
+                assert!(ip * 1.6 <= i0, "{ip} vs {i0}");
+                assert!(projected.projection_len() <= 12);
+                if multigrid {
+                    assert_eq!(tp, on_one_thread(|| run(&mut make(multigrid, 12)).1));
+                }
+            }
         }
     }
 
