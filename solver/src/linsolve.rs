@@ -217,13 +217,23 @@ impl FactorSize {
     /// itself: 8 · values plus faer's workspace with `f32 = false`; its f32 copy of A
     /// (4 B per stored entry), [`FactorSize::f32_bytes`] with `f32 = true`.
     pub fn peak_bytes(&self, f32: bool) -> u64 {
-        let (upper, n) = (self.upper_values(), self.dofs as u64);
-        let common = 28 * upper + 24 * 8 * n + run_bytes(self.dofs);
         if f32 {
-            common + 4 * upper + self.f32_bytes()
+            self.f32_peak_bytes(0)
         } else {
-            common + self.bytes()
+            self.common_bytes() + self.bytes()
         }
+    }
+    /// [`FactorSize::peak_bytes`] of the f32 factor with a CG projection basis of `basis`
+    /// bytes ([`crate::pcg::Pcg::set_projection`]): the basis fills during the stepping,
+    /// after the factorisation's f32 copy of A and half workspace are freed, so the peak
+    /// holds L and the larger of the two.
+    pub fn f32_peak_bytes(&self, basis: u64) -> u64 {
+        let temporaries = 4 * self.upper_values() + self.workspace_bytes as u64 / 2;
+        self.common_bytes() + 4 * self.values as u64 + temporaries.max(basis)
+    }
+    /// The pattern, C, K, A, 24 n-vectors and the rest of the run, beside the solver.
+    fn common_bytes(&self) -> u64 {
+        28 * self.upper_values() + 24 * 8 * self.dofs as u64 + run_bytes(self.dofs)
     }
 }
 

@@ -469,12 +469,15 @@ def m_load(doc, rng):
 def m_solver(doc, rng):
     if doc.get("model") in ("strip2d", "sector3d"):
         sv = doc.setdefault("solver", {})
-        c = rng.randrange(3)
+        c = rng.randrange(4)
         if c == 0:
             sv["linear"] = rng.choice(["auto", "cholesky", "cholesky_f32", "multigrid", "pcg",
                                        "amg"])
         elif c == 1:
             sv["memory_limit_gb"] = rng.choice([0.0, 0.01, 0.02, 0.05, 1.0, 1e4, 1e5, -1.0])
+        elif c == 2:
+            sv["projection"] = rng.choice([0, 1, 3, 64, 65, -1, 2.5, 10**12, "many"])
+            sv["linear"] = rng.choice(["auto", "cholesky", "cholesky_f32", "multigrid", "pcg"])
         else:
             sv["pcg_tolerance"] = rng.choice([0.0, 1e-16, 1e-15, 1e-6, 1e-3, 1.0])
             sv["linear"] = rng.choice(["cholesky_f32", "multigrid", "pcg"])

@@ -8,7 +8,7 @@
 //! ```
 
 use super::model::ThermalSetup;
-use super::resolve::{LinearChoice, Segment};
+use super::resolve::{CgSettings, LinearChoice, Segment};
 use super::schema::StressTime;
 use crate::progress::{self, Progress};
 use crate::{CaseContext, CaseError};
@@ -231,6 +231,9 @@ pub struct LinearReport {
     /// ([`multigrid_peak_bytes`], [`multigrid_bytes_per_step`]).
     pub multigrid_peak_bytes: Option<u64>,
     pub multigrid_bytes_per_step: Option<u64>,
+    /// `solver.projection`: the most earlier solutions the CG predictor projects on
+    /// (none with `linear = "cholesky"`); the estimated CG peaks count their vectors.
+    pub projection: Option<usize>,
 }
 
 /// Most bytes of earlier factorisations a duty cycle keeps: 1 GB.
@@ -253,6 +256,11 @@ pub fn kept_factor_budget(size: &FactorSize, segments: usize, memory_limit: Opti
 }
 
 impl LinearReport {
+    /// Bytes of the CG projection basis ([`CgSettings::projection_bytes`]).
+    fn basis_bytes(&self) -> u64 {
+        8 * self.projection.unwrap_or(0) as u64 * self.dofs as u64
+    }
+
     /// Record the Cholesky factor of the symbolic analysis.
     fn set_factor(&mut self, size: &FactorSize, scheme: Scheme) {
         self.factor_values = Some(size.values);
@@ -262,14 +270,19 @@ impl LinearReport {
         self.f32_factor_bytes = Some(size.f32_bytes());
         self.f32_bytes_per_step = Some(f32_bytes_per_step(size, scheme));
         self.cholesky_peak_bytes = Some(size.peak_bytes(false));
-        self.f32_peak_bytes = Some(size.peak_bytes(true));
+        self.f32_peak_bytes = Some(size.f32_peak_bytes(self.basis_bytes()));
     }
 
     /// Record the coarse level of multigrid CG and its estimates.
     fn set_multigrid(&mut self, coarse: &FactorSize, scheme: Scheme) {
         self.coarse_dofs = Some(coarse.dofs);
         self.coarse_factor_values = Some(coarse.values);
-        self.multigrid_peak_bytes = Some(multigrid_peak_bytes(self.dofs, self.matrix_nnz, coarse));
+        self.multigrid_peak_bytes = Some(multigrid_peak_bytes(
+            self.dofs,
+            self.matrix_nnz,
+            coarse,
+            self.basis_bytes(),
+        ));
         self.multigrid_bytes_per_step = Some(multigrid_bytes_per_step(
             self.dofs,
             self.matrix_nnz,
@@ -297,15 +310,24 @@ pub fn multigrid_iterations(dofs: usize) -> u64 {
 /// per stored entry), the coarse pattern and matrix (12 B per stored entry) and its
 /// factor, the prolongation and its transpose (16 B per fine dof), 36 n-vectors (of
 /// the stepping, CG, the cycle and the mat-vecs' block vectors) and the rest of the run
-/// ([`solver::linsolve::run_bytes`]).
-pub fn multigrid_peak_bytes(dofs: usize, matrix_nnz: usize, coarse: &FactorSize) -> u64 {
+/// ([`solver::linsolve::run_bytes`]). The CG projection basis of `basis` bytes fills
+/// during the stepping, after the coarse factorisation's workspace and the four vectors
+/// of the λ_max estimate are freed: the peak holds the larger of the two.
+pub fn multigrid_peak_bytes(
+    dofs: usize,
+    matrix_nnz: usize,
+    coarse: &FactorSize,
+    basis: u64,
+) -> u64 {
     let (n, upper) = (dofs as u64, (matrix_nnz + dofs) as u64 / 2);
+    let setup = coarse.workspace_bytes as u64 + 4 * 8 * n;
     28 * upper
         + 12 * coarse.upper_values()
-        + coarse.bytes()
+        + 8 * coarse.values as u64
         + 16 * n
-        + 36 * 8 * n
+        + 32 * 8 * n
         + solver::linsolve::run_bytes(dofs)
+        + setup.max(basis)
 }
 
 /// Bytes one step of multigrid CG reads: per iteration the CG mat-vec and the 2 · degree
@@ -379,9 +401,10 @@ pub fn auto_method(
     size: &FactorSize,
     scheme: Scheme,
     memory_limit: Option<u64>,
+    basis: u64,
 ) -> (AutoMethod, String) {
     let gb = |b: u64| b as f64 / 1e9;
-    let (peak64, peak32) = (size.peak_bytes(false), size.peak_bytes(true));
+    let (peak64, peak32) = (size.peak_bytes(false), size.f32_peak_bytes(basis));
     let fits = |factor: u64, peak: u64| {
         factor <= FACTOR_MEMORY_LIMIT && memory_limit.is_none_or(|l| peak <= l)
     };
@@ -479,21 +502,23 @@ fn choose_solver(
         coarse_factor_values: None,
         multigrid_peak_bytes: None,
         multigrid_bytes_per_step: None,
+        projection: choice.cg().map(|cg| cg.projection),
     };
     let keep = |chol: &mut Cholesky, size: &FactorSize, report: &mut LinearReport| {
         let bytes = kept_factor_budget(size, segments, report.memory_limit);
         chol.keep_factors(bytes);
         report.kept_factor_bytes = Some(bytes);
     };
-    let pcg = |tolerance: f64| -> Box<dyn LinearSolver> {
+    let pcg = |cg: CgSettings| -> Box<dyn LinearSolver> {
         let mut pcg = solver::pcg::Pcg::new();
-        pcg.tolerance = tolerance;
+        pcg.tolerance = cg.tolerance;
+        pcg.set_projection(cg.projection);
         Box::new(pcg)
     };
     // the f32 factor takes over the analysed `Cholesky` (no second AMD ordering); with
     // `fallback` ("auto"), the two-level cycle on the corner field of `mesh` takes over
     // if the f32 factor breaks down
-    let f32_cg = |tolerance: f64, analysed: Cholesky, fallback: bool| -> Box<dyn LinearSolver> {
+    let f32_cg = |cg: CgSettings, analysed: Cholesky, fallback: bool| -> Box<dyn LinearSolver> {
         let mut pcg = solver::pcg::Pcg::with_f32_factor(
             solver::linsolve::CholeskyF32::from_analysis(analysed),
         );
@@ -502,45 +527,47 @@ fn choose_solver(
                 pcg = pcg.or_two_level_on_breakdown(TwoLevel::new(map));
             }
         }
-        pcg.tolerance = tolerance;
+        pcg.tolerance = cg.tolerance;
         pcg.extrapolate = true;
+        pcg.set_projection(cg.projection);
         Box::new(pcg)
     };
     // CG preconditioned by the two-level cycle on the corner field of `mesh`
-    let multigrid = |tolerance: f64,
+    let multigrid = |cg: CgSettings,
                      report: &mut LinearReport|
      -> Result<Box<dyn LinearSolver>, solver::SolverError> {
         let mut two_level = TwoLevel::new(CoarseMap::from_mesh(mesh)?);
         let coarse = two_level.analyse()?;
         report.set_multigrid(&coarse, scheme);
         let mut pcg = solver::pcg::Pcg::with_two_level(two_level);
-        pcg.tolerance = tolerance;
+        pcg.tolerance = cg.tolerance;
         pcg.extrapolate = true;
+        pcg.set_projection(cg.projection);
         Ok(Box::new(pcg))
     };
     let solver: Box<dyn LinearSolver> = match choice {
-        LinearChoice::Pcg { tolerance } => {
+        LinearChoice::Pcg { cg } => {
             report.reason = "solver.linear = \"pcg\"".into();
-            pcg(tolerance)
+            pcg(cg)
         }
-        LinearChoice::Multigrid { tolerance } => {
+        LinearChoice::Multigrid { cg } => {
             report.reason = "solver.linear = \"multigrid\"".into();
-            multigrid(tolerance, &mut report)?
+            multigrid(cg, &mut report)?
         }
         LinearChoice::Auto {
-            tolerance,
+            cg,
             dof_cap: Some(cap),
             ..
         } if dofs > cap => {
             report.reason = format!("{dofs} dofs > solver.auto_cholesky_limit = {cap}");
-            multigrid(tolerance, &mut report)?
+            multigrid(cg, &mut report)?
         }
-        LinearChoice::CholeskyF32 { tolerance } => {
+        LinearChoice::CholeskyF32 { cg } => {
             let mut chol = cholesky();
             let size = chol.analyse(pattern)?;
             report.set_factor(&size, scheme);
             report.reason = "solver.linear = \"cholesky_f32\"".into();
-            f32_cg(tolerance, chol, false)
+            f32_cg(cg, chol, false)
         }
         LinearChoice::Cholesky => {
             let mut chol = cholesky();
@@ -551,25 +578,24 @@ fn choose_solver(
             Box::new(chol)
         }
         LinearChoice::Auto {
-            tolerance,
-            memory_limit,
-            ..
+            cg, memory_limit, ..
         } => {
             let mut chol = cholesky();
             let size = chol.analyse(pattern)?;
             report.set_factor(&size, scheme);
-            let (method, reason) = auto_method(&size, scheme, memory_limit);
+            let basis = cg.projection_bytes(dofs);
+            let (method, reason) = auto_method(&size, scheme, memory_limit, basis);
             report.reason = reason;
             match method {
                 AutoMethod::Cholesky => {
                     keep(&mut chol, &size, &mut report);
                     Box::new(chol)
                 }
-                AutoMethod::CholeskyF32 => f32_cg(tolerance, chol, true),
+                AutoMethod::CholeskyF32 => f32_cg(cg, chol, true),
                 AutoMethod::Multigrid => {
                     // the fine analysis is not needed any more
                     drop(chol);
-                    multigrid(tolerance, &mut report)?
+                    multigrid(cg, &mut report)?
                 }
             }
         }

@@ -380,13 +380,15 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
         solver::transient::Scheme::Bdf2 => 2.0,
         _ => 1.0,
     };
+    // the CG projection basis (analysis.rs choose_solver)
+    let basis = s.linear.cg().map_or(0, |cg| cg.projection_bytes(f.dofs));
     // the method `solver.linear` gives, as the run chooses it (analysis.rs choose_solver)
     let method = match s.linear {
         LinearChoice::Auto {
             dof_cap: Some(cap), ..
         } if f.dofs > cap => Method::Multigrid(coarse_size(s)),
         LinearChoice::Auto { memory_limit, .. } => {
-            match super::analysis::auto_method(f, i.scheme, memory_limit).0 {
+            match super::analysis::auto_method(f, i.scheme, memory_limit, basis).0 {
                 AutoMethod::Cholesky => Method::Cholesky,
                 AutoMethod::CholeskyF32 => Method::CholeskyF32,
                 AutoMethod::Multigrid => Method::Multigrid(coarse_size(s)),
@@ -409,7 +411,7 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
         Method::CholeskyF32 => (
             c.factor * f.flops * factorisations,
             3.0 * c.step * (lv + nnz),
-            4.0 * lv + f.workspace_bytes as f64,
+            4.0 * lv + (f.workspace_bytes as f64).max(basis as f64),
         ),
         // a Cholesky step reads ~16 B per unit of `c.step`; the coarse factorisations
         // and the preconditioner's bytes beside the matrices (analysis.rs)
@@ -422,11 +424,13 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
                     coarse,
                     i.scheme,
                 ) as f64,
-            (super::analysis::multigrid_peak_bytes(f.dofs, f.matrix_values, coarse)
+            (super::analysis::multigrid_peak_bytes(f.dofs, f.matrix_values, coarse, basis)
                 - solver::linsolve::run_bytes(f.dofs)) as f64
                 - 28.0 * f.upper_values() as f64,
         ),
-        Method::Multigrid(None) | Method::Pcg => (0.0, c.pcg * nnz * n.sqrt(), 40.0 * n),
+        Method::Multigrid(None) | Method::Pcg => {
+            (0.0, c.pcg * nnz * n.sqrt(), 40.0 * n + basis as f64)
+        }
     };
     // "auto" under a memory limit that not even the fallback fits
     let fallback_over_limit = match (&method, s.linear) {
@@ -437,7 +441,8 @@ fn work(s: &ThermalSetup, f: &FactorSize, c: Costs) -> Work {
                 ..
             },
         ) => {
-            let peak = super::analysis::multigrid_peak_bytes(f.dofs, f.matrix_values, coarse);
+            let peak =
+                super::analysis::multigrid_peak_bytes(f.dofs, f.matrix_values, coarse, basis);
             (peak > limit).then_some((peak, limit))
         }
         _ => None,

@@ -7,7 +7,7 @@ use super::load::{FluxLoad, LoadSummary, SpaceShape, TimeShape, Vehicle};
 use super::schema::{
     Common, ConvectionSpec, Deceleration, Disc, EndTime, FluxLoadSpec, LinearName, LoadSpec,
     MaterialSpec, Pad, Partition, PressureLoad, ProbeSpec, RadiationSpec, SchemeName, SeedCheck,
-    SolverSpec, StressSection, TimeSpec, VehicleLoad, K1,
+    SolverSpec, StressSection, TimeSpec, VehicleLoad, K1, MAX_PROJECTION,
 };
 use crate::parse::{check_pos_max, check_positive, check_range};
 use crate::{CaseContext, CaseError};
@@ -337,17 +337,32 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
         1e-6,
         "",
     )?;
+    if c.solver.projection() > MAX_PROJECTION {
+        return Err(ctx.input_error(
+            "solver.projection",
+            format!(
+                "is {}; allowed 0 (off) to {MAX_PROJECTION} earlier solutions (each holds one \
+                 vector of the dofs)",
+                c.solver.projection()
+            ),
+        ));
+    }
     if let Some(gb) = c.solver.memory_limit_gb {
         check_range(ctx, "solver.memory_limit_gb", gb, 0.01, 1e4, "GB")?;
     }
     // keys for a solver other than the one named do not belong
     if c.solver.linear != LinearName::Auto {
-        if c.solver.linear == LinearName::Cholesky && c.solver.pcg_tolerance.is_some() {
-            return Err(ctx.input_error(
-                "solver.pcg_tolerance",
-                "applies to the CG solvers (solver.linear = \"auto\", \"cholesky_f32\", \
-                 \"multigrid\", \"pcg\") only; \"cholesky\" solves directly",
-            ));
+        for (key, given) in [
+            ("solver.pcg_tolerance", c.solver.pcg_tolerance.is_some()),
+            ("solver.projection", c.solver.projection.is_some()),
+        ] {
+            if c.solver.linear == LinearName::Cholesky && given {
+                return Err(ctx.input_error(
+                    key,
+                    "applies to the CG solvers (solver.linear = \"auto\", \"cholesky_f32\", \
+                     \"multigrid\", \"pcg\") only; \"cholesky\" solves directly",
+                ));
+            }
         }
         for (key, given) in [
             ("solver.memory_limit_gb", c.solver.memory_limit_gb.is_some()),
@@ -892,28 +907,43 @@ pub fn resolve_time(
     Ok((end, scheme))
 }
 
+/// The settings of the CG solvers: `solver.pcg_tolerance` and `solver.projection`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CgSettings {
+    pub tolerance: f64,
+    /// Earlier solutions the initial guess is projected on (0: extrapolation only).
+    pub projection: usize,
+}
+
+impl CgSettings {
+    /// The bytes of the projection basis on `dofs` dofs: one n-vector per solution.
+    pub fn projection_bytes(&self, dofs: usize) -> u64 {
+        8 * self.projection as u64 * dofs as u64
+    }
+}
+
 /// The resolved linear-solver choice.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LinearChoice {
     Cholesky,
-    /// CG preconditioned by the f32 Cholesky factor, to `tolerance`.
+    /// CG preconditioned by the f32 Cholesky factor.
     CholeskyF32 {
-        tolerance: f64,
+        cg: CgSettings,
     },
-    /// CG preconditioned by the two-level p-multigrid cycle, to `tolerance`.
+    /// CG preconditioned by the two-level p-multigrid cycle.
     Multigrid {
-        tolerance: f64,
+        cg: CgSettings,
     },
-    /// Jacobi-preconditioned CG, to `tolerance`.
+    /// Jacobi-preconditioned CG.
     Pcg {
-        tolerance: f64,
+        cg: CgSettings,
     },
     /// Decided after assembly, from the size of the Cholesky factor
     /// (docs/physics.md#linear-solver-choice): of the f64 and the f32 factor, those that
     /// fit the memory limits qualify and the one reading fewer bytes per step is taken,
-    /// unless `dof_cap` is exceeded; else multigrid CG, with `tolerance`.
+    /// unless `dof_cap` is exceeded; else multigrid CG, with `cg`.
     Auto {
-        tolerance: f64,
+        cg: CgSettings,
         dof_cap: Option<usize>,
         /// `solver.memory_limit_gb` in bytes: the largest estimated peak memory.
         memory_limit: Option<u64>,
@@ -921,21 +951,30 @@ pub enum LinearChoice {
 }
 
 impl LinearChoice {
-    /// The solver of `spec` (the tolerance is checked in [`resolve`]).
+    /// The CG settings, for the choices that may run CG.
+    pub fn cg(&self) -> Option<CgSettings> {
+        match *self {
+            LinearChoice::Cholesky => None,
+            LinearChoice::CholeskyF32 { cg }
+            | LinearChoice::Multigrid { cg }
+            | LinearChoice::Pcg { cg }
+            | LinearChoice::Auto { cg, .. } => Some(cg),
+        }
+    }
+    /// The solver of `spec` (the tolerance and the projection are checked in
+    /// [`resolve`]).
     pub fn pick(spec: &SolverSpec) -> Self {
+        let cg = CgSettings {
+            tolerance: spec.tolerance(),
+            projection: spec.projection(),
+        };
         match spec.linear {
             LinearName::Cholesky => LinearChoice::Cholesky,
-            LinearName::CholeskyF32 => LinearChoice::CholeskyF32 {
-                tolerance: spec.tolerance(),
-            },
-            LinearName::Multigrid => LinearChoice::Multigrid {
-                tolerance: spec.tolerance(),
-            },
-            LinearName::Pcg => LinearChoice::Pcg {
-                tolerance: spec.tolerance(),
-            },
+            LinearName::CholeskyF32 => LinearChoice::CholeskyF32 { cg },
+            LinearName::Multigrid => LinearChoice::Multigrid { cg },
+            LinearName::Pcg => LinearChoice::Pcg { cg },
             LinearName::Auto => LinearChoice::Auto {
-                tolerance: spec.tolerance(),
+                cg,
                 dof_cap: spec.auto_cholesky_limit,
                 memory_limit: spec.memory_limit_gb.map(|gb| (gb * 1e9) as u64),
             },

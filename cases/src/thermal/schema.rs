@@ -549,6 +549,12 @@ pub struct SolverSpec {
     /// refused with `linear = "cholesky"`, which has no CG
     #[serde(default)]
     pub pcg_tolerance: Option<f64>,
+    /// CG solvers: the initial guess of each solve is the A-orthogonal projection of the
+    /// solution on up to this many earlier solutions (0: the quadratic extrapolation
+    /// alone); default 16 ([`SolverSpec::projection`]), at most [`MAX_PROJECTION`];
+    /// refused with `linear = "cholesky"`
+    #[serde(default)]
+    pub projection: Option<usize>,
     /// "auto": multigrid-preconditioned CG above this many dofs even when a factor
     /// fits (an explicit cap; default none).
     #[serde(default)]
@@ -561,11 +567,18 @@ pub struct SolverSpec {
 }
 /// The default `solver.pcg_tolerance`.
 pub const PCG_TOLERANCE: f64 = 1e-12;
+/// The default `solver.projection` and its largest value.
+pub const PROJECTION: usize = 16;
+pub const MAX_PROJECTION: usize = 64;
 
 impl SolverSpec {
     /// `pcg_tolerance`, or its default.
     pub fn tolerance(&self) -> f64 {
         self.pcg_tolerance.unwrap_or(PCG_TOLERANCE)
+    }
+    /// `projection`, or its default.
+    pub fn projection(&self) -> usize {
+        self.projection.unwrap_or(PROJECTION)
     }
 }
 impl Default for SolverSpec {
@@ -573,6 +586,7 @@ impl Default for SolverSpec {
         SolverSpec {
             linear: LinearName::Auto,
             pcg_tolerance: None,
+            projection: None,
             auto_cholesky_limit: None,
             memory_limit_gb: None,
         }

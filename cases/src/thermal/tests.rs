@@ -564,13 +564,13 @@ fn auto_rule_weighs_memory_and_time() {
     assert!((size.peak_bytes(false) as f64 - peak64).abs() < 1e3);
     assert!((size.peak_bytes(true) as f64 - peak32).abs() < 1e3);
     let scheme = solver::transient::Scheme::Bdf2;
-    let (m, reason) = auto_method(&size, scheme, None);
+    let (m, reason) = auto_method(&size, scheme, None, 0);
     assert_eq!(m, AutoMethod::Cholesky, "{reason}");
     let between = ((peak64 + peak32) / 2.0) as u64;
-    let (m, reason) = auto_method(&size, scheme, Some(between));
+    let (m, reason) = auto_method(&size, scheme, Some(between), 0);
     assert_eq!(m, AutoMethod::CholeskyF32, "{reason}");
     assert!(reason.contains("where the f64 factor does not"), "{reason}");
-    let (m, reason) = auto_method(&size, scheme, Some((peak32 * 0.9) as u64));
+    let (m, reason) = auto_method(&size, scheme, Some((peak32 * 0.9) as u64), 0);
     assert_eq!(m, AutoMethod::Multigrid, "{reason}");
     assert!(reason.contains("neither factor fits"), "{reason}");
 }
@@ -589,13 +589,18 @@ fn memory_limit_below_every_solver_is_refused() {
     let size = analysis.cholesky.analyse(&analysis.pattern).unwrap();
     let map = solver::pmg::CoarseMap::from_mesh(&setup.mesh).unwrap();
     let coarse = solver::pmg::TwoLevel::new(map).analyse().unwrap();
-    let mg = multigrid_peak_bytes(size.dofs, size.matrix_values, &coarse);
-    let f32 = size.peak_bytes(true);
+    // the projection basis of the default 16 solutions
+    let basis = 16 * 8 * size.dofs as u64;
+    let mg = multigrid_peak_bytes(size.dofs, size.matrix_values, &coarse, basis);
+    let f32 = size.f32_peak_bytes(basis);
     assert!(mg < f32 && f32 < size.peak_bytes(false), "{mg} {f32}");
     let scheme = setup.inputs.scheme;
     let mut limit = |bytes: u64| {
         setup.linear = LinearChoice::Auto {
-            tolerance: 1e-12,
+            cg: super::resolve::CgSettings {
+                tolerance: 1e-12,
+                projection: 16,
+            },
             dof_cap: None,
             memory_limit: Some(bytes),
         };
@@ -603,7 +608,7 @@ fn memory_limit_below_every_solver_is_refused() {
     };
     let between = (mg + f32) / 2;
     limit(between).unwrap();
-    let (m, reason) = auto_method(&size, scheme, Some(between));
+    let (m, reason) = auto_method(&size, scheme, Some(between), basis);
     assert_eq!(m, AutoMethod::Multigrid, "{reason}");
     match limit(mg / 2) {
         Err(CaseError::Input { key, reason, .. }) => {
@@ -631,7 +636,10 @@ fn memory_limit_decides_the_stress_solver() {
         );
         let mut setup = super::setup(&ctx(), &text).unwrap();
         setup.linear = LinearChoice::Auto {
-            tolerance: 1e-12,
+            cg: super::resolve::CgSettings {
+                tolerance: 1e-12,
+                projection: 16,
+            },
             dof_cap: None,
             memory_limit: limit.map(|b| b as u64),
         };
@@ -671,8 +679,8 @@ fn memory_limit_decides_the_stress_solver() {
 
 /// `solver.memory_limit_gb` outside [0.01, 1e4] GB is refused naming the key, and so
 /// are it and `solver.auto_cholesky_limit` beside a solver named outright (they steer
-/// "auto" only), and `solver.pcg_tolerance` with "cholesky" (no CG); before, they were
-/// ignored.
+/// "auto" only), and `solver.pcg_tolerance` and `solver.projection` with "cholesky"
+/// (no CG); before, they were ignored. `solver.projection` above 64 is refused too.
 #[test]
 fn memory_limit_out_of_range_is_refused() {
     let text = vehicle("strip2d", "", "[solver]\nmemory_limit_gb = 0.001\n");
@@ -690,6 +698,7 @@ fn memory_limit_out_of_range_is_refused() {
             "solver.auto_cholesky_limit",
         ),
         ("cholesky", "pcg_tolerance = 1e-10", "solver.pcg_tolerance"),
+        ("cholesky", "projection = 8", "solver.projection"),
     ] {
         let text = vehicle(
             "strip2d",
@@ -704,9 +713,24 @@ fn memory_limit_out_of_range_is_refused() {
         let text = vehicle(
             "strip2d",
             "",
-            &format!("[solver]\nlinear = \"{linear}\"\npcg_tolerance = 1e-10\n"),
+            &format!("[solver]\nlinear = \"{linear}\"\npcg_tolerance = 1e-10\nprojection = 0\n"),
         );
         parse(ThermalKind::Strip, &text).unwrap();
+    }
+    // the projection basis: 0 to 64 solutions; a negative count is a type error
+    for (value, ok) in [("64", true), ("65", false), ("-1", false), ("2.5", false)] {
+        let text = vehicle(
+            "strip2d",
+            "",
+            &format!("[solver]\nlinear = \"multigrid\"\nprojection = {value}\n"),
+        );
+        match parse(ThermalKind::Strip, &text) {
+            Ok(_) => assert!(ok, "projection = {value} accepted"),
+            Err(e) => {
+                assert!(!ok, "projection = {value}: {e}");
+                assert!(e.to_string().contains("projection"), "{e}");
+            }
+        }
     }
     let text = vehicle(
         "strip2d",
