@@ -31,7 +31,7 @@
 //! lives). Work per solve with m vectors: about 4(m + 1) vector passes and two products
 //! with A (three when the second Gram–Schmidt pass runs).
 //!
-//! Determinism: the m dot products run in one pass over fixed blocks of [`BLOCK`]
+//! Determinism: the m dot products run in one pass over fixed blocks of 16 384 (`BLOCK`)
 //! entries, each block's partial sums in index order and the blocks summed in block
 //! order, so the coefficients are the same bits for any thread count; each entry of a
 //! combination Σ cⱼ qⱼ sums in j order.
