@@ -268,11 +268,15 @@ impl Pcg {
         (self.extrapolate && self.extrapolation_order >= 2) || self.projection.capacity() > 0
     }
 
-    /// Set the initial guess of the next solve (e.g. the state a benchmark restarts from).
+    /// Set the initial guess of the next solve (e.g. the state a benchmark restarts from);
+    /// the earlier solutions are forgotten, the projection basis too (with a projection
+    /// the next solve starts from the A-optimal multiple of `x`), so a restarted sequence
+    /// does not profit from the one before.
     pub fn set_guess(&mut self, x: &[f64]) {
         self.guess = Some(x.to_vec());
         self.previous = None;
         self.older = None;
+        self.projection.clear();
     }
 
     /// z = M⁻¹ r.
