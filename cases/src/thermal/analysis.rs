@@ -256,9 +256,9 @@ pub fn kept_factor_budget(size: &FactorSize, segments: usize, memory_limit: Opti
 }
 
 impl LinearReport {
-    /// Bytes of the CG projection basis ([`CgSettings::projection_bytes`]).
+    /// Bytes of the CG projection basis.
     fn basis_bytes(&self) -> u64 {
-        8 * self.projection.unwrap_or(0) as u64 * self.dofs as u64
+        super::resolve::projection_bytes(self.projection.unwrap_or(0), self.dofs)
     }
 
     /// Record the Cholesky factor of the symbolic analysis.
@@ -511,8 +511,7 @@ fn choose_solver(
     };
     let pcg = |cg: CgSettings| -> Box<dyn LinearSolver> {
         let mut pcg = solver::pcg::Pcg::new();
-        pcg.tolerance = cg.tolerance;
-        pcg.set_projection(cg.projection);
+        cg.configure(&mut pcg);
         Box::new(pcg)
     };
     // the f32 factor takes over the analysed `Cholesky` (no second AMD ordering); with
@@ -527,9 +526,8 @@ fn choose_solver(
                 pcg = pcg.or_two_level_on_breakdown(TwoLevel::new(map));
             }
         }
-        pcg.tolerance = cg.tolerance;
+        cg.configure(&mut pcg);
         pcg.extrapolate = true;
-        pcg.set_projection(cg.projection);
         Box::new(pcg)
     };
     // CG preconditioned by the two-level cycle on the corner field of `mesh`
@@ -540,9 +538,8 @@ fn choose_solver(
         let coarse = two_level.analyse()?;
         report.set_multigrid(&coarse, scheme);
         let mut pcg = solver::pcg::Pcg::with_two_level(two_level);
-        pcg.tolerance = cg.tolerance;
+        cg.configure(&mut pcg);
         pcg.extrapolate = true;
-        pcg.set_projection(cg.projection);
         Ok(Box::new(pcg))
     };
     let solver: Box<dyn LinearSolver> = match choice {

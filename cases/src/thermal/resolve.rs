@@ -9,7 +9,7 @@ use super::schema::{
     MaterialSpec, Pad, Partition, PressureLoad, ProbeSpec, RadiationSpec, SchemeName, SeedCheck,
     SolverSpec, StressSection, TimeSpec, VehicleLoad, K1, MAX_PROJECTION,
 };
-use crate::parse::{check_pos_max, check_positive, check_range};
+use crate::parse::{check_count, check_pos_max, check_positive, check_range};
 use crate::{CaseContext, CaseError};
 use materials::Material;
 use solver::transient::Scheme;
@@ -337,16 +337,14 @@ pub fn resolve(ctx: &CaseContext, c: &Common) -> Result<Resolved, CaseError> {
         1e-6,
         "",
     )?;
-    if c.solver.projection() > MAX_PROJECTION {
-        return Err(ctx.input_error(
-            "solver.projection",
-            format!(
-                "is {}; allowed 0 (off) to {MAX_PROJECTION} earlier solutions (each holds one \
-                 vector of the dofs)",
-                c.solver.projection()
-            ),
-        ));
-    }
+    check_count(
+        ctx,
+        "solver.projection",
+        c.solver.projection(),
+        0,
+        MAX_PROJECTION,
+        " earlier solutions (0: off; each holds one vector of the dofs)",
+    )?;
     if let Some(gb) = c.solver.memory_limit_gb {
         check_range(ctx, "solver.memory_limit_gb", gb, 0.01, 1e4, "GB")?;
     }
@@ -916,10 +914,22 @@ pub struct CgSettings {
 }
 
 impl CgSettings {
-    /// The bytes of the projection basis on `dofs` dofs: one n-vector per solution.
+    /// The bytes of the projection basis on `dofs` dofs ([`projection_bytes`]).
     pub fn projection_bytes(&self, dofs: usize) -> u64 {
-        8 * self.projection as u64 * dofs as u64
+        projection_bytes(self.projection, dofs)
     }
+
+    /// Set the tolerance and the projection of `pcg`.
+    pub fn configure(&self, pcg: &mut solver::pcg::Pcg) {
+        pcg.tolerance = self.tolerance;
+        pcg.set_projection(self.projection);
+    }
+}
+
+/// The bytes of a projection basis of `projection` solutions on `dofs` dofs: one
+/// n-vector each.
+pub fn projection_bytes(projection: usize, dofs: usize) -> u64 {
+    8 * projection as u64 * dofs as u64
 }
 
 /// The resolved linear-solver choice.
